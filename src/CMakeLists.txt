@@ -1,0 +1,12 @@
+# One folder per layer, each a small library. Direction of dependencies:
+#   common (+ model, header-only) <- reference <- control        (no Bullet)
+#   common <- plant (Bullet)                                     (no controller)
+#   common <- storage (HDF5)                                     (knows neither)
+#   config (yaml-cpp) -> model
+#   sim -> plant, control, reference;  campaign -> sim, config, storage;  tune -> campaign
+#   cli -> everything
+foreach(layer common reference control plant storage config sim campaign tune cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()

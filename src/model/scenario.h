@@ -1,0 +1,250 @@
+// The scenario: every parameter of one closed-loop trial, as a plain validated aggregate.
+//
+// A Scenario is built by config/scenario_yaml.h from a YAML file (defaults = the paper's
+// Tables 1-3 and SCENARIOS.md), is immutable afterwards and is shared by const& between
+// the plant, the controller, the references and the metrics. Each layer reads only its own
+// part: the plant reads `vehicle`, `payload`, `disturbance`, `initial`, `physics`; the
+// controller reads `controller`; the references read `reference` and `arm_motion`.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "common/types.h"
+
+namespace uamc {
+
+// ---------------------------------------------------------------------------------------
+// Vehicle (the plant's parameters)
+
+/// One arm link, modelled as a rigid body whose axis (from its proximal joint to its distal
+/// end) points along +b3 when all joint angles are zero. Its CoM is on the axis at
+/// `com_fraction * length` from the proximal end. `inertia` is the principal inertia about
+/// the link CoM in the link frame: x along b1, y along the joint axis b2, z along the link.
+struct LinkParams {
+  double mass = 0.1;
+  double length = 0.2;
+  Vec3 inertia{7.508e-4, 7.533e-4, 0.0417e-4};
+  double com_fraction = 0.5;
+};
+
+/// 2-DoF arm of the paper (Table 2): link 1 on revolute joint 1 about +b2 at `mount_B`,
+/// link 2 on revolute joint 2 about +b2 at the end of link 1, link 3 (the payload holder)
+/// fixed to the end of link 2. Positive α swings the arm from +b3 toward +b1.
+struct ArmParams {
+  bool present = true;
+  Vec3 mount_B = Vec3::Zero();  // joint 1 position relative to the UAV CoM, frame B
+  std::array<LinkParams, 3> links{
+      LinkParams{0.1, 0.2, {7.508e-4, 7.533e-4, 0.0417e-4}, 0.5},
+      LinkParams{0.1, 0.3, {7.508e-4, 7.533e-4, 0.0417e-4}, 0.5},
+      LinkParams{0.1, 0.1, {1.667e-4, 1.667e-4, 1.667e-4}, 0.5}};
+};
+
+struct VehicleParams {
+  double mass = 1.6;                                         // UAV alone (Table 1)
+  Mat3 inertia_B = Vec3(0.03, 0.03, 0.05).asDiagonal();      // about the UAV CoM, frame B
+  double thrust_min = 0.0;                                   // N, applied thrust is clamped
+  double thrust_max = 60.0;                                  // N
+  double torque_max = 5.0;                                   // N m per axis, clamped
+  ArmParams arm;
+};
+
+/// The cube picked up in the pick-and-place scenario; attached at the end effector E with
+/// its centre `size/2` beyond E along the link-3 axis.
+struct PayloadParams {
+  double mass = 0.1;
+  double size = 0.1;
+};
+
+/// Arm joint loop: PID plus optional computed-torque-like acceleration feedforward,
+/// τ_j = kp (α_d - α) + kd (α̇_d - α̇) + ki ∫(α_d - α) + kff α̈_d, clamped to ±torque_max.
+struct JointControlParams {
+  Vec2 kp{2.0, 2.0};
+  Vec2 kd{0.2, 0.2};
+  Vec2 ki{0.0, 0.0};
+  Vec2 kff{0.0, 0.0};
+  double torque_max = 5.0;
+};
+
+/// Constant external disturbances (paper Sec. 4.1: force [0.3, 0.3, 0.3] N, frame W).
+struct DisturbanceParams {
+  Vec3 force_W = Vec3::Zero();
+  Vec3 torque_B = Vec3::Zero();
+};
+
+struct InitialState {
+  Vec3 p_W{-2.0, 2.0, 0.0};
+  Vec3 v_W = Vec3::Zero();
+  Vec3 rpy = Vec3::Zero();  // roll, pitch, yaw (3-2-1) in rad
+  Vec3 w_B = Vec3::Zero();
+  bool alpha_from_reference = true;  // start the joints at α_d(0), α̇_d(0)
+  Vec2 alpha = Vec2::Zero();
+  Vec2 alpha_dot = Vec2::Zero();
+};
+
+enum class PlantKind { kBullet, kNominal };
+enum class BulletIntegrator { kSemiImplicitEuler, kRk4 };
+
+/// Nominal model (4): one rigid body with constant a, J, d_f, d_τ (no arm dynamics).
+/// a = 1 / (vehicle mass + arm link masses), J = `inertia_B` (defaults to the vehicle's),
+/// d_f = disturbance.force_W * a, d_τ = disturbance.torque_B.
+struct NominalModelParams {
+  bool lump_arm_mass = true;  // add the arm link masses to m
+  bool use_vehicle_inertia = true;
+  Mat3 inertia_B = Vec3(0.03, 0.03, 0.05).asDiagonal();
+};
+
+struct PhysicsParams {
+  PlantKind plant = PlantKind::kBullet;
+  BulletIntegrator integrator = BulletIntegrator::kRk4;
+  double dt = 0.0005;  // physics step, s (chosen by the convergence study in the README)
+  NominalModelParams nominal;
+};
+
+// ---------------------------------------------------------------------------------------
+// Controller (the paper's adaptive backstepping law, eqs. 11-42 with ERRATA.md)
+
+enum class OmegaDotMode {
+  kFilteredDifference,     // Remark 1: low-pass filtered derivative of ω_d, time constant filter_tau
+  kCertaintyEquivalence,   // exact derivative of ω_d along the model with ã = 0, d̃_f = 0
+  kExact,                  // exact derivative with the true a, d_f (nominal plant only: an oracle)
+};
+
+struct ControllerParams {
+  // Table 3
+  double k1 = 0.4, k2 = 0.5, k3 = 0.5, k4 = 7.0;
+  double k_df = 1.0, lambda = 3.0, k_dtau = 5.0, k_psi = 1.0;
+  Vec6 gamma = Vec6::Constant(0.001);  // Γ = diag(gamma)
+
+  OmegaDotMode omega_d_dot = OmegaDotMode::kCertaintyEquivalence;
+  double filter_tau = 0.01;  // s, time constant of the filtered-difference ω̇_d
+
+  // Projection of â onto [a_min, a_max] (ERRATA.md); the true a must lie inside.
+  bool project_a_hat = true;
+  double a_min = 0.3, a_max = 2.0;
+
+  // Initial controller state. a_hat = 1/(0.7 m) with m = 1.9 kg; J_v_hat = 0.6 J_v.
+  double a_hat0 = 1.0 / (0.7 * 1.9);
+  Vec6 J_v_hat0 = (Vec6() << 0.018, 0.018, 0.030, 0, 0, 0).finished();
+  Vec3 d_f_hat0 = Vec3::Zero();
+  Vec3 d_tau_hat0 = Vec3::Zero();
+  double u0 = -1.0;  // initial thrust state, N; negative = hover for the estimate, g / a_hat0
+
+  double dt = 0.0005;  // controller period, s (zero-order hold between updates)
+
+  // Singularity guards: fail the trial when |cos φ|, |cos θ| or â u fall below these.
+  double min_cos_tilt = 0.05;
+  double min_thrust_term = 1e-3;  // on â u, in m/s²
+};
+
+// ---------------------------------------------------------------------------------------
+// References
+
+/// Figure-8 (SCENARIOS.md): p_d = centre + [ax sin(w t), ay sin(2 w t), 0], w = 2π/period,
+/// ψ_d = yaw_amplitude cos(w t).
+struct Figure8Params {
+  Vec3 centre{0.0, 0.0, -1.0};
+  double ax = 1.5, ay = 1.0, period = 10.0;
+  double yaw_amplitude = 0.75 * kPi;
+};
+
+struct SetpointParams {
+  Vec3 p{0, 0, -1};
+  double yaw = 0.0;
+};
+
+/// Smooth point-to-point move (quintic, zero velocity/acceleration at both ends... plus
+/// held ends) from `from` to `to` over [t0, t0 + duration]; yaw likewise.
+struct PointToPointParams {
+  Vec3 from{0, 0, 0}, to{0, 0, -1};
+  double yaw_from = 0.0, yaw_to = 0.0;
+  double t0 = 0.0, duration = 5.0;
+};
+
+/// Table 4 of the paper (pick and place), with every time and location a parameter.
+struct PickPlaceParams {
+  Vec3 location1{1.4379, 2.0000, -1.4121};
+  Vec3 location2{-2.0, -1.4379, -0.9121};
+  Vec3 final_position{0.0, 0.0, 0.0};
+  double yaw1 = 0.0, yaw2 = -0.5 * kPi, final_yaw = 0.0;
+  double dip_depth = 0.1;      // h(t0) = [0, 0, depth sin(π t0 / dip_duration)]
+  double dip_duration = 5.0;
+  double t_dip1 = 27.0, t_grasp = 29.0, t_retract1 = 32.0;
+  double t_transfer = 40.0, transfer_centre = 45.0, transfer_rate = 1.0;
+  double t_arrive2 = 60.0, t_dip2 = 67.0, t_release = 70.0, t_retract2 = 73.0;
+  double t_final = 80.0;
+  // Arm (SCENARIOS.md): Home (-π/4, 3π/4), Extended (π/4, π/4); logistic transitions
+  // a + (b - a)/(1 + exp(-rate (t - t_c))) centred at the four times below.
+  Vec2 arm_home{-0.25 * kPi, 0.75 * kPi};
+  Vec2 arm_extended{0.25 * kPi, 0.25 * kPi};
+  double arm_rate = 2.0;
+  double t_extend1 = 25.0, t_retract_arm1 = 35.0, t_extend2 = 65.0, t_retract_arm2 = 75.0;
+};
+
+enum class ReferenceKind { kFigure8, kSetpoint, kPointToPoint, kPickPlace };
+
+struct ReferenceParams {
+  ReferenceKind kind = ReferenceKind::kFigure8;
+  Figure8Params figure8;
+  SetpointParams setpoint;
+  PointToPointParams point_to_point;
+  PickPlaceParams pick_place;
+};
+
+/// Arm joint references. kFixed: α_d = fixed. kSinusoid: per joint
+/// α_d,i = offset_i + amplitude_i sin(2π frequency_i t + phase_i) + rate_i t
+/// (paper Fig. 5: α1 = (π/3) sin(π t), α2 = (3π/2) t). kPickPlace: from PickPlaceParams.
+enum class ArmMotionKind { kFixed, kSinusoid, kPickPlace };
+
+struct ArmMotionParams {
+  ArmMotionKind kind = ArmMotionKind::kFixed;
+  Vec2 fixed = Vec2::Zero();
+  Vec2 offset = Vec2::Zero();
+  Vec2 amplitude = Vec2::Zero();
+  Vec2 frequency = Vec2::Zero();  // Hz
+  Vec2 phase = Vec2::Zero();      // rad
+  Vec2 rate = Vec2::Zero();       // rad/s
+};
+
+// ---------------------------------------------------------------------------------------
+// Run length, logging, metrics and failure limits
+
+struct RunParams {
+  double duration = 100.0;    // s
+  double log_period = 0.01;   // s; 0 = every physics step
+};
+
+struct MetricsParams {
+  double window_start = 0.0;   // RMS/max windows [window_start, window_end]; end < 0 = run end
+  double window_end = -1.0;
+  double settle_fraction = 0.05;  // 5 % settling band on the normalised error
+  // Failure limits
+  double max_tilt = 1.3;            // rad; beyond it the trial fails ("tilt limit")
+  double max_position_error = 10.0; // m
+  double max_a_hat_bound_time = 5.0;  // s at a projection bound before failing
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  VehicleParams vehicle;
+  PayloadParams payload;
+  JointControlParams joints;
+  DisturbanceParams disturbance;
+  InitialState initial;
+  PhysicsParams physics;
+  ControllerParams controller;
+  ReferenceParams reference;
+  ArmMotionParams arm_motion;
+  RunParams run;
+  MetricsParams metrics;
+};
+
+/// Total mass of UAV and arm links (without payload).
+inline double total_mass(const VehicleParams& v) {
+  double m = v.mass;
+  if (v.arm.present)
+    for (const auto& l : v.arm.links) m += l.mass;
+  return m;
+}
+
+}  // namespace uamc

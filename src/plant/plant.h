@@ -1,0 +1,63 @@
+// The plant interface: something that integrates the UAM's dynamics under given inputs.
+// The plant knows nothing of the controller; it reads VehicleParams, PayloadParams,
+// DisturbanceParams, InitialState and PhysicsParams from the Scenario.
+#pragma once
+
+#include <memory>
+
+#include "common/types.h"
+#include "model/scenario.h"
+
+namespace uamc {
+
+/// What the plant measures (exact, no sensor model).
+struct PlantState {
+  double t = 0.0;
+  Vec3 p_W = Vec3::Zero();   // UAV CoM position, W
+  Vec3 v_W = Vec3::Zero();   // UAV CoM velocity, W
+  Mat3 R_WB = Mat3::Identity();
+  Vec3 w_B = Vec3::Zero();   // body angular velocity, B
+  Vec2 alpha = Vec2::Zero();      // arm joint angles
+  Vec2 alpha_dot = Vec2::Zero();  // arm joint rates
+};
+
+/// Inputs held constant over one physics step (zero-order hold).
+struct PlantInput {
+  double u = 0.0;                   // thrust along -b3, N (already clamped by the caller)
+  Vec3 tau_B = Vec3::Zero();        // body torque, N m
+  Vec2 joint_torque = Vec2::Zero(); // arm joint torques, N m
+  Vec3 force_ext_W = Vec3::Zero();  // external disturbance force at the UAV CoM, W
+  Vec3 torque_ext_B = Vec3::Zero(); // external disturbance torque, B
+};
+
+/// Momentum and energy of the whole multibody (for the conservation tests).
+struct PlantInvariants {
+  Vec3 linear_momentum_W = Vec3::Zero();
+  Vec3 angular_momentum_W = Vec3::Zero();  // about the world origin
+  double kinetic_energy = 0.0;
+  double potential_energy = 0.0;           // -m g z summed over bodies (NED: z down)
+  Vec3 com_W = Vec3::Zero();
+  double total_mass = 0.0;
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// (Re)builds the model for a scenario and sets the initial state. May be called again
+  /// with another scenario; implementations reuse their allocations.
+  virtual void reset(const Scenario& scenario, const Vec2& alpha0, const Vec2& alpha_dot0) = 0;
+  /// Advances by dt with inputs held constant.
+  virtual void step(const PlantInput& in, double dt) = 0;
+  virtual PlantState state() const = 0;
+  /// Attaches (true) or releases (false) the payload at the end effector.
+  virtual void set_payload_attached(bool attached) = 0;
+  virtual PlantInvariants invariants() const = 0;
+  /// Gravity magnitude used (9.81 by default; tests may set 0).
+  virtual void set_gravity(double g) = 0;
+};
+
+std::unique_ptr<Plant> make_plant(PlantKind kind);
+
+inline constexpr double kGravity = 9.81;
+
+}  // namespace uamc
