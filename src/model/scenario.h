@@ -59,10 +59,13 @@ struct PayloadParams {
 /// Arm joint loop: PID plus optional computed-torque-like acceleration feedforward,
 /// τ_j = kp (α_d - α) + kd (α̇_d - α̇) + ki ∫(α_d - α) + kff α̈_d, clamped to ±torque_max.
 struct JointControlParams {
-  Vec2 kp{2.0, 2.0};
-  Vec2 kd{0.2, 0.2};
-  Vec2 ki{0.0, 0.0};
-  Vec2 kff{0.0, 0.0};
+  // Defaults sized for the paper's arm: inertia about joint 1 ≈ 0.045 kg m² (all links),
+  // about joint 2 ≈ 0.0155 kg m²; kp/kd give ω_n ≈ 21 and 25 rad/s, ζ ≈ 1; kff ≈ those
+  // inertias; the integral removes the gravity-induced steady-state error.
+  Vec2 kp{20.0, 10.0};
+  Vec2 kd{2.0, 0.8};
+  Vec2 ki{10.0, 5.0};
+  Vec2 kff{0.045, 0.0155};
   double torque_max = 5.0;
 };
 
