@@ -1,0 +1,93 @@
+#include <catch2/catch.hpp>
+
+#include "reference/reference.h"
+
+using namespace uamc;
+
+namespace {
+
+// Central differences of each derivative against the next one. With h = 1e-4 the
+// truncation error is O(h²·|f'''|) ≈ 1e-8·(derivative scale) and round-off O(eps·|f|/h)
+// ≈ 1e-11; the tolerance 1e-6 relative to the scale leaves a wide margin for both.
+void check_derivatives(const ReferenceParams& ref, double t, double scale) {
+  const double h = 1e-4;
+  const RefSample a = evaluate_reference(ref, t - h), b = evaluate_reference(ref, t + h);
+  const RefSample c = evaluate_reference(ref, t);
+  const double tol = 1e-6 * scale;
+  INFO("t = " << t);
+  CHECK(((b.p - a.p) / (2 * h) - c.v).norm() < tol);
+  CHECK(((b.v - a.v) / (2 * h) - c.a).norm() < tol);
+  CHECK(((b.a - a.a) / (2 * h) - c.j).norm() < tol);
+  CHECK(((b.j - a.j) / (2 * h) - c.s).norm() < tol);
+  CHECK(std::abs((b.psi - a.psi) / (2 * h) - c.psi_dot) < tol);
+  CHECK(std::abs((b.psi_dot - a.psi_dot) / (2 * h) - c.psi_ddot) < tol);
+}
+
+}  // namespace
+
+TEST_CASE("figure-8 derivatives are the derivatives of the position and yaw", "[reference]") {
+  ReferenceParams ref;
+  ref.kind = ReferenceKind::kFigure8;
+  for (double t : {0.0, 0.37, 2.5, 4.9, 7.3, 55.1}) check_derivatives(ref, t, 10.0);
+  const RefSample r = evaluate_reference(ref, 2.5);  // quarter period: x at its amplitude
+  CHECK(r.p.x() == Approx(1.5));
+  CHECK(r.p.y() == Approx(0.0).margin(1e-12));
+  CHECK(r.p.z() == Approx(-1.0));
+  CHECK(evaluate_reference(ref, 0.0).psi == Approx(0.75 * kPi));
+}
+
+TEST_CASE("point-to-point move is smooth with zero rates at both ends", "[reference]") {
+  ReferenceParams ref;
+  ref.kind = ReferenceKind::kPointToPoint;
+  ref.point_to_point = {Vec3(0, 0, 0), Vec3(1, -2, -1), 0.0, 1.0, 2.0, 4.0};
+  for (double t : {2.3, 3.0, 4.1, 5.9}) check_derivatives(ref, t, 10.0);
+  const RefSample s = evaluate_reference(ref, 2.0), e = evaluate_reference(ref, 6.0);
+  CHECK(s.p.norm() == Approx(0.0).margin(1e-15));
+  CHECK((e.p - Vec3(1, -2, -1)).norm() == Approx(0.0).margin(1e-12));
+  CHECK(e.v.norm() + e.a.norm() + e.j.norm() == Approx(0.0).margin(1e-12));
+  CHECK(evaluate_reference(ref, 4.0).p.x() == Approx(0.5));  // symmetric blend: half way at mid time
+}
+
+TEST_CASE("pick-and-place follows Table 4 of the paper", "[reference]") {
+  ReferenceParams ref;
+  ref.kind = ReferenceKind::kPickPlace;
+  const PickPlaceParams& q = ref.pick_place;
+  CHECK((evaluate_reference(ref, 10.0).p - q.location1).norm() < 1e-15);
+  // Dip: h(t - 27) = [0, 0, 0.1 sin(π (t - 27) / 5)], deepest at 29.5 s.
+  CHECK(evaluate_reference(ref, 29.5).p.z() == Approx(q.location1.z() + 0.1));
+  // Transfer: half way at the logistic centre 45 s, yaw likewise.
+  const RefSample mid = evaluate_reference(ref, 45.0);
+  CHECK((mid.p - 0.5 * (q.location1 + q.location2)).norm() < 1e-12);
+  CHECK(mid.psi == Approx(-0.25 * kPi));
+  CHECK((evaluate_reference(ref, 62.0).p - q.location2).norm() < 1e-15);
+  CHECK(evaluate_reference(ref, 90.0).p.norm() < 1e-15);
+  for (double t : {28.0, 30.5, 41.0, 45.5, 52.0, 68.0}) check_derivatives(ref, t, 10.0);
+  // Payload held from the grasp (29 s) to the release (70 s).
+  CHECK_FALSE(payload_attached(ref, 28.9));
+  CHECK(payload_attached(ref, 29.0));
+  CHECK(payload_attached(ref, 69.9));
+  CHECK_FALSE(payload_attached(ref, 70.0));
+}
+
+TEST_CASE("arm references match the paper and have consistent derivatives", "[reference]") {
+  ReferenceParams ref;
+  ArmMotionParams arm;
+  arm.kind = ArmMotionKind::kSinusoid;  // Fig. 5: α1 = (π/3) sin(π t), α2 = (3π/2) t
+  arm.amplitude = Vec2(kPi / 3, 0);
+  arm.frequency = Vec2(0.5, 0);
+  arm.rate = Vec2(0, 1.5 * kPi);
+  const double t = 0.8, h = 1e-5;
+  const ArmRefSample s = evaluate_arm_reference(arm, ref, t);
+  CHECK(s.alpha(0) == Approx(kPi / 3 * std::sin(kPi * t)));
+  CHECK(s.alpha(1) == Approx(1.5 * kPi * t));
+  const ArmRefSample a = evaluate_arm_reference(arm, ref, t - h), b = evaluate_arm_reference(arm, ref, t + h);
+  CHECK(((b.alpha - a.alpha) / (2 * h) - s.alpha_dot).norm() < 1e-6);
+  CHECK(((b.alpha_dot - a.alpha_dot) / (2 * h) - s.alpha_ddot).norm() < 1e-5);
+
+  arm.kind = ArmMotionKind::kPickPlace;  // Home until ~20 s, Extended around 30 s, Home at 50 s
+  CHECK((evaluate_arm_reference(arm, ref, 10.0).alpha - ref.pick_place.arm_home).norm() < 1e-6);
+  CHECK((evaluate_arm_reference(arm, ref, 30.0).alpha - ref.pick_place.arm_extended).norm() < 1e-3);
+  CHECK((evaluate_arm_reference(arm, ref, 50.0).alpha - ref.pick_place.arm_home).norm() < 1e-6);
+  CHECK((evaluate_arm_reference(arm, ref, 25.0).alpha -
+         0.5 * (ref.pick_place.arm_home + ref.pick_place.arm_extended)).norm() < 1e-12);
+}
