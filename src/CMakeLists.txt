@@ -6,6 +6,10 @@
 #   sim -> plant, control, reference;  campaign -> sim, config, storage;  tune -> campaign
 #   cli -> everything
 foreach(layer common reference control plant storage config sim campaign tune cli)
+  # UAMC_ONLY_LAYERS (developer convenience): configure only these layers.
+  if(DEFINED UAMC_ONLY_LAYERS AND NOT layer IN_LIST UAMC_ONLY_LAYERS)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

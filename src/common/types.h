@@ -22,5 +22,6 @@ using Mat36 = Eigen::Matrix<double, 3, 6>;
 using Quat = Eigen::Quaterniond;
 
 inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kGravity = 9.81;  // m/s², along +e3 (NED)
 
 }  // namespace uamc
