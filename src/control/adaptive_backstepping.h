@@ -1,0 +1,98 @@
+// Adaptive backstepping position and yaw tracking control of the paper (Sections 3.1-3.2),
+// with the corrections of shared/paper/ERRATA.md.
+//
+// Symbol table (paper -> code; frame; unit)
+//   p, v          p_W, v_W          W   m, m/s        UAV CoM position, velocity
+//   R             R_WB              -   -             body-to-world rotation
+//   ω             w_B               B   rad/s         body angular velocity
+//   u             u                 -   N             thrust along -b3 (a controller STATE, eq. 18)
+//   τ             tau_B             B   N m           body torque (eq. 42)
+//   â             a_hat             -   1/kg          estimate of a = 1/m
+//   d̂_f           d_f_hat           W   m/s²          force-disturbance estimate per unit mass
+//   Ĵ_v           J_v_hat           B   kg m²         [Jxx, Jyy, Jzz, Jxy, Jyz, Jzx]
+//   d̂_τ           d_tau_hat         B   N m           torque-disturbance estimate
+//   z1, z2, z3    z1, z2, z3        W   m, m/s, m/s²  backstepping errors (eqs. 6, 7, 11)
+//   z4            z4                B   rad/s         ω − ω_d (after eq. 25)
+//   z_ψ           z_psi             -   rad           wrap(ψ − ψ_d) to (−π, π]
+//   σ1, σ2, σ     sigma1, sigma2, sigma  W            eqs. (16a), (16b), σ = σ1 + k_df σ2
+//   ω_d           w_d               B   rad/s         eqs. (21), (22), (40)
+//   ω̇_d           w_d_dot           B   rad/s²        Remark 1 (three modes, see OmegaDotMode)
+//
+// Departures from the paper (all in ERRATA.md): (13) first term is −(dâ/dt) u R e3; (18) is
+// (dâ/dt) u + â u̇ = e3ᵀRᵀσ; (19)-(23) read â u for û; (34)/(42) use â u Sᵀ(e3) Rᵀ z3;
+// (40) has −(sφ/cθ) ω_d2. Added: projection of â onto [a_min, a_max]; guards at cos φ,
+// cos θ, â u → 0 that end the trial with a reason.
+#pragma once
+
+#include "control/controller.h"
+
+namespace uamc {
+
+/// The controller's integrated state.
+struct AbcState {
+  double u = 0.0;
+  double a_hat = 0.0;
+  Vec3 d_f_hat = Vec3::Zero();
+  Vec6 J_v_hat = Vec6::Zero();
+  Vec3 d_tau_hat = Vec3::Zero();
+  Vec3 w_d_filt = Vec3::Zero();  // low-pass state of the filtered-difference ω̇_d
+
+  AbcState& operator+=(const AbcState& o);
+  AbcState operator*(double s) const;
+};
+
+/// Everything the law computes at one instant: the command, the state derivative, and the
+/// internal signals. A pure function of (gains, controller state, measurement, reference).
+struct AbcEvaluation {
+  ControlCommand cmd;
+  AbcState dot;
+  Vec3 z1 = Vec3::Zero(), z2 = Vec3::Zero(), z3 = Vec3::Zero(), z4 = Vec3::Zero();
+  double z_psi = 0.0;
+  Vec3 sigma1 = Vec3::Zero(), sigma2 = Vec3::Zero();
+  Vec3 w_d = Vec3::Zero(), w_d_dot = Vec3::Zero();
+  bool a_hat_at_bound = false;
+  ControllerFault fault = ControllerFault::kNone;
+};
+
+/// Evaluates the law. `oracle` (true a, d_f) is required for OmegaDotMode::kExact and
+/// ignored otherwise.
+AbcEvaluation evaluate_abc(const ControllerParams& k, const AbcState& s, const MeasuredState& x,
+                           const RefSample& r, const TrueParameters* oracle = nullptr);
+
+/// The virtual control ω_d alone (eqs. 21, 22, 40) at the given state; for tests.
+Vec3 virtual_control_w_d(const ControllerParams& k, const AbcState& s, const MeasuredState& x,
+                         const RefSample& r);
+
+/// V4,ψ (eq. 30 plus eq. 37). Terms whose adaptation gain is zero are left out (the
+/// corresponding estimate is then constant and the theorem does not apply to it).
+double lyapunov_abc(const ControllerParams& k, const AbcState& s, const MeasuredState& x,
+                    const RefSample& r, const TrueParameters& truth);
+
+/// Initial controller state from the configured initial estimates (u0 < 0: hover thrust
+/// for the estimate, g / â(0)); the filter starts at ω_d(0) so ω̇_d(0) = 0 in that mode.
+AbcState initial_abc_state(const ControllerParams& k, const MeasuredState& x, const RefSample& r);
+
+class AdaptiveBacksteppingController final : public Controller {
+ public:
+  explicit AdaptiveBacksteppingController(const ControllerParams& params) : k_(params) {}
+  void set_oracle(const TrueParameters& truth) { oracle_ = truth; has_oracle_ = true; }
+  void reset(const MeasuredState& x, const RefSample& r) override;
+  ControlCommand update(const MeasuredState& x, const RefSample& r, double dt) override;
+  ControllerFault fault() const override { return fault_; }
+  const ControllerTelemetry& telemetry() const override { return tel_; }
+  double lyapunov(const MeasuredState& x, const RefSample& r, const TrueParameters& truth) const override {
+    return lyapunov_abc(k_, s_, x, r, truth);
+  }
+  const AbcState& state() const { return s_; }
+  const ControllerParams& params() const { return k_; }
+
+ private:
+  ControllerParams k_;
+  AbcState s_;
+  TrueParameters oracle_;
+  bool has_oracle_ = false;
+  ControllerFault fault_ = ControllerFault::kNone;
+  ControllerTelemetry tel_;
+};
+
+}  // namespace uamc

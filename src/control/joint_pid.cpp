@@ -1,0 +1,19 @@
+#include "control/joint_pid.h"
+
+#include <algorithm>
+
+namespace uamc {
+
+Vec2 JointPid::update(const Vec2& alpha, const Vec2& alpha_dot, const ArmRefSample& ref, double dt) {
+  Vec2 tau;
+  for (int i = 0; i < 2; ++i) {
+    const double e = ref.alpha(i) - alpha(i);
+    const double ed = ref.alpha_dot(i) - alpha_dot(i);
+    const double raw = p_.kp(i) * e + p_.kd(i) * ed + p_.ki(i) * integral_(i) + p_.kff(i) * ref.alpha_ddot(i);
+    tau(i) = std::clamp(raw, -p_.torque_max, p_.torque_max);
+    if (raw == tau(i)) integral_(i) += e * dt;  // anti-windup: integrate only when unsaturated
+  }
+  return tau;
+}
+
+}  // namespace uamc
