@@ -1,0 +1,784 @@
+"""Readers for the uamc HDF5 files (trace, campaign, tuning), as laid out in docs/FORMAT.md.
+
+The readers are tolerant: optional groups (``/timeseries``, ``/heldout``, single signals,
+metrics or attributes) may be absent and come back as ``None`` or empty dictionaries; a
+file that is missing, not HDF5, or of another ``format`` raises :class:`UamcFileError`
+with a message a user can act on (the command-line scripts turn it into exit code 2).
+
+Only h5py and numpy are used.
+"""
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+try:  # h5py is a hard requirement, but give a clear message if it is missing
+    import h5py
+except ImportError as exc:  # pragma: no cover
+    raise SystemExit("uamc analysis needs python3-h5py (run with /usr/bin/python3)") from exc
+
+FORMATS = ("uamc-trace", "uamc-campaign", "uamc-tune")
+
+#: Outcome names in code order (docs/FORMAT.md); used when a file lacks ``outcome_names``.
+DEFAULT_OUTCOME_NAMES = [
+    "success", "non_finite_state", "tilt_limit", "position_error_limit",
+    "singular_attitude", "singular_thrust", "a_hat_at_bound", "controller_non_finite",
+    "not_run",
+]
+
+#: Per-trial metric names and units (docs/FORMAT.md), in the documented order.
+METRIC_UNITS = {
+    "rms_pos_err": "m", "max_pos_err": "m", "final_pos_err": "m",
+    "rms_yaw_err": "rad", "max_yaw_err": "rad", "settling_time": "s",
+    "effort_thrust": "N² s", "effort_torque": "N² m² s", "max_tilt": "rad",
+    "thrust_limit_fraction": "1", "a_hat_bound_fraction": "1", "max_joint_err": "rad",
+    "sim_time": "s",
+}
+
+ROOT_ATTRS = ("format", "format_version", "uamc_version", "git_revision", "created_utc",
+              "command_line")
+
+
+class UamcFileError(Exception):
+    """A file that cannot be read as the expected uamc format (missing, not HDF5, wrong kind)."""
+
+
+# ----------------------------------------------------------------------------------------
+# Low-level helpers
+
+def _to_py(value: Any) -> Any:
+    """HDF5 attribute/dataset value -> plain Python (str, int, float, list)."""
+    if isinstance(value, bytes):
+        return value.decode("utf-8", errors="replace")
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind in ("O", "S", "U"):
+            return [_to_py(v) for v in value.tolist()]
+        if value.ndim == 0:
+            return value.item()
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def attrs_dict(obj) -> Dict[str, Any]:
+    """All attributes of an HDF5 object as plain Python values."""
+    return {k: _to_py(obj.attrs[k]) for k in obj.attrs.keys()}
+
+
+def _read_text(f, name: str) -> Optional[str]:
+    if name not in f:
+        return None
+    obj = f[name]
+    if not isinstance(obj, h5py.Dataset):
+        return None
+    v = obj[()]
+    v = _to_py(v)
+    if isinstance(v, list):
+        v = "\n".join(str(x) for x in v)
+    return str(v)
+
+
+def _meta(ds) -> Dict[str, str]:
+    out = {}
+    for k in ("unit", "description", "frame", "components"):
+        if k in ds.attrs:
+            out[k] = str(_to_py(ds.attrs[k]))
+    return out
+
+
+def _names_attr(value) -> List[str]:
+    """An attribute listing names: an array of strings or one comma/space separated string."""
+    v = _to_py(value)
+    if isinstance(v, list):
+        return [str(x).strip() for x in v]
+    return [s.strip() for s in re.split(r"[,;\s]+", str(v)) if s.strip()]
+
+
+def open_uamc(path: str, expected: Optional[str | tuple] = None):
+    """Open ``path`` read-only and check its ``format`` root attribute.
+
+    Returns ``(h5py.File, kind)``. Raises :class:`UamcFileError` for a missing file, a
+    file that is not HDF5, a file without a uamc ``format`` attribute, or (with
+    ``expected``) a file of another kind.
+    """
+    if not os.path.exists(path):
+        raise UamcFileError(f"{path}: no such file")
+    if os.path.isdir(path):
+        raise UamcFileError(f"{path}: is a directory, expected an HDF5 file")
+    try:
+        f = h5py.File(path, "r")
+    except OSError as exc:
+        raise UamcFileError(f"{path}: not a readable HDF5 file ({exc})") from None
+    kind = _to_py(f.attrs.get("format", None))
+    if kind not in FORMATS:
+        f.close()
+        raise UamcFileError(
+            f"{path}: root attribute 'format' is {kind!r}; expected one of "
+            f"{', '.join(FORMATS)} (is this a uamc output file?)")
+    if expected is not None:
+        exp = (expected,) if isinstance(expected, str) else tuple(expected)
+        if kind not in exp:
+            f.close()
+            raise UamcFileError(f"{path}: is a {kind} file; expected {' or '.join(exp)}")
+    return f, kind
+
+
+def file_kind(path: str) -> str:
+    """The ``format`` root attribute of a uamc file (raises UamcFileError)."""
+    f, kind = open_uamc(path)
+    f.close()
+    return kind
+
+
+# ----------------------------------------------------------------------------------------
+# Trace
+
+@dataclass
+class Trace:
+    path: str
+    attrs: Dict[str, Any]
+    scenario: str
+    scenario_source: str
+    metrics: Dict[str, float]
+    outcome: int
+    outcome_name: str
+    failure_reason: str
+    failure_time: float
+    signals: Dict[str, np.ndarray]
+    signal_meta: Dict[str, Dict[str, str]]
+
+    def has(self, *names: str) -> bool:
+        return all(n in self.signals for n in names)
+
+    @property
+    def succeeded(self) -> bool:
+        return self.outcome == 0
+
+
+def load_trace(path: str) -> Trace:
+    """Load a ``uamc-trace`` file; ``/timeseries`` and single signals are optional."""
+    f, _ = open_uamc(path, "uamc-trace")
+    with f:
+        attrs = attrs_dict(f)
+        metrics: Dict[str, float] = {}
+        outcome, outcome_name, reason, ftime = 0, "success", "", float("nan")
+        if "metrics" in f:
+            m = attrs_dict(f["metrics"])
+            outcome = int(m.pop("outcome", 0))
+            outcome_name = str(m.pop("outcome_name", DEFAULT_OUTCOME_NAMES[outcome]
+                                     if 0 <= outcome < len(DEFAULT_OUTCOME_NAMES) else
+                                     str(outcome)))
+            reason = str(m.pop("failure_reason", ""))
+            ftime = float(m.pop("failure_time", float("nan")))
+            for k, v in m.items():
+                try:
+                    metrics[k] = float(v)
+                except (TypeError, ValueError):
+                    pass
+        signals, meta = {}, {}
+        if "timeseries" in f and isinstance(f["timeseries"], h5py.Group):
+            for name, ds in f["timeseries"].items():
+                if isinstance(ds, h5py.Dataset) and ds.dtype.kind in "fiub":
+                    signals[name] = np.asarray(ds[()], dtype=float)
+                    meta[name] = _meta(ds)
+        return Trace(path=path, attrs=attrs, scenario=_read_text(f, "scenario") or "",
+                     scenario_source=_read_text(f, "scenario_source") or "",
+                     metrics=metrics, outcome=outcome, outcome_name=outcome_name,
+                     failure_reason=reason, failure_time=ftime, signals=signals,
+                     signal_meta=meta)
+
+
+# ----------------------------------------------------------------------------------------
+# Trial tables (campaign /trials and tuning /heldout/*/trials)
+
+@dataclass
+class TrialTable:
+    """Rows of a trial table; with ``only_done`` just the rows with status == 1."""
+    index: np.ndarray                   # int64 trial index per row
+    outcome: np.ndarray                 # int32 outcome code per row
+    failure_time: np.ndarray            # float64
+    params: Dict[str, np.ndarray]       # scenario path -> values (ordered as in the file)
+    metrics: Dict[str, np.ndarray]      # metric name -> values
+    outcome_names: List[str]
+    param_meta: Dict[str, Dict[str, str]] = field(default_factory=dict)
+    metric_meta: Dict[str, Dict[str, str]] = field(default_factory=dict)
+    n_rows_total: int = 0               # rows in the file (done or not)
+    n_done: int = 0
+
+    def __len__(self) -> int:
+        return int(self.index.size)
+
+    @property
+    def failed(self) -> np.ndarray:
+        return self.outcome != 0
+
+    def outcome_name(self, code: int) -> str:
+        code = int(code)
+        if 0 <= code < len(self.outcome_names):
+            return self.outcome_names[code]
+        return f"code_{code}"
+
+    def param_matrix(self, names: Optional[List[str]] = None) -> np.ndarray:
+        names = list(self.params) if names is None else names
+        if not names:
+            return np.zeros((len(self), 0))
+        return np.column_stack([self.params[n] for n in names])
+
+    def metric_unit(self, name: str) -> str:
+        return self.metric_meta.get(name, {}).get("unit", METRIC_UNITS.get(name, ""))
+
+    def param_unit(self, name: str) -> str:
+        return self.param_meta.get(name, {}).get("unit", "")
+
+    def rows_for(self, trial_indices) -> np.ndarray:
+        """Row positions of the given trial indices (-1 where absent)."""
+        pos = {int(t): i for i, t in enumerate(self.index)}
+        return np.array([pos.get(int(t), -1) for t in np.atleast_1d(trial_indices)], int)
+
+
+def load_trial_table(group, only_done: bool = True) -> TrialTable:
+    """Read a ``trials`` group (``index``, ``status``, ``outcome``, ``params/``, ``metrics/``)."""
+    def ds(name, dtype, default=None):
+        if name in group:
+            return np.asarray(group[name][()], dtype=dtype)
+        return default
+
+    outcome = ds("outcome", np.int64)
+    n = None
+    for cand in ("index", "status", "outcome", "failure_time"):
+        if cand in group:
+            n = int(group[cand].shape[0])
+            break
+    if n is None:
+        # fall back to the length of the first param or metric
+        for sub in ("metrics", "params"):
+            if sub in group and len(group[sub]) > 0:
+                n = int(next(iter(group[sub].values())).shape[0])
+                break
+    if n is None:
+        n = 0
+    index = ds("index", np.int64, np.arange(n, dtype=np.int64))
+    status = ds("status", np.int64, np.ones(n, dtype=np.int64))
+    if outcome is None:
+        outcome = np.zeros(n, dtype=np.int64)
+    ftime = ds("failure_time", float, np.full(n, np.nan))
+    names = DEFAULT_OUTCOME_NAMES
+    if "outcome" in group and "outcome_names" in group["outcome"].attrs:
+        names = _names_attr(group["outcome"].attrs["outcome_names"])
+
+    mask = (status == 1) if only_done else np.ones(n, dtype=bool)
+    params, pmeta, metrics, mmeta = {}, {}, {}, {}
+    for sub, out, meta in (("params", params, pmeta), ("metrics", metrics, mmeta)):
+        if sub in group and isinstance(group[sub], h5py.Group):
+            # params may be nested (h5py treats '/' in a name as a group separator)
+            def visit(name, obj, out=out, meta=meta):
+                if isinstance(obj, h5py.Dataset) and obj.shape and obj.shape[0] == n:
+                    out[name] = np.asarray(obj[()], dtype=float)[mask]
+                    meta[name] = _meta(obj)
+            group[sub].visititems(visit)
+            # visititems walks in alphabetical order; keep the file's creation order when
+            # it is tracked, else alphabetical (documented: order is not significant).
+    return TrialTable(index=index[mask], outcome=outcome[mask].astype(np.int64),
+                      failure_time=ftime[mask], params=params, metrics=metrics,
+                      outcome_names=list(names), param_meta=pmeta, metric_meta=mmeta,
+                      n_rows_total=n, n_done=int(np.count_nonzero(status == 1)))
+
+
+# ----------------------------------------------------------------------------------------
+# Campaign
+
+@dataclass
+class CampaignTimeseries:
+    trial_index: np.ndarray
+    t: np.ndarray
+    signals: Dict[str, np.ndarray]          # (K, S) or (K, S, k)
+    selection: str = ""
+    signal_meta: Dict[str, Dict[str, str]] = field(default_factory=dict)
+
+
+@dataclass
+class Campaign:
+    path: str
+    attrs: Dict[str, Any]
+    campaign_source: str
+    campaign_resolved: str
+    base_scenario: str
+    trials: TrialTable
+    timeseries: Optional[CampaignTimeseries]
+
+    @property
+    def design(self) -> str:
+        return str(self.attrs.get("design", ""))
+
+
+def _load_campaign_timeseries(g) -> Optional[CampaignTimeseries]:
+    if "t" not in g:
+        return None
+    t = np.asarray(g["t"][()], dtype=float)
+    if "trial_index" in g:
+        ti = np.asarray(g["trial_index"][()], dtype=np.int64)
+    else:
+        ti = None
+    signals, meta = {}, {}
+    for name, ds in g.items():
+        if name in ("t", "trial_index") or not isinstance(ds, h5py.Dataset):
+            continue
+        if ds.ndim >= 2 and ds.shape[1] == t.size:
+            signals[name] = np.asarray(ds[()], dtype=float)
+            meta[name] = _meta(ds)
+    if ti is None:
+        k = next(iter(signals.values())).shape[0] if signals else 0
+        ti = np.arange(k, dtype=np.int64)
+    sel = str(_to_py(g.attrs.get("selection", "")))
+    return CampaignTimeseries(trial_index=ti, t=t, signals=signals, selection=sel,
+                              signal_meta=meta)
+
+
+def load_campaign(path: str, only_done: bool = True) -> Campaign:
+    """Load a ``uamc-campaign`` file; by default only the rows with status == 1."""
+    f, _ = open_uamc(path, "uamc-campaign")
+    with f:
+        if "trials" not in f:
+            raise UamcFileError(f"{path}: campaign file without a /trials group")
+        ts = None
+        if "timeseries" in f and isinstance(f["timeseries"], h5py.Group):
+            ts = _load_campaign_timeseries(f["timeseries"])
+        return Campaign(path=path, attrs=attrs_dict(f),
+                        campaign_source=_read_text(f, "campaign_source") or "",
+                        campaign_resolved=_read_text(f, "campaign_resolved") or "",
+                        base_scenario=_read_text(f, "base_scenario") or "",
+                        trials=load_trial_table(f["trials"], only_done), timeseries=ts)
+
+
+# ----------------------------------------------------------------------------------------
+# Tuning
+
+@dataclass
+class Tune:
+    path: str
+    attrs: Dict[str, Any]
+    tune_source: str
+    campaign_source: str
+    base_scenario: str
+    index: np.ndarray
+    gains: Dict[str, np.ndarray]
+    gain_meta: Dict[str, Dict[str, Any]]      # all attributes of each gain dataset
+    objective: np.ndarray
+    constraints: Dict[str, np.ndarray]
+    stats: Dict[str, np.ndarray]
+    wall_time_s: Optional[np.ndarray]
+    heldout: Dict[str, TrialTable]            # 'start', 'best' when present
+    heldout_comparison: Dict[str, Any]        # attributes of /heldout/comparison
+
+    @property
+    def n_evaluations(self) -> int:
+        return int(self.objective.size)
+
+    def feasible(self) -> np.ndarray:
+        """Evaluations whose every constraint is <= 0 (and objective finite)."""
+        ok = np.isfinite(self.objective)
+        for c in self.constraints.values():
+            ok &= np.nan_to_num(c, nan=np.inf) <= 0.0
+        return ok
+
+    def best_evaluation(self) -> int:
+        """Row of the best evaluation: the file's ``best_evaluation`` if valid, else the
+        feasible evaluation of least objective (or the least objective overall)."""
+        b = self.attrs.get("best_evaluation", None)
+        if b is not None:
+            rows = np.nonzero(self.index == int(b))[0]
+            if rows.size:
+                return int(rows[0])
+        feas = self.feasible()
+        obj = np.where(feas, self.objective, np.inf) if feas.any() else \
+            np.nan_to_num(self.objective, nan=np.inf)
+        return int(np.argmin(obj))
+
+    def gain_bounds(self, name: str):
+        """(lower, upper) of a gain from its dataset attributes, or None."""
+        meta = self.gain_meta.get(name, {})
+        lo = hi = None
+        for k in ("lower", "lower_bound", "lb", "min"):
+            if k in meta:
+                lo = float(meta[k])
+        for k in ("upper", "upper_bound", "ub", "max"):
+            if k in meta:
+                hi = float(meta[k])
+        if (lo is None or hi is None) and "bounds" in meta:
+            b = meta["bounds"]
+            if isinstance(b, str):
+                b = [float(x) for x in re.split(r"[,\s\[\]]+", b) if x]
+            if len(b) >= 2:
+                lo, hi = float(b[0]), float(b[1])
+        if lo is None or hi is None or not hi > lo:
+            return None
+        return lo, hi
+
+    def start_gains(self) -> Dict[str, float]:
+        """Start gains: the ``start``/``initial`` attribute of each gain, else evaluation 0."""
+        out = {}
+        for name, vals in self.gains.items():
+            meta = self.gain_meta.get(name, {})
+            v = None
+            for k in ("start", "initial", "x0"):
+                if k in meta:
+                    v = float(meta[k])
+                    break
+            out[name] = v if v is not None else float(vals[0])
+        return out
+
+
+def _group_arrays(g) -> Dict[str, np.ndarray]:
+    out = {}
+    if g is None:
+        return out
+    for name, ds in g.items():
+        if isinstance(ds, h5py.Dataset):
+            out[name] = np.asarray(ds[()], dtype=float)
+    return out
+
+
+def load_tune(path: str) -> Tune:
+    """Load a ``uamc-tune`` file; ``/heldout`` is optional."""
+    f, _ = open_uamc(path, "uamc-tune")
+    with f:
+        if "evaluations" not in f:
+            raise UamcFileError(f"{path}: tuning file without an /evaluations group")
+        ev = f["evaluations"]
+        obj = np.asarray(ev["objective"][()], dtype=float) if "objective" in ev else \
+            np.zeros(0)
+        index = np.asarray(ev["index"][()], dtype=np.int64) if "index" in ev else \
+            np.arange(obj.size, dtype=np.int64)
+        gains, gmeta = {}, {}
+        if "gains" in ev:
+            for name, ds in ev["gains"].items():
+                gains[name] = np.asarray(ds[()], dtype=float)
+                gmeta[name] = attrs_dict(ds)
+        heldout, comp = {}, {}
+        if "heldout" in f:
+            for which in ("start", "best"):
+                key = f"heldout/{which}/trials"
+                if key in f:
+                    heldout[which] = load_trial_table(f[key])
+            if "heldout/comparison" in f:
+                comp = attrs_dict(f["heldout/comparison"])
+        return Tune(path=path, attrs=attrs_dict(f),
+                    tune_source=_read_text(f, "tune_source") or "",
+                    campaign_source=_read_text(f, "campaign_source") or "",
+                    base_scenario=_read_text(f, "base_scenario") or "",
+                    index=index, gains=gains, gain_meta=gmeta, objective=obj,
+                    constraints=_group_arrays(ev.get("constraints")),
+                    stats=_group_arrays(ev.get("stats")),
+                    wall_time_s=(np.asarray(ev["wall_time_s"][()], dtype=float)
+                                 if "wall_time_s" in ev else None),
+                    heldout=heldout, heldout_comparison=comp)
+
+
+# ----------------------------------------------------------------------------------------
+# Scenario text (YAML) -> the few numbers the plots need
+
+def _scalar(tok: str):
+    s = tok.strip()
+    if not s:
+        return None
+    if (s[0] == s[-1]) and s[0] in "'\"" and len(s) >= 2:
+        return s[1:-1]
+    low = s.lower()
+    if low in ("true", "yes", "on"):
+        return True
+    if low in ("false", "no", "off"):
+        return False
+    if low in ("null", "~"):
+        return None
+    if low in (".inf", "+.inf"):
+        return float("inf")
+    if low == "-.inf":
+        return float("-inf")
+    if low == ".nan":
+        return float("nan")
+    try:
+        return int(s)
+    except ValueError:
+        pass
+    try:
+        return float(s)
+    except ValueError:
+        return s
+
+
+def _flow(s: str):
+    """Parse a YAML flow collection ([..] / {..}) or scalar, recursively (no anchors)."""
+    pos = 0
+
+    def skip():
+        nonlocal pos
+        while pos < len(s) and s[pos] in " \t":
+            pos += 1
+
+    def value():
+        nonlocal pos
+        skip()
+        if pos < len(s) and s[pos] == "[":
+            pos += 1
+            out = []
+            skip()
+            if pos < len(s) and s[pos] == "]":
+                pos += 1
+                return out
+            while pos < len(s):
+                out.append(value())
+                skip()
+                if pos < len(s) and s[pos] == ",":
+                    pos += 1
+                    continue
+                if pos < len(s) and s[pos] == "]":
+                    pos += 1
+                    break
+            return out
+        if pos < len(s) and s[pos] == "{":
+            pos += 1
+            out = {}
+            skip()
+            if pos < len(s) and s[pos] == "}":
+                pos += 1
+                return out
+            while pos < len(s):
+                skip()
+                start = pos
+                while pos < len(s) and s[pos] not in ":,}":
+                    pos += 1
+                key = s[start:pos].strip().strip("'\"")
+                if pos < len(s) and s[pos] == ":":
+                    pos += 1
+                    out[key] = value()
+                else:
+                    out[key] = None
+                skip()
+                if pos < len(s) and s[pos] == ",":
+                    pos += 1
+                    continue
+                if pos < len(s) and s[pos] == "}":
+                    pos += 1
+                    break
+            return out
+        if pos < len(s) and s[pos] in "'\"":
+            q = s[pos]
+            end = s.find(q, pos + 1)
+            end = len(s) if end < 0 else end
+            tok = s[pos + 1:end]
+            pos = end + 1
+            return tok
+        start = pos
+        while pos < len(s) and s[pos] not in ",]}":
+            pos += 1
+        return _scalar(s[start:pos])
+
+    return value()
+
+
+def _strip_comment(line: str) -> str:
+    out, q = [], None
+    for i, ch in enumerate(line):
+        if q:
+            if ch == q:
+                q = None
+        elif ch in "'\"":
+            q = ch
+        elif ch == "#" and (i == 0 or line[i - 1] in " \t"):
+            break
+        out.append(ch)
+    return "".join(out).rstrip()
+
+
+def parse_simple_yaml(text: str):
+    """A small tolerant YAML subset parser: block mappings and sequences by indentation,
+    flow collections, scalars and comments. Enough for uamc's resolved scenarios; anything
+    it does not understand is skipped rather than raising."""
+    lines = []
+    for raw in text.splitlines():
+        if raw.strip() in ("---", "...") or not raw.strip():
+            continue
+        line = _strip_comment(raw)
+        if not line.strip():
+            continue
+        indent = len(line) - len(line.lstrip(" "))
+        lines.append((indent, line.strip()))
+
+    pos = 0
+
+    def split_kv(content):
+        # 'key: value' where key has no ': ' inside quotes
+        m = re.match(r"^(\"[^\"]*\"|'[^']*'|[^:\[\]{}]+?)\s*:(?:\s+(.*)|$)", content)
+        if not m:
+            return None
+        return m.group(1).strip().strip("'\""), (m.group(2) or "").strip()
+
+    def block(indent):
+        nonlocal pos
+        if pos >= len(lines):
+            return None
+        if lines[pos][1].startswith("- ") or lines[pos][1] == "-":
+            return seq(lines[pos][0])
+        return mapping(lines[pos][0])
+
+    def mapping(indent, first=None):
+        nonlocal pos
+        out = {}
+        if first is not None:
+            k, v = first
+            out[k] = v
+        while pos < len(lines):
+            ind, content = lines[pos]
+            if ind < indent or (ind == indent and content.startswith("-")):
+                break
+            if ind > indent:
+                pos += 1  # unexpected deeper line: skip
+                continue
+            kv = split_kv(content)
+            pos += 1
+            if kv is None:
+                continue
+            k, v = kv
+            if v == "" or v in ("|", ">", "|-", ">-"):
+                if pos < len(lines) and (lines[pos][0] > ind or
+                                         (lines[pos][0] == ind and
+                                          lines[pos][1].startswith("-"))):
+                    if v:
+                        texts = []
+                        while pos < len(lines) and lines[pos][0] > ind:
+                            texts.append(lines[pos][1])
+                            pos += 1
+                        out[k] = "\n".join(texts)
+                    else:
+                        out[k] = block(lines[pos][0])
+                else:
+                    out[k] = None
+            else:
+                out[k] = _flow(v)
+        return out
+
+    def seq(indent):
+        nonlocal pos
+        out = []
+        while pos < len(lines):
+            ind, content = lines[pos]
+            if ind != indent or not (content.startswith("- ") or content == "-"):
+                break
+            rest = content[1:].strip()
+            pos += 1
+            if not rest:
+                out.append(block(lines[pos][0]) if pos < len(lines) and
+                           lines[pos][0] > indent else None)
+                continue
+            kv = split_kv(rest) if not rest.startswith(("[", "{")) else None
+            if kv is not None:
+                k, v = kv
+                item_indent = indent + 2 + (len(rest) - len(rest.lstrip()))
+                if v == "":
+                    val = block(lines[pos][0]) if pos < len(lines) and \
+                        lines[pos][0] > item_indent else None
+                else:
+                    val = _flow(v)
+                out.append(mapping(item_indent, first=(k, val)))
+            else:
+                out.append(_flow(rest))
+        return out
+
+    try:
+        return block(0) if lines else {}
+    except Exception:  # pragma: no cover - tolerant by design
+        return {}
+
+
+def load_yaml_text(text: str):
+    """YAML text -> Python; uses python3-yaml when installed, else :func:`parse_simple_yaml`."""
+    if not text:
+        return {}
+    try:
+        import yaml  # optional
+        try:
+            out = yaml.safe_load(text)
+            return out if out is not None else {}
+        except Exception:
+            pass
+    except ImportError:
+        pass
+    return parse_simple_yaml(text)
+
+
+def _get(d, *keys, default=None):
+    for k in keys:
+        if isinstance(d, dict) and k in d:
+            d = d[k]
+        elif isinstance(d, list) and isinstance(k, int) and -len(d) <= k < len(d):
+            d = d[k]
+        else:
+            return default
+    return d
+
+
+@dataclass
+class ScenarioFacts:
+    name: str = ""
+    vehicle_mass: Optional[float] = None
+    link_masses: List[float] = field(default_factory=list)
+    arm_present: bool = True
+    payload_mass: Optional[float] = None
+    lump_arm_mass: bool = True
+    plant: str = ""
+
+    @property
+    def total_mass(self) -> Optional[float]:
+        """Vehicle + arm links (without payload), as uamc's total_mass()."""
+        if self.vehicle_mass is None:
+            return None
+        m = self.vehicle_mass
+        if self.arm_present and (self.plant != "nominal" or self.lump_arm_mass):
+            m += sum(self.link_masses)
+        return m
+
+    @property
+    def a_true(self) -> Optional[float]:
+        m = self.total_mass
+        return 1.0 / m if m and m > 0 else None
+
+
+def scenario_facts(text: str) -> ScenarioFacts:
+    """Name, masses and plant kind from a resolved scenario's YAML text (tolerant)."""
+    doc = load_yaml_text(text)
+    facts = ScenarioFacts()
+    if not isinstance(doc, dict):
+        return facts
+    if "scenario" in doc and isinstance(doc["scenario"], dict) and "vehicle" not in doc:
+        doc = doc["scenario"]
+    facts.name = str(doc.get("name", "") or "")
+
+    def num(x):
+        try:
+            return float(x)
+        except (TypeError, ValueError):
+            return None
+
+    veh = doc.get("vehicle", {}) if isinstance(doc.get("vehicle"), dict) else {}
+    facts.vehicle_mass = num(veh.get("mass"))
+    arm = veh.get("arm", doc.get("arm", {}))
+    if isinstance(arm, dict):
+        facts.arm_present = bool(arm.get("present", True))
+        links = arm.get("links", [])
+        if isinstance(links, dict):  # links: {link1: {...}, ...}
+            links = list(links.values())
+        if isinstance(links, list):
+            for li in links:
+                m = num(li.get("mass")) if isinstance(li, dict) else None
+                if m is not None:
+                    facts.link_masses.append(m)
+    facts.payload_mass = num(_get(doc, "payload", "mass"))
+    facts.plant = str(_get(doc, "physics", "plant", default="") or "").lower()
+    lump = _get(doc, "physics", "nominal", "lump_arm_mass", default=True)
+    facts.lump_arm_mass = bool(lump) if lump is not None else True
+    return facts
