@@ -1,0 +1,40 @@
+// uamc: robustness campaigns and gain tuning for an aerial manipulator's adaptive
+// backstepping controller. Subcommands are implemented in cmd_*.cpp.
+//
+// Exit codes: 0 success; 1 a requirement missed (`check`) or a runtime failure;
+// 2 bad input (file, line, column, key, value and expectation printed; no output written);
+// 130 interrupted by SIGINT/SIGTERM (the message says how to resume).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "campaign/output_file.h"
+#include "cli/commands.h"
+#include "common/error.h"
+#include "common/version.h"
+#include "storage/h5file.h"
+
+int main(int argc, char** argv) {
+  uamc::set_command_line(argc, argv);
+  CLI::App app{"uamc: how robust is this aerial manipulator controller, and which gains make it better?"};
+  app.set_version_flag("--version", std::string(uamc::kVersion) + " (" + uamc::kGitRevision + ")");
+  app.require_subcommand(1);
+  uamc::cli::register_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    return uamc::cli::run_selected(app);
+  } catch (const uamc::InputError& e) {
+    std::cerr << e.what() << '\n';
+    return 2;
+  } catch (const uamc::storage::StorageError& e) {
+    std::cerr << "uamc: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "uamc: error: " << e.what() << '\n';
+    return 1;
+  }
+}

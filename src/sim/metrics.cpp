@@ -1,0 +1,65 @@
+#include "sim/metrics.h"
+
+#include <cmath>
+#include <limits>
+
+namespace uamc {
+
+int metric_index(std::string_view name) {
+  for (int i = 0; i < kNumMetrics; ++i)
+    if (name == kMetricDefs[i].name) return i;
+  return -1;
+}
+
+void MetricsAccumulator::reset(const MetricsParams& m, double duration, double p_scale, double psi_scale) {
+  *this = MetricsAccumulator{};
+  p_ = m;
+  duration_ = duration;
+  window_end_ = m.window_end < 0 ? std::numeric_limits<double>::infinity() : m.window_end;
+  p_scale_ = p_scale > 0 ? p_scale : 1.0;
+  psi_scale_ = psi_scale;
+}
+
+void MetricsAccumulator::add(double t, double dt, double e, double y, double u, double tau_sq, double tilt,
+                             bool clamped, bool at_bound, double joint_err) {
+  if (t >= p_.window_start && t <= window_end_) {
+    sum_e2_ += e * e * dt;
+    sum_y2_ += y * y * dt;
+    window_time_ += dt;
+    max_e_ = std::max(max_e_, e);
+    max_y_ = std::max(max_y_, std::abs(y));
+  }
+  last_e_ = e;
+  effort_u_ += u * u * dt;
+  effort_tau_ += tau_sq * dt;
+  max_tilt_ = std::max(max_tilt_, tilt);
+  if (clamped) clamp_time_ += dt;
+  if (at_bound) bound_time_ += dt;
+  max_joint_ = std::max(max_joint_, joint_err);
+  total_time_ += dt;
+  // Normalised error of SCENARIOS.md: ‖[e/max‖p_d‖, y/max|ψ_d|]‖ (yaw term dropped when ψ_d ≡ 0).
+  const double en = e / p_scale_, yn = psi_scale_ > 0 ? y / psi_scale_ : 0.0;
+  if (std::sqrt(en * en + yn * yn) > p_.settle_fraction) last_unsettled_ = t + dt;
+}
+
+TrialMetrics MetricsAccumulator::finish(double t_end) const {
+  TrialMetrics m;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto set = [&](const char* name, double v) { m[metric_index(name)] = v; };
+  set("rms_pos_err", window_time_ > 0 ? std::sqrt(sum_e2_ / window_time_) : nan);
+  set("max_pos_err", window_time_ > 0 ? max_e_ : nan);
+  set("final_pos_err", last_e_);
+  set("rms_yaw_err", window_time_ > 0 ? std::sqrt(sum_y2_ / window_time_) : nan);
+  set("max_yaw_err", window_time_ > 0 ? max_y_ : nan);
+  set("settling_time", std::min(last_unsettled_, t_end));
+  set("effort_thrust", effort_u_);
+  set("effort_torque", effort_tau_);
+  set("max_tilt", max_tilt_);
+  set("thrust_limit_fraction", total_time_ > 0 ? clamp_time_ / total_time_ : 0.0);
+  set("a_hat_bound_fraction", total_time_ > 0 ? bound_time_ / total_time_ : 0.0);
+  set("max_joint_err", max_joint_);
+  set("sim_time", t_end);
+  return m;
+}
+
+}  // namespace uamc

@@ -1,0 +1,38 @@
+// One closed-loop trial: plant + controller + arm joint loop + references + metrics.
+#pragma once
+
+#include <memory>
+
+#include "control/controller.h"
+#include "model/scenario.h"
+#include "plant/plant.h"
+#include "sim/metrics.h"
+#include "sim/outcome.h"
+#include "sim/trace_sink.h"
+
+namespace uamc {
+
+struct TrialResult {
+  TrialOutcome outcome;
+  TrialMetrics metrics;
+};
+
+/// The constants of model (4) that the scenario implies (plant/nominal_plant.h,
+/// nominal_constants), as the controller's TrueParameters: used for V4,ψ in traces (on the
+/// Bullet plant they are the lumped-mass approximation) and by the exact-ω̇_d oracle.
+TrueParameters scenario_truth(const Scenario& sc, bool payload_attached);
+
+/// A per-thread workspace: owns one plant of each kind and reuses them across trials.
+class TrialRunner {
+ public:
+  TrialRunner();
+  ~TrialRunner();
+  /// Runs the scenario to its end or its first failure. `sink` may be null (no logging).
+  TrialResult run(const Scenario& sc, TraceSink* sink = nullptr);
+
+ private:
+  std::unique_ptr<Plant> bullet_, nominal_;
+  std::vector<double> row_;
+};
+
+}  // namespace uamc
