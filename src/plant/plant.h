@@ -58,6 +58,5 @@ class Plant {
 
 std::unique_ptr<Plant> make_plant(PlantKind kind);
 
-inline constexpr double kGravity = 9.81;
 
 }  // namespace uamc
