@@ -42,7 +42,8 @@ def save(fig, path: str, dpi=None) -> str:
 def png_bytes(fig, dpi=None) -> bytes:
     """Render a figure to PNG bytes and close it."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    # zlib level 1: ~2x faster than the default 6 for ~30 % larger files
+    fig.savefig(buf, format="png", dpi=dpi, pil_kwargs={"compress_level": 1})
     plt.close(fig)
     return buf.getvalue()
 
@@ -58,3 +59,14 @@ def legend_above(ax, ncol=4, **kw):
     """Legend in a strip above the axes' top right corner (never over the data)."""
     return ax.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=ncol,
                      frameon=False, borderaxespad=0.1, handlelength=1.8, **kw)
+
+
+def logscale(ax, which: str = "x"):
+    """Log scale without minor tick labels (they overlap on short decades)."""
+    from matplotlib.ticker import NullFormatter
+    if which == "x":
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+    else:
+        ax.set_yscale("log")
+        ax.yaxis.set_minor_formatter(NullFormatter())

@@ -291,7 +291,8 @@ def saltelli_rows(trial_index: np.ndarray, P: np.ndarray, n_total: int,
     ``trial_index``: trial index of each available (done) row; ``P``: their parameter
     matrix (rows x d); ``n_total``: number of trials in the design. Returns
     ``(layout, rows)`` with ``rows`` a (d + 2, N) array of table-row positions (-1 where
-    that trial is not available), or ``(None, reason)`` when no layout fits."""
+    that trial is not available): row 0 = A, row 1 = B, row 2 + j = AB for column j of P
+    (whatever the block order in the design), or ``(None, reason)`` when no layout fits."""
     P = np.asarray(P, float)
     d = P.shape[1]
     if d == 0:
@@ -312,17 +313,27 @@ def saltelli_rows(trial_index: np.ndarray, P: np.ndarray, n_total: int,
             continue
         r = rows[:, full]
         A, B = P[r[0]], P[r[1]]
+        if d > 1 and np.allclose(A, B):
+            continue  # A and B must differ, or every layout 'fits' a constant design
+        # Block 2 + b replaces one column of A by B's; which one is found from the values,
+        # so the parameters may be stored in any column order (e.g. alphabetical).
+        perm = np.full(d, -1, dtype=np.int64)   # perm[column] = block
         good = True
-        for i in range(d):
-            AB = P[r[2 + i]]
-            expect = A.copy()
-            expect[:, i] = B[:, i]
-            if not np.allclose(AB, expect, rtol=1e-12, atol=1e-14, equal_nan=True):
+        for b in range(d):
+            AB = P[r[2 + b]]
+            same_a = np.all(np.isclose(AB, A, rtol=1e-12, atol=1e-14), axis=0)
+            same_b = np.all(np.isclose(AB, B, rtol=1e-12, atol=1e-14), axis=0)
+            cand = np.nonzero(same_b & ~same_a)[0] if d > 1 else np.array([0])
+            if cand.size != 1 or not np.all(same_a[np.arange(d) != cand[0]]) or \
+                    perm[cand[0]] >= 0:
                 good = False
                 break
-        # A and B must differ (otherwise every layout 'fits' a constant design)
-        if good and (d == 1 or not np.allclose(A, B)):
-            return lay, rows
+            perm[cand[0]] = b
+        if good and np.all(perm >= 0):
+            out = np.empty_like(rows)
+            out[:2] = rows[:2]
+            out[2:] = rows[2 + perm]
+            return lay, out
     return None, "parameter values match neither the 'blocks' nor the 'interleaved' layout"
 
 

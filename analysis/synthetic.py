@@ -302,8 +302,10 @@ PARAMS = [  # (scenario path, unit, low, high)
 
 def campaign_metrics(P: np.ndarray, names: Sequence[str], rng, duration: float = 20.0,
                      scale: Optional[Dict[str, float]] = None, noise: float = 1.0):
-    """Metric table with known dependences: rms_pos_err grows with |force_W[0..1]| and
-    (mass - 1.6)², rms_yaw_err with |torque_B[2]|; failures when |torque_B| is large."""
+    """Metric table with known monotone dependences: rms_pos_err grows with force_W[0],
+    force_W[1] and the mass, rms_yaw_err with torque_B[2] and Jzz; a trial fails when
+    |torque_B[0..1]| is large (tilt_limit) or mass and force_W[0] are both large
+    (singular_thrust)."""
     n = P.shape[0]
     col = {nm: P[:, i] for i, nm in enumerate(names)}
 
@@ -315,12 +317,13 @@ def campaign_metrics(P: np.ndarray, names: Sequence[str], rng, duration: float =
     tx, ty, tz = (c(f"disturbance.torque_B[{i}]", 0.0) for i in range(3))
     jzz = c("vehicle.inertia_B[2][2]", 0.05)
     lf = lambda s: np.exp(s * rng.standard_normal(n))  # noqa: E731 (multiplicative noise)
-    rms = (0.05 + 0.12 * np.abs(fx) + 0.08 * np.abs(fy) + 0.02 * np.abs(fz)
-           + 0.3 * (mass - 1.6) ** 2) * lf(0.1 * noise)
-    rms_yaw = (0.02 + 0.1 * np.abs(tz) + 0.2 * (jzz - 0.05)) * lf(0.1 * noise)
-    risk = np.hypot(tx, ty) + 0.05 * noise * rng.standard_normal(n)
-    failed = risk > 0.62
-    outcome = np.where(failed, np.where(tx > ty, 2, 5), 0).astype(np.int32)
+    rms = (0.05 + 0.10 * (fx + 0.5) + 0.05 * (fy + 0.5) + 0.01 * (fz + 0.5)
+           + 0.10 * (mass - 1.12)) * lf(0.1 * noise)
+    rms_yaw = (0.02 + 0.06 * (tz + 0.5) + 0.5 * (jzz - 0.03)) * lf(0.1 * noise)
+    risk = np.maximum(np.hypot(tx, ty) / 0.62, np.minimum((mass - 1.12) / 0.88, 1.0)
+                      * (fx + 0.5) / 0.8) + 0.03 * noise * rng.standard_normal(n)
+    failed = risk > 1.0
+    outcome = np.where(failed, np.where(np.hypot(tx, ty) > 0.6, 2, 5), 0).astype(np.int32)
     ftime = np.where(failed, rng.uniform(0.5, duration, n), duration)
     m = {
         "rms_pos_err": rms,
@@ -486,8 +489,10 @@ def write_tune(path: str, n_eval: int = 40, seed: int = 3, n_heldout: int = 200,
         cur = cand if rng.uniform() < 0.7 else cur
     dist = np.sum((np.log(X) - np.log(opt)) ** 2, axis=1)
     p95 = 0.08 + 0.05 * dist + 0.003 * rng.standard_normal(n_eval)
-    failure_rate = np.clip(0.002 + 0.01 * dist - 0.01 + 0.004 * rng.standard_normal(n_eval),
+    failure_rate = np.clip(0.002 + 0.004 * dist + 0.002 * rng.standard_normal(n_eval),
                            0, 1)
+    failure_rate[rng.uniform(size=n_eval) < 0.2] += 0.015  # some evaluations infeasible
+    failure_rate[0] = 0.004
     tilt_p99 = 0.6 + 0.1 * dist
     objective = p95
     constraints = {"failure_rate_max": failure_rate - 0.01, "max_tilt_p99": tilt_p99 - 1.0}
