@@ -28,13 +28,24 @@ inline PhiloxCounter philox_round(const PhiloxCounter& c, const PhiloxKey& k) {
   return {hi1 ^ c[1] ^ k[0], lo1, hi0 ^ c[3] ^ k[1], lo0};
 }
 
+inline PhiloxCounter philox10(PhiloxCounter counter, PhiloxKey key) {
+  for (int round = 0; round < 10; ++round) {
+    if (round > 0) {
+      key[0] += kPhiloxW0;
+      key[1] += kPhiloxW1;
+    }
+    counter = philox_round(counter, key);
+  }
+  return counter;
+}
+
 inline PhiloxKey seed_key(std::uint64_t seed) {
   return {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)};
 }
 
 inline std::uint64_t philox_bits(std::uint64_t seed, std::uint64_t a, std::uint32_t b,
                                  std::uint32_t stream) {
-  const PhiloxCounter out = philox4x32_10(
+  const PhiloxCounter out = philox10(
       {static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(a >> 32), b, stream},
       seed_key(seed));
   return std::uint64_t{out[0]} | (std::uint64_t{out[1]} << 32);
@@ -45,14 +56,7 @@ constexpr std::uint32_t stream_id(RandomStream s) { return static_cast<std::uint
 }  // namespace
 
 PhiloxCounter philox4x32_10(PhiloxCounter counter, PhiloxKey key) {
-  for (int round = 0; round < 10; ++round) {
-    if (round > 0) {
-      key[0] += kPhiloxW0;
-      key[1] += kPhiloxW1;
-    }
-    counter = philox_round(counter, key);
-  }
-  return counter;
+  return philox10(counter, key);
 }
 
 std::uint64_t random_bits(std::uint64_t seed, std::uint64_t trial, std::uint32_t dim,

@@ -43,7 +43,8 @@
 //   it, the random bit being Philox of (node, dim, stream kSobolScramble) keyed by the
 //   seed. This is exact Owen scrambling (Owen 1995), not the Laine-Karras/Burley hash
 //   approximation, at the price of one Philox call per output bit (53 per coordinate,
-//   about 1 us for 64 dimensions per trial - negligible next to a closed-loop simulation).
+//   some 40-80 us for a 64-dimensional point on this machine; a Latin-hypercube point costs
+//   about half that, a random one under 1 us - all negligible next to a closed-loop trial).
 //   Owen scrambling keeps the (t,m,s)-net property of every projection, makes each point
 //   uniform on (0,1)^s, gives RMSE O(n^-3/2) for smooth integrands, and makes the first
 //   point (the origin before scrambling) an ordinary uniform point: scrambled points are

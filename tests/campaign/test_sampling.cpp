@@ -14,6 +14,7 @@
 #include <boost/random/sobol.hpp>
 
 #include "campaign/sampling.h"
+#include "common/types.h"
 
 using namespace uamc;
 
@@ -554,8 +555,8 @@ TEST_CASE("Saltelli layout with the documented estimators recovers the Sobol ind
   std::vector<double> Y(s.n_rows());
   for (std::uint64_t r = 0; r < s.n_rows(); ++r) {
     const auto u = s.row(r);
-    const double x1 = -M_PI + 2 * M_PI * u[0], x2 = -M_PI + 2 * M_PI * u[1],
-                 x3 = -M_PI + 2 * M_PI * u[2];
+    const double x1 = -kPi + 2 * kPi * u[0], x2 = -kPi + 2 * kPi * u[1],
+                 x3 = -kPi + 2 * kPi * u[2];
     Y[r] = std::sin(x1) + 7 * std::sin(x2) * std::sin(x2) + 0.1 * std::pow(x3, 4) * std::sin(x1);
   }
   // Exactly the Python reader's view: Y.reshape(N, k + 2).
