@@ -57,8 +57,12 @@ inline constexpr int kArmLinkCount = 4;  // links 1, 2, 3 and the payload (a fix
 /// (a body whose Σ(velocity²) < 0.05 for 2 s goes to sleep in a world), the gyroscopic term
 /// (on by default; off would drop ω × Iω), and btMultiBodyDynamicsWorld's optional RK4 (off by
 /// default; first order for a floating base, since its stages never update the base
-/// orientation). Not a member setting, but also a default we avoid: stepPositionsMultiDof
-/// limits the base rotation per step to π/4 (|ω| dt > π/4 is clamped); RK4 does not use it.
+/// orientation). Not member settings, but also defaults we avoid or that cannot act here:
+/// stepPositionsMultiDof limits the base rotation per step to π/4 (|ω| dt > π/4 is clamped;
+/// uamc's RK4 does not use stepPositionsMultiDof, and at dt = 0.5 ms the semi-implicit path
+/// would need |ω| > 1570 rad/s to hit it); maxAppliedImpulse (1000) limits constraint-solver
+/// impulses only, and there are no constraints; btMultibodyLink's m_jointDamping and
+/// m_jointFriction are not used by Bullet's dynamics ("todo: implement"), and stay 0.
 void apply_uamc_overrides(btMultiBody& mb);
 
 /// Creates the multibody topology: the base alone (arm_present = false) or the base plus

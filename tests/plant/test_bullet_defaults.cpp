@@ -167,7 +167,7 @@ TEST_CASE("Dropping the gyroscopic term breaks angular momentum conservation and
   REQUIRE(drift_on < 1e-3);
 }
 
-TEST_CASE("Bullet's built-in RK4 option converges only at first order for a floating base while uamc RK4 converges at fourth order",
+TEST_CASE("The Bullet built-in RK4 option converges only at first order for a floating base while uamc RK4 converges at fourth order",
           "[plant][defaults]") {
   Scenario s = base_scenario(false, false);
   s.vehicle.inertia_B = Vec3(0.03, 0.035, 0.05).asDiagonal();  // P = B, distinct moments
