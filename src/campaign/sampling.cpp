@@ -267,7 +267,10 @@ std::optional<std::string> validate_saltelli(const SaltelliSpec& spec) {
     return "N (k + 2) overflows 64 bits";
   if (spec.k > std::numeric_limits<std::uint32_t>::max() / 2)
     return "k is too large (2k base dimensions overflow 32 bits)";
-  return validate_design({spec.base_kind, spec.seed, spec.n_base, 2 * spec.k});
+  if (auto p = validate_design({spec.base_kind, spec.seed, spec.n_base, 2 * spec.k}))
+    return "the Saltelli base design has 2k = " + std::to_string(2 * std::uint64_t{spec.k}) +
+           " dimensions: " + *p;
+  return std::nullopt;
 }
 
 namespace {

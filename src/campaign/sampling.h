@@ -62,6 +62,12 @@
 
 namespace uamc {
 
+/// Version of the algorithms below (Philox layout, bit-to-double map, Feistel permutation,
+/// Sobol ordering and scrambling, Saltelli layout). Campaign outputs record it: the same
+/// (version, seed, design) gives the same bits. Any change to the bits bumps it (the
+/// golden-bits test in tests/campaign/test_sampling.cpp guards this).
+inline constexpr int kSamplingAlgorithmVersion = 1;
+
 // ---------------------------------------------------------------------------------------
 // Counter-based random source
 

@@ -444,8 +444,9 @@ TEST_CASE("every design kind gives the same bits whatever the evaluation order a
 
 TEST_CASE("design outputs keep the recorded bits of the version 1 algorithms", "[sampling][determinism]") {
   // Golden values recorded when the algorithms were written. A change here silently changes
-  // every past campaign's trials: if it is intended, bump the algorithm version in the
-  // campaign output and re-record.
+  // every past campaign's trials: if it is intended, bump kSamplingAlgorithmVersion (which
+  // campaign outputs record) and re-record.
+  STATIC_REQUIRE(kSamplingAlgorithmVersion == 1);
   CHECK(bits_of(uniform01(42, 7, 3)) == GOLDEN_UNIFORM);
   CHECK(bits_of(Design({DesignKind::kLatinHypercube, 42, 1000, 5}).u(7, 3)) == GOLDEN_LHS);
   CHECK(bits_of(Design({DesignKind::kSobol, 42, 1000, 5}).u(7, 3)) == GOLDEN_SOBOL);
