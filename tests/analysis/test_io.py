@@ -1,0 +1,138 @@
+"""The HDF5 readers of analysis/uamc_io.py on files in the docs/FORMAT.md layouts."""
+import h5py
+import numpy as np
+import pytest
+
+import synthetic
+import uamc_io as io
+
+
+def test_trace_reader_returns_every_signal_metric_and_outcome(files):
+    tr = io.load_trace(files["trace"])
+    assert tr.attrs["format"] == "uamc-trace" and tr.attrs["format_version"] == 1
+    assert set(synthetic.SIGNAL_META) <= set(tr.signals)
+    n = tr.signals["t"].size
+    assert tr.signals["p"].shape == (n, 3) and tr.signals["J_v_hat"].shape == (n, 6)
+    assert tr.signal_meta["p"]["unit"] == "m" and tr.signal_meta["p"]["frame"] == "W"
+    assert set(io.METRIC_UNITS) <= set(tr.metrics)
+    assert tr.outcome == 0 and tr.outcome_name == "success" and tr.succeeded
+    assert "name: figure8_moving_arm" in tr.scenario
+
+
+def test_failed_trace_carries_reason_and_time(files):
+    tr = io.load_trace(files["trace_failed"])
+    assert tr.outcome == 2 and tr.outcome_name == "tilt_limit"
+    assert tr.failure_time == pytest.approx(8.0)
+    assert "tilt_limit" in tr.failure_reason
+    assert tr.signals["t"][-1] <= 8.0
+
+
+def test_trace_without_timeseries_or_metrics_is_tolerated(tmp_path):
+    p = str(tmp_path / "bare.h5")
+    with h5py.File(p, "w") as f:
+        f.attrs["format"] = "uamc-trace"
+    tr = io.load_trace(p)
+    assert tr.signals == {} and tr.metrics == {} and tr.scenario == ""
+
+
+def test_campaign_reader_keeps_only_completed_rows(files):
+    c = io.load_campaign(files["campaign"])
+    t = c.trials
+    assert t.n_rows_total == 400 and t.n_done == 385 and len(t) == 385
+    assert t.index.tolist() == list(range(385))
+    assert len(t.params) == 6 and "vehicle.mass" in t.params
+    assert set(io.METRIC_UNITS) <= set(t.metrics)
+    assert all(np.all(np.isfinite(v)) for v in t.metrics.values())
+    assert t.outcome_names[:3] == ["success", "non_finite_state", "tilt_limit"]
+    assert t.metric_unit("rms_pos_err") == "m" and t.param_unit("vehicle.mass") == "kg"
+    assert c.attrs["seed"] == 1 and c.design == "monte_carlo"
+    assert c.timeseries is not None and c.timeseries.signals["pos_err"].shape[0] == 20
+    every = io.load_campaign(files["campaign"], only_done=False).trials
+    assert len(every) == 400 and np.all(every.outcome[385:] == 8)
+
+
+def test_campaign_without_timeseries_reads(files):
+    c = io.load_campaign(files["campaign_nots"])
+    assert c.timeseries is None and len(c.trials) == 120
+
+
+def test_tune_reader(files):
+    tu = io.load_tune(files["tune"])
+    assert tu.n_evaluations == 30 and len(tu.gains) == 8
+    assert tu.gain_bounds("k4") == (1.0, 30.0)
+    assert tu.start_gains()["k4"] == 7.0
+    assert set(tu.constraints) == {"failure_rate_max", "max_tilt_p99"}
+    assert set(tu.heldout) == {"start", "best"}
+    assert "p95_rms_pos_err.heldout_best" in tu.heldout_comparison
+    b = tu.best_evaluation()
+    assert tu.feasible()[b]
+    assert io.load_tune(files["tune_noheldout"]).heldout == {}
+
+
+@pytest.mark.parametrize("key,expected", [("trace", "uamc-trace"),
+                                          ("campaign", "uamc-campaign"),
+                                          ("tune", "uamc-tune")])
+def test_file_kind_is_the_format_attribute(files, key, expected):
+    assert io.file_kind(files[key]) == expected
+
+
+def test_missing_plain_and_wrong_kind_files_raise_a_clear_error(files, tmp_path):
+    with pytest.raises(io.UamcFileError, match="no such file"):
+        io.load_trace(str(tmp_path / "missing.h5"))
+    with pytest.raises(io.UamcFileError, match="not a readable HDF5"):
+        io.load_campaign(files["not_hdf5"])
+    with pytest.raises(io.UamcFileError, match="root attribute 'format'"):
+        io.load_campaign(files["plain"])
+    with pytest.raises(io.UamcFileError, match="is a uamc-campaign file; expected uamc-trace"):
+        io.load_trace(files["campaign"])
+
+
+SCENARIO = """\
+# a resolved scenario
+name: pick_place
+vehicle:
+  mass: 1.8            # kg
+  inertia_B: [[0.0169572, 0, 0], [0, 0.0169572, 0], [0, 0, 0.0338078]]
+  arm:
+    present: true
+    links:
+      - mass: 0.1
+        length: 0.3
+      - {mass: 0.15, length: 0.3}
+      -
+        mass: 0.05
+payload: {mass: 0.1, size: 0.1}
+physics:
+  plant: bullet
+note: "a: b # not a comment"
+flags: [true, false, null, .inf]
+"""
+
+
+def test_tiny_yaml_parser_reads_a_resolved_scenario():
+    d = io.parse_simple_yaml(SCENARIO)
+    assert d["name"] == "pick_place"
+    assert d["vehicle"]["mass"] == 1.8
+    assert d["vehicle"]["inertia_B"][2][2] == 0.0338078
+    assert [li["mass"] for li in d["vehicle"]["arm"]["links"]] == [0.1, 0.15, 0.05]
+    assert d["payload"] == {"mass": 0.1, "size": 0.1}
+    assert d["note"] == "a: b # not a comment"
+    assert d["flags"][:3] == [True, False, None] and d["flags"][3] == float("inf")
+    try:
+        import yaml
+    except ImportError:
+        return
+    assert d == yaml.safe_load(SCENARIO)
+
+
+def test_true_a_is_one_over_vehicle_plus_link_masses():
+    f = io.scenario_facts(SCENARIO)
+    assert f.name == "pick_place"
+    assert f.total_mass == pytest.approx(1.8 + 0.1 + 0.15 + 0.05)
+    assert f.a_true == pytest.approx(1 / 2.1)
+    assert f.payload_mass == 0.1
+    nominal = io.scenario_facts(SCENARIO.replace("plant: bullet", "plant: nominal\n  "
+                                                 "nominal: {lump_arm_mass: false}"))
+    assert nominal.total_mass == pytest.approx(1.8)
+    assert io.scenario_facts("").a_true is None
+    assert io.scenario_facts("not: [valid").a_true is None

@@ -1,0 +1,270 @@
+"""analysis/report.py end to end on synthetic campaign and tuning files.
+
+Every check recomputes a number of summary.json from the HDF5 file with numpy/scipy or
+analysis/stats.py and compares; every embedded figure must decode as a PNG.
+"""
+import base64
+import json
+import os
+import re
+import subprocess
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+import report
+import stats as S
+import uamc_io as io
+from conftest import ANALYSIS, PYTHON, png_size
+
+N_BOOT = 300
+
+
+def build(tmp_path_factory, *args):
+    out = tmp_path_factory.mktemp("report")
+    rc = report.main([*args, "-o", str(out), "--n-boot", str(N_BOOT), "--sobol-boot", "200"])
+    assert rc == 0
+    with open(out / "summary.json") as fh:
+        # strict JSON: NaN/Infinity are written as null
+        summary = json.load(fh, parse_constant=lambda c: pytest.fail(f"non-JSON {c}"))
+    html = (out / "index.html").read_text(encoding="utf-8")
+    return out, summary, html
+
+
+def check_figures(summary, html, out=None):
+    imgs = re.findall(r'src="data:image/png;base64,([A-Za-z0-9+/=]+)"', html)
+    assert len(imgs) == len(summary["figures"]) > 0
+    for b64 in imgs:
+        png_size(base64.b64decode(b64))
+    for fig in summary["figures"]:
+        assert f'id="fig_{fig["id"]}"' in html
+    assert 'src="' not in html.replace('src="data:image/png;base64,', "")  # self-contained
+
+
+@pytest.fixture(scope="module")
+def campaign_report(files, tmp_path_factory):
+    return build(tmp_path_factory, files["campaign"], "--compare", files["campaign_other"],
+                 "--png")
+
+
+def test_campaign_report_writes_html_json_and_valid_pngs(campaign_report):
+    out, summary, html = campaign_report
+    assert summary["kind"] == "campaign" and summary["format"] == "uamc-campaign"
+    check_figures(summary, html)
+    for fig in summary["figures"]:  # --png writes the same figures as files
+        png_size(str(out / f"fig_{fig['id']}.png"))
+    for sec in ("run", "outcomes", "metrics", "timeseries", "sensitivity", "worst",
+                "comparison"):
+        assert f'id="{sec}"' in html
+
+
+def test_campaign_run_section_reports_what_was_run(files, campaign_report):
+    _, s, html = campaign_report
+    c = io.load_campaign(files["campaign"])
+    r = s["run"]
+    assert (r["n_trials"], r["n_done"], r["n_not_run"], r["seed"]) == (400, 385, 15, 1)
+    assert r["git_revision"] == c.attrs["git_revision"]
+    assert r["wall_time_s"] == c.attrs["wall_time_s"]
+    assert r["campaign_source"] == c.campaign_source
+    assert "dispersions:" in html and "15 of 400 trials have not been run" in html
+
+
+def test_campaign_outcomes_and_failure_ci_equal_recomputed(files, campaign_report):
+    _, s, html = campaign_report
+    t = io.load_campaign(files["campaign"]).trials
+    o = s["outcomes"]
+    k = int(np.count_nonzero(t.outcome != 0))
+    assert o["n"] == 385 and o["n_failed"] == k and k > 0
+    assert o["counts"]["success"] == int(np.count_nonzero(t.outcome == 0))
+    ci = sps.binomtest(k, 385).proportion_ci(0.95, "wilson")
+    assert o["wilson"] == pytest.approx([ci.low, ci.high])
+    ci = sps.binomtest(k, 385).proportion_ci(0.95, "exact")
+    assert o["clopper_pearson"] == pytest.approx([ci.low, ci.high])
+    assert [f["index"] for f in o["failed_trials"]] == t.index[t.outcome != 0].tolist()
+    first = o["failed_trials"][0]
+    row = t.rows_for([first["index"]])[0]
+    assert first["params"]["vehicle.mass"] == t.params["vehicle.mass"][row]
+    assert sum(v["count"] for v in o["reasons"].values()) == k
+    assert report.fmt(o["estimate"]) in html
+
+
+def test_campaign_metric_statistics_equal_recomputed(files, campaign_report):
+    _, s, html = campaign_report
+    t = io.load_campaign(files["campaign"]).trials
+    names = report.ordered_metrics(t.metrics)
+    assert list(s["metrics"]) == names
+    for i, m in enumerate(names):
+        x = t.metrics[m]
+        d = s["metrics"][m]
+        assert d["n"] == x.size
+        assert d["mean"] == pytest.approx(np.mean(x))
+        assert d["sd"] == pytest.approx(np.std(x, ddof=1))
+        assert d["max"] == pytest.approx(np.max(x))
+        for key, q in (("p5", .05), ("median", .5), ("p95", .95), ("p99", .99)):
+            assert d[key] == pytest.approx(np.quantile(x, q)), (m, key)
+        assert d["cvar95"] == pytest.approx(S.cvar(x, 0.95))
+        again = S.describe(x, n_boot=N_BOOT, seed=0 + i)   # the report's seed per metric
+        assert d["ci"]["p95"] == pytest.approx(again["ci"]["p95"])
+        assert d["ci"]["p95"][0] <= d["p95"] <= d["ci"]["p95"][1]
+    assert report.fmt(s["metrics"]["rms_pos_err"]["mean"]) in html
+
+
+def test_campaign_timeseries_envelopes_equal_recomputed(files, campaign_report):
+    _, s, _ = campaign_report
+    ts = io.load_campaign(files["campaign"]).timeseries
+    e = s["timeseries"]
+    assert e["n_trials"] == 20 and e["selection"] == ts.selection
+    Y = ts.signals["pos_err"]
+    with np.errstate(all="ignore"):
+        import warnings
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            med = np.nanpercentile(Y, 50, axis=0)
+    got = np.array([np.nan if v is None else v for v in e["signals"]["pos_err"]["median"]])
+    assert np.allclose(got, med, equal_nan=True)
+    assert e["signals"]["pos_err"]["n_alive"] == np.count_nonzero(np.isfinite(Y), 0).tolist()
+
+
+def test_campaign_sensitivity_finds_the_parameters_the_metric_depends_on(files,
+                                                                        campaign_report):
+    _, s, html = campaign_report
+    t = io.load_campaign(files["campaign"]).trials
+    sens = s["sensitivity"]
+    assert sens["parameters"] == list(t.params) and sens["n"] == 385
+    P = t.param_matrix()
+    y = t.metrics["rms_pos_err"]
+    r, p = S.prcc(P, y)
+    for j, name in enumerate(t.params):
+        ref = sps.spearmanr(t.params[name], y)
+        assert sens["spearman"]["rms_pos_err"]["rho"][name] == pytest.approx(ref.correlation)
+        assert sens["spearman"]["rms_pos_err"]["p"][name] == pytest.approx(ref.pvalue)
+        assert sens["prcc"]["rms_pos_err"]["r"][name] == pytest.approx(r[j])
+        assert sens["prcc"]["rms_pos_err"]["p"][name] == pytest.approx(p[j])
+    top = sens["top3_by_abs_prcc"]["rms_pos_err"]
+    assert {"disturbance.force_W[0]", "vehicle.mass"} <= set(top)
+    assert sens["prcc"]["rms_pos_err"]["p"]["vehicle.inertia_B[1][1]"] > 1e-3
+    assert "failed" in sens["metrics"]
+    assert 'class="heat"' in html
+
+
+def test_campaign_worst_trials_and_replay_commands(files, campaign_report):
+    _, s, html = campaign_report
+    t = io.load_campaign(files["campaign"]).trials
+    w = s["worst"]
+    assert w["metric"] == "rms_pos_err" and len(w["trials"]) == 10
+    order = np.argsort(-t.metrics["rms_pos_err"], kind="stable")[:10]
+    assert [x["index"] for x in w["trials"]] == t.index[order].tolist()
+    v = [x["value"] for x in w["trials"]]
+    assert v == sorted(v, reverse=True) and v[0] == t.metrics["rms_pos_err"].max()
+    i = w["trials"][0]["index"]
+    cmd = f"uamc replay {files['campaign']} --trial {i} -o trial_{i}.h5"
+    assert w["trials"][0]["replay"] == cmd and cmd in html
+
+
+def test_campaign_comparison_detects_the_known_improvement(files, campaign_report):
+    _, s, html = campaign_report
+    a = io.load_campaign(files["campaign"]).trials
+    b = io.load_campaign(files["campaign_other"]).trials
+    c = s["comparison"]
+    assert c["n_common"] == 385 and c["same_trials"]
+    d = b.metrics["rms_pos_err"] - a.metrics["rms_pos_err"]
+    m = c["metrics"]["rms_pos_err"]
+    assert m["mean_diff"] == pytest.approx(d.mean())
+    ci = sps.ttest_rel(b.metrics["rms_pos_err"], a.metrics["rms_pos_err"]) \
+        .confidence_interval(0.95)
+    assert m["mean_diff_ci_t"] == pytest.approx([ci.low, ci.high])
+    assert m["significant"] and m["mean_diff_ci_boot"][1] < 0 and m["q_diff_ci_boot"][1] < 0
+    same = c["metrics"]["max_joint_err"]   # unchanged metric: exactly no difference
+    assert same["mean_diff"] == 0 and not same["significant"]
+    assert c["failure"]["mcnemar"]["only_a"] == c["failure"]["mcnemar"]["only_b"] == 0
+    assert "fig_compare_cdf" in html
+
+
+def test_campaign_report_without_timeseries(files, tmp_path_factory):
+    _, s, html = build(tmp_path_factory, files["campaign_nots"], "--worst-metric",
+                       "max_tilt", "--n-worst", "3")
+    assert s["timeseries"] is None and "no /timeseries group" in html
+    assert len(s["worst"]["trials"]) == 3 and s["worst"]["metric"] == "max_tilt"
+    check_figures(s, html)
+
+
+def test_saltelli_campaign_report_has_sobol_indices(files, tmp_path_factory):
+    _, s, html = build(tmp_path_factory, files["saltelli"])
+    so = s["sobol"]
+    assert so["available"] and so["layout"] == "interleaved" and so["N_design"] == 128
+    t = io.load_campaign(files["saltelli"]).trials
+    assert so["parameters"] == list(t.params)
+    si = so["metrics"]["rms_pos_err"]
+    assert len(si["S1"]) == len(si["ST"]) == 6 and si["N"] == 128
+    # recompute from the design rows
+    lay, rows = S.saltelli_rows(t.index, t.param_matrix(), 8 * 128)
+    y = t.metrics["rms_pos_err"]
+    ref = S.sobol_indices(y[rows[0]], y[rows[1]], y[rows[2:]].T, n_boot=200,
+                          seed=0 + 31 * report.ordered_metrics(t.metrics).index("rms_pos_err"))
+    assert si["S1"] == pytest.approx(ref["S1"])
+    assert np.ravel(si["ST_ci"]) == pytest.approx(np.ravel(ref["ST_ci"]))
+    # Spearman/PRCC on the A and B rows only
+    assert s["sensitivity"]["n"] == 2 * 128
+    assert "Sobol indices" in html and "fig_sobol" in html
+    check_figures(s, html)
+
+
+def test_tune_report_end_to_end(files, tmp_path_factory):
+    out, s, html = build(tmp_path_factory, files["tune"])
+    assert s["kind"] == "tune"
+    check_figures(s, html)
+    tu = io.load_tune(files["tune"])
+    feas = tu.feasible()
+    ev = s["evaluations"]
+    assert ev["feasible"] == feas.tolist()
+    assert ev["best_so_far"] == pytest.approx(S.running_best(tu.objective, feas).tolist(),
+                                              nan_ok=True)
+    best = tu.best_evaluation()
+    assert s["best"]["evaluation"] == tu.attrs["best_evaluation"] == int(tu.index[best])
+    assert s["best"]["objective"] == pytest.approx(np.min(tu.objective[feas]))
+    g = s["gains"]["per_gain"]
+    for name, vals in tu.gains.items():
+        assert g[name]["best"] == vals[best]
+        assert g[name]["start"] == tu.gain_meta[name]["start"]
+    assert s["gains"]["log_scale"]
+    h = s["heldout"]
+    assert "p95_rms_pos_err.heldout_best" in h["file_comparison"]
+    rc = h["recomputed"]["metrics"]["rms_pos_err"]
+    a, b = tu.heldout["start"], tu.heldout["best"]
+    assert rc["mean_diff"] == pytest.approx(np.mean(b.metrics["rms_pos_err"] -
+                                                    a.metrics["rms_pos_err"]))
+    assert rc["significant"] and rc["mean_diff"] < 0
+    for sec in ("convergence", "gains", "heldout"):
+        assert f'id="{sec}"' in html
+
+
+def test_tune_report_without_heldout(files, tmp_path_factory):
+    _, s, html = build(tmp_path_factory, files["tune_noheldout"])
+    assert s["heldout"]["recomputed"] is None and "no /heldout group" in html
+
+
+def test_report_exit_code_2_on_bad_input(files, tmp_path, capsys):
+    assert report.main([str(tmp_path / "missing.h5"), "-o", str(tmp_path)]) == 2
+    assert "no such file" in capsys.readouterr().err
+    assert report.main([files["trace"], "-o", str(tmp_path)]) == 2
+    assert "plot_trace.py" in capsys.readouterr().err
+    assert report.main([files["plain"], "-o", str(tmp_path)]) == 2
+    assert "root attribute 'format'" in capsys.readouterr().err
+    assert report.main([files["campaign"], "--compare", files["tune"], "-o",
+                        str(tmp_path)]) == 2
+    assert "expected uamc-campaign" in capsys.readouterr().err
+    assert report.main([files["tune"], "--compare", files["campaign"], "-o",
+                        str(tmp_path)]) == 2
+
+
+def test_report_cli_runs_as_a_program_and_exits_2_on_a_non_hdf5_file(files, tmp_path):
+    env = dict(os.environ, MPLBACKEND="Agg")
+    cmd = [PYTHON, os.path.join(ANALYSIS, "report.py")]
+    r = subprocess.run(cmd + [files["not_hdf5"], "-o", str(tmp_path)], capture_output=True,
+                       text=True, env=env, timeout=300)
+    assert r.returncode == 2 and "not a readable HDF5" in r.stderr
+    r = subprocess.run(cmd + [files["campaign_nots"], "-o", str(tmp_path / "r"), "--n-boot",
+                              "100"], capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "r" / "index.html").exists() and (tmp_path / "r" / "summary.json").exists()
