@@ -1,0 +1,650 @@
+// The scenario schema table. Sources of the defaults: paper Tables 1-3 and Sec. 4
+// (adaptive-backstepping-uam.md), /work/shared/paper/SCENARIOS.md and ERRATA.md; the
+// defaults themselves live in model/scenario.h and are read from there, never copied.
+#include "config/schema.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <type_traits>
+
+#include "config/scenario_yaml.h"
+
+namespace uamc::schema {
+
+namespace {
+
+template <class T>
+  requires(!std::is_enum_v<T>)
+FieldRef make_ref(T& x) {
+  return &x;
+}
+
+template <class E>
+  requires std::is_enum_v<E>
+FieldRef make_ref(E& e) {
+  return EnumRef{&e, [](const void* p) { return static_cast<int>(*static_cast<const E*>(p)); },
+                 [](void* p, int v) { *static_cast<E*>(p) = static_cast<E>(v); }};
+}
+
+// A captureless accessor for `s.member`, convertible to FieldRef (*)(Scenario&).
+#define UAMC_MEMBER(member) [](Scenario & s) -> FieldRef { return make_ref(s.member); }
+
+Constraint make(Constraint::Kind kind) {
+  Constraint c;
+  c.kind = kind;
+  return c;
+}
+Constraint finite() { return {}; }
+Constraint positive() { return make(Constraint::Kind::kPositive); }
+Constraint non_negative() { return make(Constraint::Kind::kNonNegative); }
+Constraint range(double lo, double hi, bool lo_open, bool hi_open, std::string label = "") {
+  Constraint c = make(Constraint::Kind::kRange);
+  c.lo = lo;
+  c.hi = hi;
+  c.lo_open = lo_open;
+  c.hi_open = hi_open;
+  c.label = std::move(label);
+  return c;
+}
+Constraint physical_inertia() { return make(Constraint::Kind::kPhysicalInertia); }
+Constraint principal_inertia() { return make(Constraint::Kind::kPrincipalInertia); }
+
+struct TableBuilder {
+  std::vector<Field> table;
+  Scenario probe;  // used only to derive each field's type from its accessor
+
+  void add(std::string path, FieldRef (*ref)(Scenario&), Constraint c, std::string unit,
+           std::string doc, std::vector<std::string> enum_names = {}) {
+    const auto type = static_cast<FieldType>(ref(probe).index());
+    table.push_back(Field{std::move(path), type, ref, std::move(c), std::move(unit),
+                          std::move(doc), std::move(enum_names)});
+  }
+  void link(int i) {  // the three links share one set of rows
+    const std::string p = "vehicle.arm.link" + std::to_string(i + 1) + ".";
+    static constexpr const char* kLinkDoc[3] = {
+        "link 1, on revolute joint 1 at mount_b (Table 2: 0.1 kg, 0.2 m)",
+        "link 2, on revolute joint 2 at the end of link 1 (Table 2: 0.1 kg, 0.3 m)",
+        "link 3, fixed to the end of link 2: the payload holder (Table 2: 0.1 kg, 0.1 m)"};
+    FieldRef (*mass)(Scenario&) = nullptr;
+    FieldRef (*length)(Scenario&) = nullptr;
+    FieldRef (*inertia)(Scenario&) = nullptr;
+    FieldRef (*com)(Scenario&) = nullptr;
+    switch (i) {
+      case 0:
+        mass = UAMC_MEMBER(vehicle.arm.links[0].mass);
+        length = UAMC_MEMBER(vehicle.arm.links[0].length);
+        inertia = UAMC_MEMBER(vehicle.arm.links[0].inertia);
+        com = UAMC_MEMBER(vehicle.arm.links[0].com_fraction);
+        break;
+      case 1:
+        mass = UAMC_MEMBER(vehicle.arm.links[1].mass);
+        length = UAMC_MEMBER(vehicle.arm.links[1].length);
+        inertia = UAMC_MEMBER(vehicle.arm.links[1].inertia);
+        com = UAMC_MEMBER(vehicle.arm.links[1].com_fraction);
+        break;
+      default:
+        mass = UAMC_MEMBER(vehicle.arm.links[2].mass);
+        length = UAMC_MEMBER(vehicle.arm.links[2].length);
+        inertia = UAMC_MEMBER(vehicle.arm.links[2].inertia);
+        com = UAMC_MEMBER(vehicle.arm.links[2].com_fraction);
+        break;
+    }
+    add(p + "mass", mass, positive(), "kg", std::string("mass of ") + kLinkDoc[i]);
+    add(p + "length", length, positive(), "m", "length from the proximal joint to the distal end");
+    add(p + "inertia", inertia, principal_inertia(), "kg m²",
+        "principal inertia about the link CoM, link frame: x along b1, y along the joint "
+        "axis b2, z along the link (Table 2)");
+    add(p + "com_fraction", com, range(0, 1, false, false), "",
+        "CoM position on the link axis from the proximal end, as a fraction of length");
+  }
+};
+
+std::vector<Field> build_table() {
+  TableBuilder b;
+  // Top level
+  b.add("name", UAMC_MEMBER(name), finite(), "", "scenario name, recorded in every output");
+
+  // vehicle
+  b.add("vehicle.mass", UAMC_MEMBER(vehicle.mass), positive(), "kg",
+        "UAV mass without the arm (Table 1: 1.6)");
+  b.add("vehicle.inertia", UAMC_MEMBER(vehicle.inertia_B), physical_inertia(), "kg m²",
+        "UAV inertia about its CoM, frame B (Table 1: diag(0.03, 0.03, 0.05)); 3x3 list "
+        "or [Jxx, Jyy, Jzz, Jxy, Jyz, Jzx]");
+  b.add("vehicle.thrust_min", UAMC_MEMBER(vehicle.thrust_min), non_negative(), "N",
+        "lower clamp of the applied thrust");
+  b.add("vehicle.thrust_max", UAMC_MEMBER(vehicle.thrust_max), positive(), "N",
+        "upper clamp of the applied thrust");
+  b.add("vehicle.torque_max", UAMC_MEMBER(vehicle.torque_max), positive(), "N m",
+        "clamp of each component of the applied body torque");
+  b.add("vehicle.arm.present", UAMC_MEMBER(vehicle.arm.present), finite(), "",
+        "simulate the 2-DoF arm (Table 2); false = the UAV alone");
+  b.add("vehicle.arm.mount_b", UAMC_MEMBER(vehicle.arm.mount_B), finite(), "m",
+        "joint 1 position relative to the UAV CoM, frame B (paper: at the CoM)");
+  for (int i = 0; i < 3; ++i) b.link(i);
+
+  // payload
+  b.add("payload.mass", UAMC_MEMBER(payload.mass), non_negative(), "kg",
+        "cube grasped in pick-and-place (Sec. 4.2: 0.1)");
+  b.add("payload.size", UAMC_MEMBER(payload.size), positive(), "m",
+        "cube edge; its centre is size/2 beyond E along link 3 (Sec. 4.2: 0.1)");
+
+  // joints
+  b.add("joints.kp", UAMC_MEMBER(joints.kp), non_negative(), "N m/rad",
+        "joint loop proportional gains (joint 1, joint 2)");
+  b.add("joints.kd", UAMC_MEMBER(joints.kd), non_negative(), "N m s/rad",
+        "joint loop derivative gains");
+  b.add("joints.ki", UAMC_MEMBER(joints.ki), non_negative(), "N m/(rad s)",
+        "joint loop integral gains");
+  b.add("joints.kff", UAMC_MEMBER(joints.kff), non_negative(), "kg m²",
+        "joint acceleration feedforward (about the inertia seen by each joint)");
+  b.add("joints.torque_max", UAMC_MEMBER(joints.torque_max), positive(), "N m",
+        "clamp of each joint torque");
+
+  // disturbance
+  b.add("disturbance.force_w", UAMC_MEMBER(disturbance.force_W), finite(), "N",
+        "constant external force at the UAV CoM, frame W (Sec. 4.1 figure-8: [0.3, 0.3, 0.3])");
+  b.add("disturbance.torque_b", UAMC_MEMBER(disturbance.torque_B), finite(), "N m",
+        "constant external torque on the UAV, frame B");
+
+  // initial
+  b.add("initial.p_w", UAMC_MEMBER(initial.p_W), finite(), "m",
+        "initial UAV CoM position, frame W (Sec. 4.1: [-2, 2, 0])");
+  b.add("initial.v_w", UAMC_MEMBER(initial.v_W), finite(), "m/s", "initial velocity, frame W");
+  b.add("initial.rpy", UAMC_MEMBER(initial.rpy), finite(), "rad",
+        "initial roll, pitch, yaw (3-2-1 Euler angles)");
+  b.add("initial.w_b", UAMC_MEMBER(initial.w_B), finite(), "rad/s",
+        "initial angular velocity, frame B");
+  b.add("initial.alpha_from_reference", UAMC_MEMBER(initial.alpha_from_reference), finite(), "",
+        "start the joints at the arm reference α_d(0), α̇_d(0) (else at alpha, alpha_dot)");
+  b.add("initial.alpha", UAMC_MEMBER(initial.alpha), finite(), "rad",
+        "initial joint angles, used when alpha_from_reference is false");
+  b.add("initial.alpha_dot", UAMC_MEMBER(initial.alpha_dot), finite(), "rad/s",
+        "initial joint rates, used when alpha_from_reference is false");
+
+  // physics
+  b.add("physics.plant", UAMC_MEMBER(physics.plant), finite(), "",
+        "plant: Bullet multibody (UAV + arm) or the nominal rigid-body model (4)",
+        {"bullet", "nominal"});
+  b.add("physics.integrator", UAMC_MEMBER(physics.integrator), finite(), "",
+        "Bullet plant integrator", {"semi_implicit_euler", "rk4"});
+  b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s", "physics step");
+  b.add("physics.nominal.lump_arm_mass", UAMC_MEMBER(physics.nominal.lump_arm_mass), finite(), "",
+        "nominal plant: m = vehicle.mass + the arm link masses (else vehicle.mass alone)");
+  b.add("physics.nominal.use_vehicle_inertia", UAMC_MEMBER(physics.nominal.use_vehicle_inertia),
+        finite(), "", "nominal plant: J = vehicle.inertia (else physics.nominal.inertia)");
+  b.add("physics.nominal.inertia", UAMC_MEMBER(physics.nominal.inertia_B), physical_inertia(),
+        "kg m²", "nominal plant inertia, frame B, when use_vehicle_inertia is false");
+
+  // controller
+  b.add("controller.k1", UAMC_MEMBER(controller.k1), positive(), "1/s", "gain k1 (Table 3: 0.4)");
+  b.add("controller.k2", UAMC_MEMBER(controller.k2), positive(), "1/s", "gain k2 (Table 3: 0.5)");
+  b.add("controller.k3", UAMC_MEMBER(controller.k3), positive(), "1/s", "gain k3 (Table 3: 0.5)");
+  b.add("controller.k4", UAMC_MEMBER(controller.k4), positive(), "1/s", "gain k4 (Table 3: 7)");
+  b.add("controller.k_df", UAMC_MEMBER(controller.k_df), non_negative(), "",
+        "gain k_df in σ = σ1 + k_df σ2 and the d̂_f update (Table 3: 1; 0 = no d_f adaptation)");
+  b.add("controller.lambda", UAMC_MEMBER(controller.lambda), non_negative(), "",
+        "adaptation gain λ of â, eq. (24) (Table 3: 3; 0 = fixed â)");
+  b.add("controller.k_dtau", UAMC_MEMBER(controller.k_dtau), non_negative(), "",
+        "adaptation gain k_dτ of d̂_τ (Table 3: 5; 0 = no d_τ adaptation)");
+  b.add("controller.k_psi", UAMC_MEMBER(controller.k_psi), positive(), "1/s",
+        "yaw gain kψ (Table 3: 1)");
+  b.add("controller.gamma", UAMC_MEMBER(controller.gamma), non_negative(), "",
+        "Γ = diag(gamma), adaptation gain of Ĵ_v (Table 3: 0.001 I6; 0 = fixed Ĵ_v)");
+  b.add("controller.omega_d_dot", UAMC_MEMBER(controller.omega_d_dot), finite(), "",
+        "how ω̇_d is obtained (Remark 1, ERRATA.md); exact needs the nominal plant",
+        {"filtered_difference", "certainty_equivalence", "exact"});
+  b.add("controller.filter_tau", UAMC_MEMBER(controller.filter_tau), positive(), "s",
+        "time constant of the filtered-difference ω̇_d");
+  b.add("controller.project_a_hat", UAMC_MEMBER(controller.project_a_hat), finite(), "",
+        "project â onto [a_min, a_max] (ERRATA.md); the true a must lie inside");
+  b.add("controller.a_min", UAMC_MEMBER(controller.a_min), positive(), "1/kg",
+        "lower projection bound of â");
+  b.add("controller.a_max", UAMC_MEMBER(controller.a_max), positive(), "1/kg",
+        "upper projection bound of â");
+  b.add("controller.a_hat0", UAMC_MEMBER(controller.a_hat0), positive(), "1/kg",
+        "â(0) = 1/(0.7 m), m = 1.9 kg (Sec. 4.1: 30 % mass error)");
+  b.add("controller.j_v_hat0", UAMC_MEMBER(controller.J_v_hat0), finite(), "kg m²",
+        "Ĵ_v(0) = [Jxx, Jyy, Jzz, Jxy, Jyz, Jzx] = 0.6 J_v (Sec. 4.1: 40 % inertia error)");
+  b.add("controller.d_f_hat0", UAMC_MEMBER(controller.d_f_hat0), finite(), "m/s²",
+        "d̂_f(0), frame W (Sec. 4.1: 0)");
+  b.add("controller.d_tau_hat0", UAMC_MEMBER(controller.d_tau_hat0), finite(), "N m",
+        "d̂_τ(0), frame B (Sec. 4.1: 0)");
+  b.add("controller.u0", UAMC_MEMBER(controller.u0), finite(), "N",
+        "initial thrust state u(0); negative = hover for the estimate, g / a_hat0 (ERRATA.md (18))");
+  b.add("controller.dt", UAMC_MEMBER(controller.dt), positive(), "s",
+        "controller period (zero-order hold); a multiple of physics.dt");
+  b.add("controller.min_cos_tilt", UAMC_MEMBER(controller.min_cos_tilt),
+        range(0, 1, true, true), "", "fail the trial when |cos φ| or |cos θ| falls below this");
+  b.add("controller.min_thrust_term", UAMC_MEMBER(controller.min_thrust_term), positive(), "m/s²",
+        "fail the trial when â u falls below this");
+
+  // reference
+  b.add("reference.kind", UAMC_MEMBER(reference.kind), finite(), "",
+        "position/yaw reference; its parameters are in the sub-map of the same name",
+        {"figure8", "setpoint", "point_to_point", "pick_place"});
+  b.add("reference.figure8.centre", UAMC_MEMBER(reference.figure8.centre), finite(), "m",
+        "figure-8 centre, frame W (SCENARIOS.md: [0, 0, -1])");
+  b.add("reference.figure8.ax", UAMC_MEMBER(reference.figure8.ax), finite(), "m",
+        "x amplitude: p_d = centre + [ax sin(w t), ay sin(2 w t), 0] (SCENARIOS.md: 1.5)");
+  b.add("reference.figure8.ay", UAMC_MEMBER(reference.figure8.ay), finite(), "m",
+        "y amplitude (SCENARIOS.md: 1.0)");
+  b.add("reference.figure8.period", UAMC_MEMBER(reference.figure8.period), positive(), "s",
+        "period T, w = 2π/T (SCENARIOS.md: 10)");
+  b.add("reference.figure8.yaw_amplitude", UAMC_MEMBER(reference.figure8.yaw_amplitude),
+        finite(), "rad", "ψ_d = yaw_amplitude cos(w t) (SCENARIOS.md: 3π/4)");
+  b.add("reference.setpoint.p", UAMC_MEMBER(reference.setpoint.p), finite(), "m",
+        "constant desired position, frame W");
+  b.add("reference.setpoint.yaw", UAMC_MEMBER(reference.setpoint.yaw), finite(), "rad",
+        "constant desired yaw");
+  b.add("reference.point_to_point.from", UAMC_MEMBER(reference.point_to_point.from), finite(),
+        "m", "start position, frame W (held before t0)");
+  b.add("reference.point_to_point.to", UAMC_MEMBER(reference.point_to_point.to), finite(), "m",
+        "end position, frame W (held after t0 + duration)");
+  b.add("reference.point_to_point.yaw_from", UAMC_MEMBER(reference.point_to_point.yaw_from),
+        finite(), "rad", "start yaw");
+  b.add("reference.point_to_point.yaw_to", UAMC_MEMBER(reference.point_to_point.yaw_to),
+        finite(), "rad", "end yaw");
+  b.add("reference.point_to_point.t0", UAMC_MEMBER(reference.point_to_point.t0), non_negative(),
+        "s", "start time of the quintic move");
+  b.add("reference.point_to_point.duration", UAMC_MEMBER(reference.point_to_point.duration),
+        positive(), "s", "duration of the quintic move");
+  {
+    const std::string p = "reference.pick_place.";
+    b.add(p + "location1", UAMC_MEMBER(reference.pick_place.location1), finite(), "m",
+          "Location 1 p_d¹ above table 1, frame W (Sec. 4.2)");
+    b.add(p + "location2", UAMC_MEMBER(reference.pick_place.location2), finite(), "m",
+          "Location 2 p_d² above table 2, frame W (Sec. 4.2)");
+    b.add(p + "final_position", UAMC_MEMBER(reference.pick_place.final_position), finite(), "m",
+          "position commanded from t_final (Table 4: [0, 0, 0])");
+    b.add(p + "yaw1", UAMC_MEMBER(reference.pick_place.yaw1), finite(), "rad",
+          "ψ_d¹ (Sec. 4.2: 0)");
+    b.add(p + "yaw2", UAMC_MEMBER(reference.pick_place.yaw2), finite(), "rad",
+          "ψ_d² (Sec. 4.2: -π/2)");
+    b.add(p + "final_yaw", UAMC_MEMBER(reference.pick_place.final_yaw), finite(), "rad",
+          "yaw commanded from t_final (Table 4: 0)");
+    b.add(p + "dip_depth", UAMC_MEMBER(reference.pick_place.dip_depth), finite(), "m",
+          "h(t0) = [0, 0, dip_depth sin(π t0 / dip_duration)] (Sec. 4.2: 0.1)");
+    b.add(p + "dip_duration", UAMC_MEMBER(reference.pick_place.dip_duration), positive(), "s",
+          "duration of the dip h (Sec. 4.2: 5)");
+    b.add(p + "t_dip1", UAMC_MEMBER(reference.pick_place.t_dip1), non_negative(), "s",
+          "start of the dip at Location 1 (Table 4: 27)");
+    b.add(p + "t_grasp", UAMC_MEMBER(reference.pick_place.t_grasp), non_negative(), "s",
+          "the cube is attached at E (Table 4: 29)");
+    b.add(p + "t_retract1", UAMC_MEMBER(reference.pick_place.t_retract1), non_negative(), "s",
+          "back at Location 1 (Table 4: 32)");
+    b.add(p + "t_transfer", UAMC_MEMBER(reference.pick_place.t_transfer), non_negative(), "s",
+          "start of the logistic transfer to Location 2 (Table 4: 40)");
+    b.add(p + "transfer_centre", UAMC_MEMBER(reference.pick_place.transfer_centre),
+          non_negative(), "s", "centre of the logistic transfer (Table 4: 45)");
+    b.add(p + "transfer_rate", UAMC_MEMBER(reference.pick_place.transfer_rate), positive(), "1/s",
+          "rate of the logistic transfer, 1/(1 + exp(-rate (t - centre))) (Table 4: 1)");
+    b.add(p + "t_arrive2", UAMC_MEMBER(reference.pick_place.t_arrive2), non_negative(), "s",
+          "Location 2 held from here (Table 4: 60)");
+    b.add(p + "t_dip2", UAMC_MEMBER(reference.pick_place.t_dip2), non_negative(), "s",
+          "start of the dip at Location 2 (Table 4: 67)");
+    b.add(p + "t_release", UAMC_MEMBER(reference.pick_place.t_release), non_negative(), "s",
+          "the cube is released (Table 4: 70)");
+    b.add(p + "t_retract2", UAMC_MEMBER(reference.pick_place.t_retract2), non_negative(), "s",
+          "back at Location 2 (Table 4: 73)");
+    b.add(p + "t_final", UAMC_MEMBER(reference.pick_place.t_final), non_negative(), "s",
+          "go to final_position, final_yaw (Table 4: 80)");
+    b.add(p + "arm_home", UAMC_MEMBER(reference.pick_place.arm_home), finite(), "rad",
+          "arm Home configuration α (Sec. 4.2: [-π/4, 3π/4])");
+    b.add(p + "arm_extended", UAMC_MEMBER(reference.pick_place.arm_extended), finite(), "rad",
+          "arm Extended configuration α (SCENARIOS.md: [π/4, π/4])");
+    b.add(p + "arm_rate", UAMC_MEMBER(reference.pick_place.arm_rate), positive(), "1/s",
+          "rate of the logistic arm transitions (SCENARIOS.md: 2)");
+    b.add(p + "t_extend1", UAMC_MEMBER(reference.pick_place.t_extend1), non_negative(), "s",
+          "centre of the first extension (SCENARIOS.md: 25)");
+    b.add(p + "t_retract_arm1", UAMC_MEMBER(reference.pick_place.t_retract_arm1), non_negative(),
+          "s", "centre of the first retraction (SCENARIOS.md: 35)");
+    b.add(p + "t_extend2", UAMC_MEMBER(reference.pick_place.t_extend2), non_negative(), "s",
+          "centre of the second extension (SCENARIOS.md: 65)");
+    b.add(p + "t_retract_arm2", UAMC_MEMBER(reference.pick_place.t_retract_arm2), non_negative(),
+          "s", "centre of the second retraction (SCENARIOS.md: 75)");
+  }
+
+  // arm_motion
+  b.add("arm_motion.kind", UAMC_MEMBER(arm_motion.kind), finite(), "",
+        "arm joint reference: fixed, sinusoid (offset + amplitude sin(2π frequency t + phase) "
+        "+ rate t), or the pick_place schedule of reference.pick_place",
+        {"fixed", "sinusoid", "pick_place"});
+  b.add("arm_motion.fixed", UAMC_MEMBER(arm_motion.fixed), finite(), "rad",
+        "α_d for kind fixed (Fig. 4: [0, 0], arm straight down)");
+  b.add("arm_motion.offset", UAMC_MEMBER(arm_motion.offset), finite(), "rad",
+        "sinusoid offset per joint");
+  b.add("arm_motion.amplitude", UAMC_MEMBER(arm_motion.amplitude), finite(), "rad",
+        "sinusoid amplitude per joint (Fig. 5: [π/3, 0])");
+  b.add("arm_motion.frequency", UAMC_MEMBER(arm_motion.frequency), non_negative(), "Hz",
+        "sinusoid frequency per joint (Fig. 5: [0.5, 0])");
+  b.add("arm_motion.phase", UAMC_MEMBER(arm_motion.phase), finite(), "rad",
+        "sinusoid phase per joint");
+  b.add("arm_motion.rate", UAMC_MEMBER(arm_motion.rate), finite(), "rad/s",
+        "constant rate added per joint (Fig. 5: [0, 3π/2])");
+
+  // run
+  b.add("run.duration", UAMC_MEMBER(run.duration), positive(), "s",
+        "simulated time (Sec. 4: 100)");
+  b.add("run.log_period", UAMC_MEMBER(run.log_period), non_negative(), "s",
+        "logging period; 0 = every physics step");
+
+  // metrics
+  b.add("metrics.window_start", UAMC_MEMBER(metrics.window_start), non_negative(), "s",
+        "start of the RMS/max window");
+  b.add("metrics.window_end", UAMC_MEMBER(metrics.window_end), finite(), "s",
+        "end of the RMS/max window; negative = the end of the run");
+  b.add("metrics.settle_fraction", UAMC_MEMBER(metrics.settle_fraction),
+        range(0, 1, true, true), "", "settling band on the normalised error (SCENARIOS.md: 5 %)");
+  b.add("metrics.max_tilt", UAMC_MEMBER(metrics.max_tilt), range(0, kPi, true, false, "(0, π]"),
+        "rad", "the trial fails beyond this tilt");
+  b.add("metrics.max_position_error", UAMC_MEMBER(metrics.max_position_error), positive(), "m",
+        "the trial fails beyond this |p - p_d|");
+  b.add("metrics.max_a_hat_bound_time", UAMC_MEMBER(metrics.max_a_hat_bound_time), positive(),
+        "s", "the trial fails after this long with â held at a projection bound");
+  return std::move(b.table);
+}
+
+#undef UAMC_MEMBER
+
+std::string fmt(double x) { return format_double(x); }
+
+// --- Cross-field rules -------------------------------------------------------------------
+
+std::optional<RuleViolation> thrust_order(const Scenario& s) {
+  if (s.vehicle.thrust_min < s.vehicle.thrust_max) return std::nullopt;
+  return RuleViolation{"expected vehicle.thrust_min < vehicle.thrust_max (thrust_min = " +
+                           fmt(s.vehicle.thrust_min) + " N, thrust_max = " +
+                           fmt(s.vehicle.thrust_max) + " N)",
+                       "vehicle.thrust_min"};
+}
+
+std::optional<RuleViolation> projection_bounds(const Scenario& s) {
+  const auto& c = s.controller;
+  if (!c.project_a_hat || c.a_min < c.a_max) return std::nullopt;
+  return RuleViolation{"expected controller.a_min < controller.a_max when project_a_hat is true "
+                       "(a_min = " + fmt(c.a_min) + ", a_max = " + fmt(c.a_max) + ")",
+                       "controller.a_min"};
+}
+
+std::optional<RuleViolation> a_hat0_inside(const Scenario& s) {
+  const auto& c = s.controller;
+  if (!c.project_a_hat || c.a_min >= c.a_max) return std::nullopt;  // reported by the rule above
+  if (c.a_hat0 >= c.a_min && c.a_hat0 <= c.a_max) return std::nullopt;
+  return RuleViolation{"expected controller.a_hat0 inside [a_min, a_max] = [" + fmt(c.a_min) +
+                           ", " + fmt(c.a_max) + "] when project_a_hat is true (a_hat0 = " +
+                           fmt(c.a_hat0) + ")",
+                       "controller.a_hat0"};
+}
+
+std::optional<RuleViolation> controller_period(const Scenario& s) {
+  const double c = s.controller.dt, p = s.physics.dt;
+  if (!(c > 0) || !(p > 0)) return std::nullopt;  // reported per field
+  const double n = std::round(c / p);
+  if (n >= 1 && std::abs(c - n * p) <= 1e-9 * c) return std::nullopt;
+  return RuleViolation{"expected controller.dt equal to physics.dt or a positive integer multiple "
+                       "of it, within 1e-9 relative (controller.dt = " + fmt(c) +
+                           " s, physics.dt = " + fmt(p) + " s, ratio " + fmt(c / p) + ")",
+                       "controller.dt"};
+}
+
+std::optional<RuleViolation> log_period(const Scenario& s) {
+  const double l = s.run.log_period, p = s.physics.dt;
+  if (l == 0 || l >= p) return std::nullopt;
+  return RuleViolation{"expected run.log_period = 0 (every step) or >= physics.dt (log_period = " +
+                           fmt(l) + " s, physics.dt = " + fmt(p) + " s)",
+                       "run.log_period"};
+}
+
+std::optional<RuleViolation> exact_needs_nominal(const Scenario& s) {
+  if (s.controller.omega_d_dot != OmegaDotMode::kExact || s.physics.plant == PlantKind::kNominal)
+    return std::nullopt;
+  return RuleViolation{"expected controller.omega_d_dot: exact only with physics.plant: nominal "
+                       "(the exact ω̇_d needs the true a and d_f, which only the nominal plant "
+                       "has); use certainty_equivalence or filtered_difference",
+                       "controller.omega_d_dot"};
+}
+
+std::optional<RuleViolation> metrics_window(const Scenario& s) {
+  const auto& m = s.metrics;
+  if (!(m.window_start < s.run.duration))
+    return RuleViolation{"expected metrics.window_start < run.duration (window_start = " +
+                             fmt(m.window_start) + " s, duration = " + fmt(s.run.duration) +
+                             " s)",
+                         "metrics.window_start"};
+  if (m.window_end < 0) return std::nullopt;
+  if (m.window_end > m.window_start && m.window_end <= s.run.duration) return std::nullopt;
+  return RuleViolation{"expected metrics.window_end negative (run end) or in (window_start, "
+                       "run.duration] = (" + fmt(m.window_start) + ", " + fmt(s.run.duration) +
+                           "] s (window_end = " + fmt(m.window_end) + " s)",
+                       "metrics.window_end"};
+}
+
+bool uses_pick_place(const Scenario& s) {
+  return s.reference.kind == ReferenceKind::kPickPlace ||
+         s.arm_motion.kind == ArmMotionKind::kPickPlace;
+}
+
+std::optional<RuleViolation> ordered(const Scenario& s,
+                                     const std::vector<std::pair<const char*, double>>& seq) {
+  if (!uses_pick_place(s)) return std::nullopt;
+  for (size_t i = 1; i < seq.size(); ++i) {
+    if (seq[i].second >= seq[i - 1].second) continue;
+    std::string order;
+    for (size_t j = 0; j < seq.size(); ++j) order += (j ? " <= " : "") + std::string(seq[j].first);
+    return RuleViolation{"expected the pick-and-place times in order " + order + " (" +
+                             seq[i - 1].first + " = " + fmt(seq[i - 1].second) + " s, " +
+                             seq[i].first + " = " + fmt(seq[i].second) + " s)",
+                         std::string("reference.pick_place.") + seq[i].first};
+  }
+  return std::nullopt;
+}
+
+std::optional<RuleViolation> pick_place_schedule(const Scenario& s) {
+  const auto& p = s.reference.pick_place;
+  return ordered(s, {{"t_dip1", p.t_dip1},
+                     {"t_grasp", p.t_grasp},
+                     {"t_retract1", p.t_retract1},
+                     {"t_transfer", p.t_transfer},
+                     {"transfer_centre", p.transfer_centre},
+                     {"t_arrive2", p.t_arrive2},
+                     {"t_dip2", p.t_dip2},
+                     {"t_release", p.t_release},
+                     {"t_retract2", p.t_retract2},
+                     {"t_final", p.t_final}});
+}
+
+std::optional<RuleViolation> pick_place_arm_schedule(const Scenario& s) {
+  const auto& p = s.reference.pick_place;
+  return ordered(s, {{"t_extend1", p.t_extend1},
+                     {"t_retract_arm1", p.t_retract_arm1},
+                     {"t_extend2", p.t_extend2},
+                     {"t_retract_arm2", p.t_retract_arm2}});
+}
+
+std::vector<Rule> build_rules() {
+  const std::string pp = "reference.pick_place.";
+  std::vector<std::string> schedule{"reference.kind", "arm_motion.kind"};
+  for (const char* t : {"t_dip1", "t_grasp", "t_retract1", "t_transfer", "transfer_centre",
+                        "t_arrive2", "t_dip2", "t_release", "t_retract2", "t_final"})
+    schedule.push_back(pp + t);
+  std::vector<std::string> arm_schedule{"reference.kind", "arm_motion.kind"};
+  for (const char* t : {"t_extend1", "t_retract_arm1", "t_extend2", "t_retract_arm2"})
+    arm_schedule.push_back(pp + t);
+  return {
+      {"`vehicle.thrust_min` < `vehicle.thrust_max`.",
+       {"vehicle.thrust_min", "vehicle.thrust_max"},
+       thrust_order},
+      {"When `controller.project_a_hat` is true: `controller.a_min` < `controller.a_max`.",
+       {"controller.a_min", "controller.a_max", "controller.project_a_hat"},
+       projection_bounds},
+      {"When `controller.project_a_hat` is true: `controller.a_hat0` in [`a_min`, `a_max`].",
+       {"controller.a_hat0", "controller.a_min", "controller.a_max", "controller.project_a_hat"},
+       a_hat0_inside},
+      {"`controller.dt` = n · `physics.dt` for an integer n >= 1, within 1e-9 relative.",
+       {"controller.dt", "physics.dt"},
+       controller_period},
+      {"`run.log_period` = 0 or >= `physics.dt`.", {"run.log_period", "physics.dt"}, log_period},
+      {"`controller.omega_d_dot: exact` only with `physics.plant: nominal` (it uses the true a "
+       "and d_f).",
+       {"controller.omega_d_dot", "physics.plant"},
+       exact_needs_nominal},
+      {"`metrics.window_start` < `run.duration`; `metrics.window_end` < 0 or in "
+       "(`window_start`, `run.duration`].",
+       {"metrics.window_start", "metrics.window_end", "run.duration"},
+       metrics_window},
+      {"When `reference.kind` or `arm_motion.kind` is `pick_place`: `t_dip1` <= `t_grasp` <= "
+       "`t_retract1` <= `t_transfer` <= `transfer_centre` <= `t_arrive2` <= `t_dip2` <= "
+       "`t_release` <= `t_retract2` <= `t_final`.",
+       schedule,
+       pick_place_schedule},
+      {"When `reference.kind` or `arm_motion.kind` is `pick_place`: `t_extend1` <= "
+       "`t_retract_arm1` <= `t_extend2` <= `t_retract_arm2`.",
+       arm_schedule,
+       pick_place_arm_schedule},
+  };
+}
+
+struct Index {
+  std::map<std::string, const Field*, std::less<>> by_path;
+  std::map<std::string, std::vector<std::string>, std::less<>> children;  // section -> names
+};
+
+const Index& index() {
+  static const Index idx = [] {
+    Index i;
+    i.children[""];
+    for (const Field& f : fields()) {
+      i.by_path[f.path] = &f;
+      std::string parent;
+      size_t start = 0;
+      for (;;) {
+        const size_t dot = f.path.find('.', start);
+        const std::string name = f.path.substr(start, dot == std::string::npos ? dot : dot - start);
+        auto& siblings = i.children[parent];
+        if (std::find(siblings.begin(), siblings.end(), name) == siblings.end())
+          siblings.push_back(name);
+        if (dot == std::string::npos) break;
+        parent = f.path.substr(0, dot);
+        i.children[parent];
+        start = dot + 1;
+      }
+    }
+    return i;
+  }();
+  return idx;
+}
+
+}  // namespace
+
+bool Constraint::admits(double x) const {
+  switch (kind) {
+    case Kind::kFinite:
+    case Kind::kPhysicalInertia:
+      return true;
+    case Kind::kPositive:
+    case Kind::kPrincipalInertia:
+      return x > 0;
+    case Kind::kNonNegative:
+      return x >= 0;
+    case Kind::kRange:
+      return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+  }
+  return false;
+}
+
+std::string Constraint::describe() const {
+  switch (kind) {
+    case Kind::kFinite:
+      return "";
+    case Kind::kPositive:
+      return "> 0";
+    case Kind::kNonNegative:
+      return ">= 0";
+    case Kind::kRange:
+      if (!label.empty()) return "in " + label;
+      return std::string("in ") + (lo_open ? "(" : "[") + format_double(lo) + ", " +
+             format_double(hi) + (hi_open ? ")" : "]");
+    case Kind::kPhysicalInertia:
+      return "symmetric positive definite, principal moments satisfying the triangle inequality";
+    case Kind::kPrincipalInertia:
+      return "each > 0, satisfying the triangle inequality";
+  }
+  return "";
+}
+
+int Field::components() const {
+  switch (type) {
+    case FieldType::kDouble: return 1;
+    case FieldType::kVec2: return 2;
+    case FieldType::kVec3: return 3;
+    case FieldType::kVec6: return 6;
+    case FieldType::kMat3: return 9;
+    default: return 0;
+  }
+}
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> table = build_table();
+  return table;
+}
+
+const std::vector<Rule>& rules() {
+  static const std::vector<Rule> table = build_rules();
+  return table;
+}
+
+const Field* find_field(std::string_view path) {
+  const auto& m = index().by_path;
+  const auto it = m.find(path);
+  return it == m.end() ? nullptr : it->second;
+}
+
+bool is_section(std::string_view path) {
+  const auto& c = index().children;
+  return c.find(path) != c.end() && find_field(path) == nullptr;
+}
+
+const std::vector<std::string>& section_children(std::string_view section) {
+  static const std::vector<std::string> none;
+  const auto& c = index().children;
+  const auto it = c.find(section);
+  return it == c.end() ? none : it->second;
+}
+
+std::string type_name(const Field& f) {
+  switch (f.type) {
+    case FieldType::kDouble: return "number";
+    case FieldType::kBool: return "bool";
+    case FieldType::kString: return "string";
+    case FieldType::kEnum: return "enum";
+    case FieldType::kVec2: return "vec2";
+    case FieldType::kVec3: return "vec3";
+    case FieldType::kVec6: return "vec6";
+    case FieldType::kMat3: return "mat3";
+  }
+  return "?";
+}
+
+FieldRef cref(const Field& f, const Scenario& s) {
+  // The accessor takes a non-const Scenario only so that one table serves parse and emit;
+  // callers of cref() only read through the returned reference, which is well-defined.
+  return f.ref(const_cast<Scenario&>(s));
+}
+
+double component(const FieldRef& r, int i) {
+  return std::visit(
+      [i](const auto& x) -> double {
+        using X = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<X, double*>) return *x;
+        else if constexpr (std::is_same_v<X, Vec2*> || std::is_same_v<X, Vec3*> ||
+                           std::is_same_v<X, Vec6*>)
+          return (*x)(i);
+        else if constexpr (std::is_same_v<X, Mat3*>) return (*x)(i / 3, i % 3);
+        else return 0.0;
+      },
+      r);
+}
+
+}  // namespace uamc::schema

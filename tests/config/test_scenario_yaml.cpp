@@ -1,0 +1,340 @@
+// Properties of the scenario schema: emit/parse round-trips bit for bit, the dispersion
+// paths address exactly one value, and the committed documentation is the generated one.
+#include <catch2/catch.hpp>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "common/math.h"
+#include "config/scenario_yaml.h"
+#include "config/schema.h"
+#include "config_test_util.h"
+
+using namespace uamc;
+using namespace uamc::test;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string join_lines(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += x + "\n";
+  return s;
+}
+
+Scenario round_trip(const Scenario& s) { return parse_scenario(YAML::Load(emit_scenario(s)), "emitted"); }
+
+double next_up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+
+/// Every number of the scenario moved by one ulp (and zeros to the smallest subnormal),
+/// keeping every constraint and rule satisfied; matrices stay symmetric.
+Scenario every_number_nudged(Scenario s) {
+  for (const schema::Field& f : schema::fields()) {
+    if (f.path == "physics.dt" || f.path == "controller.dt") continue;  // keep dt equal
+    std::visit(
+        [&](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, double>) *p = next_up(*p);
+          else if constexpr (std::is_same_v<T, Mat3>) {
+            for (int i = 0; i < 3; ++i)
+              for (int j = i; j < 3; ++j) (*p)(i, j) = (*p)(j, i) = next_up((*p)(i, j));
+          } else if constexpr (std::is_same_v<T, Vec2> || std::is_same_v<T, Vec3> ||
+                               std::is_same_v<T, Vec6>) {
+            for (int i = 0; i < p->size(); ++i) (*p)(i) = next_up((*p)(i));
+          }
+        },
+        [&]() -> std::variant<double*, Vec2*, Vec3*, Vec6*, Mat3*, std::nullptr_t*> {
+          const schema::FieldRef r = f.ref(s);
+          if (auto d = std::get_if<double*>(&r)) return *d;
+          if (auto v = std::get_if<Vec2*>(&r)) return *v;
+          if (auto v = std::get_if<Vec3*>(&r)) return *v;
+          if (auto v = std::get_if<Vec6*>(&r)) return *v;
+          if (auto m = std::get_if<Mat3*>(&r)) return *m;
+          return static_cast<std::nullptr_t*>(nullptr);
+        }());
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("Emitting then parsing the default scenario reproduces it exactly", "[config][roundtrip]") {
+  const Scenario s;
+  const Scenario back = round_trip(s);
+  INFO(emit_scenario(s));
+  CHECK(join_lines(differing_fields(s, back)).empty());
+}
+
+TEST_CASE("Emitting then parsing reproduces a scenario with every field changed", "[config][roundtrip]") {
+  Scenario s = every_number_nudged(Scenario{});
+  s.name = "quote \" backslash \\ colon: hash # tab\t unicode ψ";
+  s.vehicle.arm.present = false;
+  s.initial.alpha_from_reference = false;
+  s.physics.plant = PlantKind::kNominal;
+  s.physics.integrator = BulletIntegrator::kSemiImplicitEuler;
+  s.physics.nominal.lump_arm_mass = false;
+  s.physics.nominal.use_vehicle_inertia = false;
+  s.controller.omega_d_dot = OmegaDotMode::kExact;
+  s.controller.project_a_hat = false;
+  s.reference.kind = ReferenceKind::kPickPlace;
+  s.arm_motion.kind = ArmMotionKind::kSinusoid;
+  s.vehicle.inertia_B << 0.03, -0.001, 0.0005, -0.001, 0.031, 0.0002, 0.0005, 0.0002, 0.05;
+  s.reference.figure8.yaw_amplitude = kPi / 3;
+  s.controller.a_hat0 = 1.0 / (0.7 * 1.8);
+  s.physics.dt = 0.0002;
+  s.controller.dt = 0.001;
+  s.disturbance.force_W = Vec3(0.1, 0.2, 0.3) / 3.0;
+
+  const Scenario defaults;
+  const auto changed = differing_fields(s, defaults);
+  CHECK(changed.size() == schema::fields().size());  // every field changed
+
+  const Scenario back = round_trip(s);
+  CHECK(join_lines(differing_fields(s, back)).empty());
+  // A second round is textually identical: the emitted form is a fixed point.
+  CHECK(emit_scenario(back) == emit_scenario(s));
+}
+
+TEST_CASE("format_double is the shortest text that reads back to the same bits", "[config][roundtrip]") {
+  for (double x : {0.0, -0.0, 1.0, 0.1, 0.0005, 1e-5, 4.17e-6, 1.0 / 3.0, 0.75 * kPi, 1e300,
+                   5e-324, -2.5, 60.0, 123456789.125}) {
+    const std::string t = format_double(x);
+    INFO(t);
+    const Scenario s = parse_scenario(YAML::Load("controller:\n  u0: " + t), "");
+    CHECK(std::bit_cast<std::uint64_t>(s.controller.u0) == std::bit_cast<std::uint64_t>(x));
+    if (t.find('e') != std::string::npos) CHECK(t.find('.') != std::string::npos);
+  }
+  CHECK(format_double(0.0005) == "0.0005");
+  CHECK(format_double(100.0) == "100");
+}
+
+TEST_CASE("The inertia six-vector form with products of inertia is accepted", "[config]") {
+  const Scenario s = parse_scenario(
+      YAML::Load("vehicle:\n  inertia: [0.03, 0.031, 0.05, -0.001, 0.0002, 0.0005]\n"), "f.yaml");
+  Mat3 expected;
+  expected << 0.03, -0.001, 0.0005,  //
+      -0.001, 0.031, 0.0002,         //
+      0.0005, 0.0002, 0.05;
+  CHECK(s.vehicle.inertia_B == expected);
+  CHECK(inertia_to_Jv(s.vehicle.inertia_B)(3) == -0.001);
+  // The 3x3 form of the same tensor gives the same bits.
+  const Scenario t = parse_scenario(
+      YAML::Load("vehicle:\n  inertia: [[0.03, -0.001, 0.0005], [-0.001, 0.031, 0.0002], "
+                 "[0.0005, 0.0002, 0.05]]\n"),
+      "f.yaml");
+  CHECK(differing_fields(s, t).empty());
+}
+
+TEST_CASE("Every numeric path is accepted by check_path and reads the resolved value", "[config][paths]") {
+  const auto paths = numeric_paths();
+  CHECK(std::set<std::string>(paths.begin(), paths.end()).size() == paths.size());
+  const Scenario s;
+  for (const auto& p : paths) {
+    INFO(p);
+    CHECK_FALSE(check_path(p).has_value());
+    CHECK(get_numeric(s, p).has_value());
+  }
+  CHECK(get_numeric(s, "vehicle.mass") == 1.6);
+  CHECK(get_numeric(s, "vehicle.inertia[2][2]") == 0.05);
+  CHECK(get_numeric(s, "vehicle.inertia[2][0]") == 0.0);  // lower triangle readable too
+  CHECK(get_numeric(s, "controller.gamma[5]") == 0.001);
+  CHECK(get_numeric(s, "vehicle.arm.link3.inertia[1]") == 1.667e-4);
+  CHECK(get_numeric(s, "initial.p_w[0]") == -2.0);
+  // Booleans, enums and strings are not numeric paths.
+  for (const auto& p : paths) {
+    CHECK(p.find("present") == std::string::npos);
+    CHECK(p.find("kind") == std::string::npos);
+  }
+  CHECK(matrix_paths() == std::vector<std::string>{"vehicle.inertia", "physics.nominal.inertia"});
+}
+
+TEST_CASE("set_numeric then parse changes exactly that value for every numeric path", "[config][paths]") {
+  const std::string file = std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig4_figure8_fixed_arm.yaml";
+  const YAML::Node base_yaml = load_yaml_file(file);
+  const Scenario base = parse_scenario(base_yaml, file);
+  for (const auto& p : numeric_paths()) {
+    INFO(p);
+    YAML::Node y = YAML::Clone(base_yaml);
+    const double old_value = *get_numeric(base, p);
+    const double value = next_up(old_value);
+    REQUIRE(set_numeric(y, p, value));
+    const Scenario changed = parse_scenario(y, file);
+    CHECK(get_numeric(changed, p) == value);
+    const auto diff = differing_fields(base, changed);
+    REQUIRE(diff.size() == 1);
+    CHECK(diff.front() == p.substr(0, p.find('[')));
+    // The other components of a vector or matrix keep their bits (a matrix entry [i][j]
+    // also sets [j][i]).
+    const schema::Field& f = *schema::find_field(diff.front());
+    for (int k = 0; k < f.components(); ++k) {
+      std::string q = f.path;
+      if (f.type == schema::FieldType::kMat3)
+        q += "[" + std::to_string(k / 3) + "][" + std::to_string(k % 3) + "]";
+      else if (f.type != schema::FieldType::kDouble)
+        q += "[" + std::to_string(k) + "]";
+      const std::string qt = f.type == schema::FieldType::kMat3
+                                 ? f.path + "[" + std::to_string(k % 3) + "][" + std::to_string(k / 3) + "]"
+                                 : q;
+      if (q == p || qt == p) CHECK(get_numeric(changed, q) == value);
+      else CHECK(get_numeric(changed, q) == get_numeric(base, q));
+    }
+  }
+}
+
+TEST_CASE("set_numeric on a matrix entry keeps the tensor symmetric", "[config][paths]") {
+  YAML::Node y = YAML::Load("name: t\n");
+  REQUIRE(set_numeric(y, "vehicle.inertia[0][1]", -0.002));
+  const Scenario s = parse_scenario(y, "");
+  CHECK(s.vehicle.inertia_B(0, 1) == -0.002);
+  CHECK(s.vehicle.inertia_B(1, 0) == -0.002);
+  CHECK(s.vehicle.inertia_B(2, 2) == 0.05);
+  // The six-vector form in a file is rewritten in the 3x3 form with the entry changed.
+  YAML::Node z = YAML::Load("vehicle:\n  inertia: [0.03, 0.03, 0.05, 0.001, 0, 0]\n");
+  REQUIRE(set_numeric(z, "vehicle.inertia[2][1]", 0.0003));
+  const Scenario t = parse_scenario(z, "");
+  CHECK(t.vehicle.inertia_B(0, 1) == 0.001);
+  CHECK(t.vehicle.inertia_B(1, 2) == 0.0003);
+}
+
+TEST_CASE("set_numeric creates absent sections and fills absent vectors with their defaults", "[config][paths]") {
+  YAML::Node y;
+  REQUIRE(set_numeric(y, "disturbance.force_w[2]", 0.3));
+  REQUIRE(set_numeric(y, "vehicle.arm.link2.length", 0.25));
+  const Scenario s = parse_scenario(y, "");
+  CHECK(s.disturbance.force_W == Vec3(0, 0, 0.3));
+  CHECK(s.vehicle.arm.links[1].length == 0.25);
+  CHECK(join_lines(differing_fields(s, Scenario{})) ==
+        "vehicle.arm.link2.length\ndisturbance.force_w\n");
+}
+
+TEST_CASE("set_numeric refuses unknown paths and values of the wrong shape", "[config][paths]") {
+  YAML::Node y = YAML::Load("disturbance:\n  force_w: [1, 2]\nvehicle: 3\n");
+  const std::string before = YAML::Dump(y);
+  CHECK_FALSE(set_numeric(y, "disturbance.force_w[0]", 1.0));  // the file's list is too short
+  CHECK_FALSE(set_numeric(y, "vehicle.mass", 1.0));            // 'vehicle' is not a map
+  CHECK_FALSE(set_numeric(y, "vehicle.mas", 1.0));
+  CHECK_FALSE(set_numeric(y, "physics.plant", 1.0));
+  CHECK(YAML::Dump(y) == before);
+}
+
+TEST_CASE("set_matrix writes a full tensor that parses back exactly", "[config][paths]") {
+  Mat3 J;
+  J << 0.031, 0.0011, -0.0007,  //
+      0.0011, 0.029, 0.0003,    //
+      -0.0007, 0.0003, 0.052;
+  J(0, 0) = 1.0 / 33.0;
+  YAML::Node y = YAML::Load("vehicle:\n  inertia: [0.03, 0.03, 0.05, 0, 0, 0]\n");
+  REQUIRE(set_matrix(y, "vehicle.inertia", J));
+  CHECK_FALSE(set_matrix(y, "vehicle.mass", J));
+  const Scenario s = parse_scenario(y, "");
+  CHECK(s.vehicle.inertia_B == J);
+  CHECK(get_matrix(s, "vehicle.inertia") == J);
+  CHECK_FALSE(get_matrix(s, "vehicle.mass").has_value());
+}
+
+TEST_CASE("check_path suggests the intended key for a typo", "[config][paths]") {
+  CHECK_THAT(*check_path("vehicle.mas"), Contains("did you mean 'vehicle.mass'?"));
+  CHECK_THAT(*check_path("controller.gama[0]"), Contains("did you mean 'controller.gamma[0]'?"));
+  CHECK_THAT(*check_path("disturbance.forcew[1]"), Contains("did you mean 'disturbance.force_w[1]'?"));
+  CHECK_THAT(*check_path("vehicle.arm.link1.lenght"), Contains("did you mean 'vehicle.arm.link1.length'?"));
+}
+
+TEST_CASE("check_path explains wrong indices and non-numeric fields", "[config][paths]") {
+  CHECK_THAT(*check_path("disturbance.force_w[3]"), Contains("components 0..2"));
+  CHECK_THAT(*check_path("disturbance.force_w"), Contains("address a component as disturbance.force_w[i]"));
+  CHECK_THAT(*check_path("vehicle.mass[0]"), Contains("without an index"));
+  CHECK_THAT(*check_path("vehicle.inertia"), Contains("set_matrix"));
+  CHECK_THAT(*check_path("vehicle.inertia[1][3]"), Contains("0..2"));
+  CHECK_THAT(*check_path("vehicle.inertia[a]"), Contains("malformed index"));
+  CHECK_THAT(*check_path("physics.plant"), Contains("enum (bullet, nominal), not a number"));
+  CHECK_THAT(*check_path("vehicle.arm"), Contains("is a section"));
+  CHECK_FALSE(check_path("vehicle.inertia[2][0]").has_value());
+}
+
+TEST_CASE("The schema table is consistent with the scenario aggregate", "[config][schema]") {
+  std::set<std::string> paths;
+  for (const auto& f : schema::fields()) {
+    INFO(f.path);
+    CHECK(paths.insert(f.path).second);
+    CHECK_FALSE(f.doc.empty());
+    CHECK(f.path == [&] {  // snake_case, dotted
+      std::string s = f.path;
+      for (char& c : s)
+        if (!(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) ||
+              c == '_' || c == '.'))
+          c = '?';
+      return s;
+    }());
+    CHECK((f.type == schema::FieldType::kEnum) == !f.enum_names.empty());
+  }
+  // Distinct members: changing one field through the table changes only that field.
+  for (const auto& f : schema::fields()) {
+    Scenario s;
+    if (f.numeric()) {
+      std::visit([](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double>) *p += 1;
+        else if constexpr (std::is_same_v<T, Vec2> || std::is_same_v<T, Vec3> ||
+                           std::is_same_v<T, Vec6> || std::is_same_v<T, Mat3>)
+          (*p)(0) += 1;
+      }, [&]() -> std::variant<double*, Vec2*, Vec3*, Vec6*, Mat3*> {
+        const auto r = f.ref(s);
+        if (auto d = std::get_if<double*>(&r)) return *d;
+        if (auto v = std::get_if<Vec2*>(&r)) return *v;
+        if (auto v = std::get_if<Vec3*>(&r)) return *v;
+        if (auto v = std::get_if<Vec6*>(&r)) return *v;
+        return std::get<Mat3*>(r);
+      }());
+    } else if (f.type == schema::FieldType::kBool) {
+      *std::get<bool*>(f.ref(s)) ^= true;
+    } else if (f.type == schema::FieldType::kString) {
+      *std::get<std::string*>(f.ref(s)) += "x";
+    } else {
+      const auto e = std::get<schema::EnumRef>(f.ref(s));
+      e.set(e.object, (e.get(e.object) + 1) % static_cast<int>(f.enum_names.size()));
+    }
+    INFO(f.path);
+    CHECK(differing_fields(s, Scenario{}) == std::vector<std::string>{f.path});
+  }
+}
+
+TEST_CASE("docs SCENARIO.md is up to date with schema_markdown", "[config][docs]") {
+  const std::string path = std::string(UAMC_SOURCE_DIR) + "/docs/SCENARIO.md";
+  std::ifstream in(path);
+  REQUIRE(in.good());
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const size_t b = doc.find(kSchemaBeginMarker), e = doc.find(kSchemaEndMarker);
+  REQUIRE(b != std::string::npos);
+  REQUIRE(e != std::string::npos);
+  const std::string generated = doc.substr(b + std::strlen(kSchemaBeginMarker) + 1,
+                                           e - b - std::strlen(kSchemaBeginMarker) - 1);
+  INFO("docs/SCENARIO.md is stale: run `uamc_scenario_doc --update docs/SCENARIO.md`");
+  CHECK(generated == schema_markdown());
+}
+
+TEST_CASE("The example in docs SCENARIO.md parses", "[config][docs]") {
+  const std::string path = std::string(UAMC_SOURCE_DIR) + "/docs/SCENARIO.md";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const size_t b = doc.find("```yaml\n");
+  REQUIRE(b != std::string::npos);
+  const size_t e = doc.find("```", b + 8);
+  const std::string example = doc.substr(b + 8, e - b - 8);
+  const Scenario s = parse_scenario(YAML::Load(example), "docs/SCENARIO.md example");
+  CHECK(s.name != "unnamed");
+}
+
+TEST_CASE("schema_markdown documents every key and every rule", "[config][docs]") {
+  const std::string md = schema_markdown();
+  for (const auto& f : schema::fields()) CHECK_THAT(md, Contains("| `" + f.path + "` |"));
+  for (const auto& r : schema::rules()) CHECK_THAT(md, Contains(r.doc));
+}
