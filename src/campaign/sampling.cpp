@@ -260,28 +260,63 @@ std::vector<double> Design::row(std::uint64_t trial) const {
 // ---------------------------------------------------------------------------------------
 // Saltelli
 
+namespace {
+
+/// Total u-dimensions of a Saltelli spec (0 when the group sizes do not fit 32 bits).
+std::uint64_t saltelli_dims(const SaltelliSpec& spec) {
+  if (spec.group_dims.empty()) return spec.k;
+  std::uint64_t D = 0;
+  for (auto g : spec.group_dims) D += g;
+  return D;
+}
+
+}  // namespace
+
 std::optional<std::string> validate_saltelli(const SaltelliSpec& spec) {
   if (spec.k < 1) return "the Saltelli design needs at least one input (k >= 1)";
   if (spec.n_base < 1) return "the Saltelli design needs at least one base sample (N >= 1)";
   if (spec.n_base > std::numeric_limits<std::uint64_t>::max() / (std::uint64_t{spec.k} + 2))
     return "N (k + 2) overflows 64 bits";
-  if (spec.k > std::numeric_limits<std::uint32_t>::max() / 2)
-    return "k is too large (2k base dimensions overflow 32 bits)";
-  if (auto p = validate_design({spec.base_kind, spec.seed, spec.n_base, 2 * spec.k}))
-    return "the Saltelli base design has 2k = " + std::to_string(2 * std::uint64_t{spec.k}) +
-           " dimensions: " + *p;
+  if (!spec.group_dims.empty()) {
+    if (spec.group_dims.size() != spec.k)
+      return "group_dims must have one entry per input (" + std::to_string(spec.k) +
+             " inputs, " + std::to_string(spec.group_dims.size()) + " entries)";
+    for (std::size_t j = 0; j < spec.group_dims.size(); ++j)
+      if (spec.group_dims[j] == 0)
+        return "input " + std::to_string(j) + " has no u-dimension (group_dims must be >= 1)";
+  }
+  const std::uint64_t D = saltelli_dims(spec);
+  if (2 * D > std::numeric_limits<std::uint32_t>::max())
+    return "too many u-dimensions (2D = " + std::to_string(2 * D) + " overflows 32 bits)";
+  if (auto p = validate_design(
+          {spec.base_kind, spec.seed, spec.n_base, static_cast<std::uint32_t>(2 * D)}))
+    return "the Saltelli base design has 2D = " + std::to_string(2 * D) + " dimensions: " + *p;
   return std::nullopt;
 }
 
 namespace {
+
 SaltelliSpec checked(const SaltelliSpec& spec) {
   if (auto problem = validate_saltelli(spec)) throw std::invalid_argument(*problem);
   return spec;
 }
+
+std::vector<std::uint32_t> inputs_of_dims(const SaltelliSpec& spec) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t j = 0; j < spec.k; ++j) {
+    const std::uint32_t g = spec.group_dims.empty() ? 1 : spec.group_dims[j];
+    out.insert(out.end(), g, j);
+  }
+  return out;
+}
+
 }  // namespace
 
 SaltelliDesign::SaltelliDesign(const SaltelliSpec& spec)
-    : spec_(checked(spec)), base_(DesignSpec{spec.base_kind, spec.seed, spec.n_base, 2 * spec.k}) {}
+    : spec_(checked(spec)),
+      input_of_dim_(inputs_of_dims(spec_)),
+      base_(DesignSpec{spec_.base_kind, spec_.seed, spec_.n_base,
+                       static_cast<std::uint32_t>(2 * input_of_dim_.size())}) {}
 
 SaltelliRow SaltelliDesign::locate(std::uint64_t row) const {
   if (row >= n_rows())
@@ -308,21 +343,22 @@ std::uint64_t SaltelliDesign::row_index(const SaltelliRow& where) const {
 }
 
 double SaltelliDesign::u(std::uint64_t row, std::uint32_t dim) const {
-  if (dim >= spec_.k) throw std::out_of_range("SaltelliDesign::u: dim out of range");
+  const std::uint32_t D = n_dims();
+  if (dim >= D) throw std::out_of_range("SaltelliDesign::u: dim out of range");
   const SaltelliRow w = locate(row);
-  const bool from_b =
-      w.block == SaltelliBlock::kB || (w.block == SaltelliBlock::kAB && w.j == dim);
-  return base_.u(w.sample, from_b ? spec_.k + dim : dim);
+  const bool from_b = w.block == SaltelliBlock::kB ||
+                      (w.block == SaltelliBlock::kAB && input_of_dim_[dim] == w.j);
+  return base_.u(w.sample, from_b ? D + dim : dim);
 }
 
 void SaltelliDesign::row(std::uint64_t r, std::span<double> out) const {
-  if (out.size() != spec_.k)
-    throw std::invalid_argument("SaltelliDesign::row: output size != k");
-  for (std::uint32_t d = 0; d < spec_.k; ++d) out[d] = u(r, d);
+  if (out.size() != n_dims())
+    throw std::invalid_argument("SaltelliDesign::row: output size != n_dims()");
+  for (std::uint32_t d = 0; d < n_dims(); ++d) out[d] = u(r, d);
 }
 
 std::vector<double> SaltelliDesign::row(std::uint64_t r) const {
-  std::vector<double> out(spec_.k);
+  std::vector<double> out(n_dims());
   row(r, out);
   return out;
 }

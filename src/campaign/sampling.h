@@ -182,12 +182,16 @@ class Design {
 /// Saltelli (2002, 2010) design for first-order and total Sobol indices of k inputs from N
 /// base samples: N (k + 2) rows.
 ///
-/// Base: one Design of kind `base_kind` with N trials and 2k dimensions; for base sample s,
-///   A_s  = base point s, dimensions [0, k)
-///   B_s  = base point s, dimensions [k, 2k)
-///   AB^(j)_s = A_s with column j replaced by B_s's column j, j = 0..k-1.
+/// Inputs and dimensions: input j spans group_dims[j] consecutive u-dimensions (default:
+/// one each), so that a parameter drawn from several u's (a vector3 per component: 3, an
+/// inertia: 6) is one input and gets one index; D = sum of group_dims u-dimensions in all.
+/// Base: one Design of kind `base_kind` with N trials and 2D dimensions; for base sample s,
+///   A_s  = base point s, dimensions [0, D)
+///   B_s  = base point s, dimensions [D, 2D)
+///   AB^(j)_s = A_s with the dimensions of input j replaced by B_s's, j = 0..k-1.
 /// Row layout (sample-major, the layout of SALib's saltelli.sample with
-/// calc_second_order=False, so SALib's sobol.analyze reads it unchanged):
+/// calc_second_order=False, so SALib's sobol.analyze reads it unchanged; analysis/stats.py
+/// calls it "interleaved"):
 ///   row r = s (k + 2) + b,  b = 0: A_s;  b = 1..k: AB^(b-1)_s;  b = k + 1: B_s.
 /// In Python, with Y the outputs in row order: Y = Y.reshape(N, k + 2); f_A = Y[:, 0];
 /// f_B = Y[:, k + 1]; f_AB_j = Y[:, 1 + j]. Estimators (Saltelli 2010, Table 2):
@@ -199,7 +203,7 @@ enum class SaltelliBlock { kA, kB, kAB };
 
 struct SaltelliRow {
   SaltelliBlock block = SaltelliBlock::kA;
-  std::uint32_t j = 0;        // the replaced column, for kAB only (0 otherwise)
+  std::uint32_t j = 0;        // the replaced input, for kAB only (0 otherwise)
   std::uint64_t sample = 0;   // base sample s in [0, N)
   bool operator==(const SaltelliRow&) const = default;
 };
@@ -207,8 +211,9 @@ struct SaltelliRow {
 struct SaltelliSpec {
   DesignKind base_kind = DesignKind::kSobol;
   std::uint64_t seed = 0;
-  std::uint64_t n_base = 1;  // N
-  std::uint32_t k = 1;       // number of inputs
+  std::uint64_t n_base = 1;               // N
+  std::uint32_t k = 1;                    // number of inputs
+  std::vector<std::uint32_t> group_dims;  // u-dimensions per input; empty = 1 each
 };
 
 std::optional<std::string> validate_saltelli(const SaltelliSpec& spec);
@@ -220,7 +225,11 @@ class SaltelliDesign {
 
   const SaltelliSpec& spec() const { return spec_; }
   std::uint64_t n_rows() const { return spec_.n_base * (std::uint64_t{spec_.k} + 2); }
-  std::uint32_t n_dims() const { return spec_.k; }
+  std::uint32_t n_inputs() const { return spec_.k; }
+  /// D, the number of u-dimensions of a row.
+  std::uint32_t n_dims() const { return static_cast<std::uint32_t>(input_of_dim_.size()); }
+  /// The input (group) that u-dimension `dim` belongs to.
+  std::uint32_t input_of_dim(std::uint32_t dim) const { return input_of_dim_.at(dim); }
   const Design& base() const { return base_; }
 
   /// Which block and base sample row r belongs to; throws std::out_of_range if r >= n_rows().
@@ -234,6 +243,7 @@ class SaltelliDesign {
 
  private:
   SaltelliSpec spec_;
+  std::vector<std::uint32_t> input_of_dim_;
   Design base_;
 };
 

@@ -474,7 +474,7 @@ TEST_CASE("design validation names the problem and designs refuse indices outsid
 // Saltelli
 
 TEST_CASE("Saltelli row index and block location round-trip", "[sampling][saltelli]") {
-  const SaltelliDesign s({DesignKind::kSobol, 5, 16, 5});
+  const SaltelliDesign s({DesignKind::kSobol, 5, 16, 5, {}});
   REQUIRE(s.n_rows() == 16 * 7);
   std::vector<int> seen(s.n_rows(), 0);
   std::uint64_t a = 0, b = 0, ab = 0;
@@ -505,7 +505,7 @@ TEST_CASE("Saltelli row index and block location round-trip", "[sampling][saltel
 
 TEST_CASE("Saltelli AB rows equal A except column j which comes from B", "[sampling][saltelli]") {
   constexpr std::uint32_t k = 4;
-  const SaltelliDesign s({DesignKind::kLatinHypercube, 9, 32, k});
+  const SaltelliDesign s({DesignKind::kLatinHypercube, 9, 32, k, {}});
   for (std::uint64_t smp = 0; smp < 32; ++smp) {
     const auto A = s.row(s.row_index({SaltelliBlock::kA, 0, smp}));
     const auto B = s.row(s.row_index({SaltelliBlock::kB, 0, smp}));
@@ -516,10 +516,34 @@ TEST_CASE("Saltelli AB rows equal A except column j which comes from B", "[sampl
   }
 }
 
+TEST_CASE("Saltelli grouped inputs swap all the u-dimensions of one input together", "[sampling][saltelli]") {
+  // Inputs: a scalar (1 u), an inertia (6 u's), a vector3 (3 u's): D = 10 u-dimensions.
+  const SaltelliDesign s({DesignKind::kSobol, 3, 16, 3, {1, 6, 3}});
+  REQUIRE(s.n_dims() == 10);
+  REQUIRE(s.n_inputs() == 3);
+  REQUIRE(s.n_rows() == 16 * 5);
+  REQUIRE(s.base().n_dims() == 20);
+  const std::vector<std::uint32_t> input = {0, 1, 1, 1, 1, 1, 1, 2, 2, 2};
+  for (std::uint32_t d = 0; d < 10; ++d) REQUIRE(s.input_of_dim(d) == input[d]);
+  for (std::uint64_t smp = 0; smp < 16; ++smp) {
+    const auto A = s.row(s.row_index({SaltelliBlock::kA, 0, smp}));
+    const auto B = s.row(s.row_index({SaltelliBlock::kB, 0, smp}));
+    for (std::uint32_t d = 0; d < 10; ++d) REQUIRE(A[d] != B[d]);
+    for (std::uint32_t j = 0; j < 3; ++j) {
+      const auto AB = s.row(s.row_index({SaltelliBlock::kAB, j, smp}));
+      for (std::uint32_t d = 0; d < 10; ++d) REQUIRE(AB[d] == (input[d] == j ? B[d] : A[d]));
+    }
+  }
+  CHECK(validate_saltelli({DesignKind::kSobol, 0, 16, 3, {1, 6}}).value().find("one entry per input") !=
+        std::string::npos);
+  CHECK(validate_saltelli({DesignKind::kSobol, 0, 16, 2, {1, 0}}).value().find("no u-dimension") !=
+        std::string::npos);
+}
+
 TEST_CASE("Saltelli A and B blocks are independent stratified designs", "[sampling][saltelli]") {
   constexpr std::uint64_t N = 256;
   constexpr std::uint32_t k = 4;
-  const SaltelliDesign s({DesignKind::kSobol, 11, N, k});
+  const SaltelliDesign s({DesignKind::kSobol, 11, N, k, {}});
   std::vector<std::vector<double>> A(k, std::vector<double>(N)), B = A;
   for (std::uint64_t smp = 0; smp < N; ++smp)
     for (std::uint32_t d = 0; d < k; ++d) {
@@ -552,7 +576,7 @@ TEST_CASE("Saltelli layout with the documented estimators recovers the Sobol ind
   // A and B or taking AB_j's column from the wrong block gives errors of order 0.1 to 0.5).
   constexpr std::uint64_t N = 1 << 13;
   constexpr std::uint32_t k = 3;
-  const SaltelliDesign s({DesignKind::kSobol, 2718, N, k});
+  const SaltelliDesign s({DesignKind::kSobol, 2718, N, k, {}});
   std::vector<double> Y(s.n_rows());
   for (std::uint64_t r = 0; r < s.n_rows(); ++r) {
     const auto u = s.row(r);
@@ -584,9 +608,9 @@ TEST_CASE("Saltelli layout with the documented estimators recovers the Sobol ind
 }
 
 TEST_CASE("Saltelli validation names the problem", "[sampling][saltelli]") {
-  CHECK(validate_saltelli({DesignKind::kSobol, 0, 16, 0}).value().find("k >= 1") != std::string::npos);
-  CHECK(validate_saltelli({DesignKind::kSobol, 0, 0, 3}).value().find("N >= 1") != std::string::npos);
-  CHECK(validate_saltelli({DesignKind::kSobol, 0, 16, 2000}).value().find("at most 3667") !=
+  CHECK(validate_saltelli({DesignKind::kSobol, 0, 16, 0, {}}).value().find("k >= 1") != std::string::npos);
+  CHECK(validate_saltelli({DesignKind::kSobol, 0, 0, 3, {}}).value().find("N >= 1") != std::string::npos);
+  CHECK(validate_saltelli({DesignKind::kSobol, 0, 16, 2000, {}}).value().find("at most 3667") !=
         std::string::npos);
-  CHECK_THROWS_AS(SaltelliDesign({DesignKind::kSobol, 0, 16, 0}), std::invalid_argument);
+  CHECK_THROWS_AS(SaltelliDesign({DesignKind::kSobol, 0, 16, 0, {}}), std::invalid_argument);
 }
