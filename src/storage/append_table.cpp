@@ -1,0 +1,217 @@
+#include "storage/append_table.h"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include "storage/hdf5_detail.h"
+
+namespace uamc::storage {
+
+using namespace detail;
+
+struct AppendTable::Impl {
+  FileRef file;
+  bool writable = false;
+  std::string group;
+  std::vector<AppendColumn> columns;
+  std::vector<Hid> dsets;
+  std::int64_t rows = 0;
+
+  const std::string& fname() const { return file.path(); }
+  std::string path(const std::string& rel) const { return join(group, rel); }
+
+  std::size_t find(const std::string& name, ColumnType type) const {
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      if (columns[c].name == name) {
+        if (columns[c].type != type)
+          throw StorageError(std::string("column is not ") + (type == ColumnType::float64 ? "float64" : "int64"),
+                             fname(), path(name));
+        return c;
+      }
+    throw StorageError("no column '" + name + "'", fname(), group);
+  }
+
+  // Rows = the shortest column: a row only some columns received before a crash is not a row.
+  void count_rows() {
+    rows = std::numeric_limits<std::int64_t>::max();
+    for (std::size_t c = 0; c < dsets.size(); ++c) {
+      const auto e = extent(dsets[c].get(), fname(), path(columns[c].name));
+      if (e.size() != 1) throw StorageError("column is not 1-D", fname(), path(columns[c].name));
+      rows = std::min(rows, static_cast<std::int64_t>(e[0]));
+    }
+    if (dsets.empty()) rows = 0;
+  }
+};
+
+namespace {
+
+std::string relative_name(const std::string& name, const std::string& file, const std::string& group) {
+  if (name.empty() || name.front() == '/') throw StorageError("invalid column name '" + name + "'", file, group);
+  return normalize(name, file).substr(1);
+}
+
+ColumnType type_of(hid_t dset, const std::string& file, const std::string& path) {
+  Hid type = checked(H5Dget_type(dset), H5Tclose, "cannot read dataset type", file, path);
+  switch (H5Tget_class(type.get())) {
+    case H5T_FLOAT: return ColumnType::float64;
+    case H5T_INTEGER: return ColumnType::int64;
+    default: throw StorageError("column is neither floating point nor integer", file, path);
+  }
+}
+
+void discover(const H5File& file, const std::string& group, const std::string& prefix,
+              std::vector<AppendColumn>& out) {
+  const std::string g = prefix.empty() ? group : join(group, prefix);
+  for (const auto& child : file.list(g)) {
+    const std::string rel = prefix.empty() ? child : prefix + "/" + child;
+    const std::string p = join(group, rel);
+    if (file.is_group(p)) {
+      discover(file, group, rel, out);
+    } else if (file.is_dataset(p)) {
+      Hid d = open_dataset(file.native_id(), p, file.path());
+      out.push_back({rel, type_of(d.get(), file.path(), p), file.read_meta(p)});
+    }
+  }
+}
+
+}  // namespace
+
+AppendTable::AppendTable(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+AppendTable::AppendTable(AppendTable&&) noexcept = default;
+AppendTable& AppendTable::operator=(AppendTable&&) noexcept = default;
+AppendTable::~AppendTable() = default;
+
+AppendTable AppendTable::create(H5File& file, const std::string& group, const std::vector<AppendColumn>& columns,
+                                std::size_t chunk_rows) {
+  init_thread();
+  if (!file.is_open() || !file.writable()) throw StorageError("file is not open for writing", file.path());
+  auto impl = std::make_unique<Impl>();
+  impl->group = normalize(group, file.path());
+  const std::string& fname = file.path();
+  if (chunk_rows == 0) throw StorageError("chunk_rows must be positive", fname, impl->group);
+  if (file.has(impl->group)) throw StorageError("already exists", fname, impl->group);
+  std::set<std::string> seen;
+  for (auto c : columns) {
+    c.name = relative_name(c.name, fname, impl->group);
+    if (!seen.insert(c.name).second) throw StorageError("duplicate column '" + c.name + "'", fname, impl->group);
+    impl->columns.push_back(std::move(c));
+  }
+  impl->file = FileRef(file.native_id(), fname);
+  impl->writable = true;
+  ensure_group(file.native_id(), impl->group, fname);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::int64_t zero = 0;
+  for (const auto& c : impl->columns) {
+    // No filters: a chunk keeps its size and address when rows are added to it, so appends
+    // never free and reuse file space.
+    DatasetLayout l;
+    l.dims = {0};
+    l.maxdims = {H5S_UNLIMITED};
+    l.chunk = {chunk_rows};
+    const bool f = c.type == ColumnType::float64;
+    l.fill = f ? static_cast<const void*>(&nan) : static_cast<const void*>(&zero);
+    impl->dsets.push_back(create_dataset(file.native_id(), impl->path(c.name), f ? H5T_IEEE_F64LE : H5T_STD_I64LE,
+                                         f ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, l, c.meta, fname));
+  }
+  impl->rows = 0;
+  impl->file.flush(Durability::process_crash);
+  return AppendTable(std::move(impl));
+}
+
+AppendTable AppendTable::open(H5File& file, const std::string& group, const std::vector<AppendColumn>& columns) {
+  init_thread();
+  if (!file.is_open()) throw StorageError("file is closed", file.path());
+  auto impl = std::make_unique<Impl>();
+  impl->group = normalize(group, file.path());
+  const std::string& fname = file.path();
+  if (!file.is_group(impl->group)) throw StorageError("no table (group) here", fname, impl->group);
+  impl->file = FileRef(file.native_id(), fname);
+  impl->writable = file.writable();
+  for (auto c : columns) {
+    c.name = relative_name(c.name, fname, impl->group);
+    Hid d = open_dataset(file.native_id(), impl->path(c.name), fname);
+    if (type_of(d.get(), fname, impl->path(c.name)) != c.type)
+      throw StorageError("column has another type than expected", fname, impl->path(c.name));
+    impl->dsets.push_back(std::move(d));
+    impl->columns.push_back(std::move(c));
+  }
+  impl->count_rows();
+  return AppendTable(std::move(impl));
+}
+
+AppendTable AppendTable::open(H5File& file, const std::string& group) {
+  init_thread();
+  std::vector<AppendColumn> columns;
+  const std::string g = normalize(group, file.path());
+  if (!file.is_group(g)) throw StorageError("no table (group) here", file.path(), g);
+  discover(file, g, "", columns);
+  return open(file, g, columns);
+}
+
+std::int64_t AppendTable::rows() const { return impl_->rows; }
+const std::vector<AppendColumn>& AppendTable::columns() const { return impl_->columns; }
+
+std::vector<std::string> AppendTable::float_columns() const {
+  std::vector<std::string> out;
+  for (const auto& c : impl_->columns)
+    if (c.type == ColumnType::float64) out.push_back(c.name);
+  return out;
+}
+
+std::vector<std::string> AppendTable::int_columns() const {
+  std::vector<std::string> out;
+  for (const auto& c : impl_->columns)
+    if (c.type == ColumnType::int64) out.push_back(c.name);
+  return out;
+}
+
+void AppendTable::append(const std::vector<double>& float_values, const std::vector<std::int64_t>& int_values,
+                         Durability durability) {
+  init_thread();
+  Impl& t = *impl_;
+  if (!t.writable) throw StorageError("the table's file is open read-only", t.fname(), t.group);
+  std::size_t nf = 0, ni = 0;
+  for (const auto& c : t.columns) (c.type == ColumnType::float64 ? nf : ni)++;
+  if (float_values.size() != nf || int_values.size() != ni)
+    throw StorageError("append needs " + std::to_string(nf) + " float and " + std::to_string(ni) +
+                           " integer values, got " + std::to_string(float_values.size()) + " and " +
+                           std::to_string(int_values.size()),
+                       t.fname(), t.group);
+  const hsize_t row = static_cast<hsize_t>(t.rows), new_rows = row + 1, one = 1;
+  Hid mspace = checked(H5Screate_simple(1, &one, nullptr), H5Sclose, "cannot create dataspace", t.fname(), t.group);
+  std::size_t fi = 0, ii = 0;
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    const std::string p = t.path(t.columns[c].name);
+    // Setting the extent also trims a column left longer by an interrupted append.
+    check(H5Dset_extent(t.dsets[c].get(), &new_rows), "cannot extend column", t.fname(), p);
+    Hid fspace = checked(H5Dget_space(t.dsets[c].get()), H5Sclose, "cannot read dataset shape", t.fname(), p);
+    check(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &row, nullptr, &one, nullptr), "cannot select row",
+          t.fname(), p);
+    const bool f = t.columns[c].type == ColumnType::float64;
+    const void* value = f ? static_cast<const void*>(&float_values[fi++]) : static_cast<const void*>(&int_values[ii++]);
+    check(H5Dwrite(t.dsets[c].get(), f ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, mspace.get(), fspace.get(),
+                   H5P_DEFAULT, value),
+          "cannot write row", t.fname(), p);
+  }
+  t.file.flush(durability);
+  t.rows = static_cast<std::int64_t>(new_rows);
+}
+
+std::vector<double> AppendTable::read_float(const std::string& column) const {
+  init_thread();
+  const std::size_t c = impl_->find(relative_name(column, impl_->fname(), impl_->group), ColumnType::float64);
+  auto v = read_1d<double>(impl_->dsets[c].get(), impl_->fname(), impl_->path(impl_->columns[c].name));
+  v.resize(static_cast<std::size_t>(impl_->rows));
+  return v;
+}
+
+std::vector<std::int64_t> AppendTable::read_int(const std::string& column) const {
+  init_thread();
+  const std::size_t c = impl_->find(relative_name(column, impl_->fname(), impl_->group), ColumnType::int64);
+  auto v = read_1d<std::int64_t>(impl_->dsets[c].get(), impl_->fname(), impl_->path(impl_->columns[c].name));
+  v.resize(static_cast<std::size_t>(impl_->rows));
+  return v;
+}
+
+}  // namespace uamc::storage
