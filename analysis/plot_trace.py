@@ -38,6 +38,24 @@ def pretty_unit(u: str) -> str:
     return (u or "").replace("^2", "²").replace("^3", "³").replace("rad/s", "rad/s")
 
 
+def robust_ylim(ax, *ys):
+    """Keep a short spike (e.g. the torque saturating at t = 0) from flattening the rest:
+    when the full range is > 4x the 0.5-99.5 % range, zoom to the latter and say so."""
+    y = np.concatenate([np.ravel(v) for v in ys if v is not None])
+    y = y[np.isfinite(y)]
+    if y.size < 50:
+        return
+    lo, hi = np.percentile(y, [0.5, 99.5])
+    mn, mx = y.min(), y.max()
+    if hi <= lo or (mx - mn) <= 4 * (hi - lo):
+        return
+    pad = 0.25 * (hi - lo)
+    ax.set_ylim(lo - pad, hi + pad)
+    ax.text(0.01, 0.97, f"zoomed; full range [{mn:.3g}, {mx:.3g}]", transform=ax.transAxes,
+            va="top", ha="left", fontsize=7, color="0.35",
+            bbox=dict(facecolor="white", edgecolor="none", alpha=0.7, pad=1))
+
+
 class TracePlotter:
     def __init__(self, trace, outdir: str, t_max=None, dpi=None):
         self.tr = trace
@@ -99,7 +117,7 @@ class TracePlotter:
         self.files.append(path)
 
     def components(self, names, ylabels, fname, what, refs=None, figsize=None,
-                   legend=("actual", "reference")):
+                   legend=("actual", "reference"), robust=False):
         """One subplot per component; optional reference signal dashed."""
         n = len(names)
         fig, axes = plt.subplots(n, 1, sharex=True, figsize=figsize or (7.5, 1.7 * n + 0.9))
@@ -110,6 +128,8 @@ class TracePlotter:
             if refs is not None and refs[i] is not None:
                 ax.plot(self.tt, refs[i], label=legend[1], **ps.REF_STYLE)
             ax.set_ylabel(ylabels[i])
+            if robust:
+                robust_ylim(ax, y)
         if refs is not None:
             ps.legend_above(axes[0])
         self.finish(fig, axes, fname, what)
@@ -201,7 +221,7 @@ class TracePlotter:
             return
         u = self.unit("d_tau_hat", "N m")
         self.components([dt[:, i] for i in range(3)], [f"d̂_τ,{a} [{u}]" for a in AX],
-                        "d_dtau.png", "(d) Estimate d̂_τ (body frame)")
+                        "d_dtau.png", "(d) Estimate d̂_τ (body frame)", robust=True)
 
     def fig_e(self):
         J = self.sig("J_v_hat", 6)
@@ -239,12 +259,14 @@ class TracePlotter:
                              label="u commanded")
             ps.legend_above(axes[0])
             axes[0].set_ylabel(f"thrust u [{self.unit('u', 'N')}]")
+            robust_ylim(axes[0], u, uc)
             k = 1
         if tau is not None:
             un = self.unit("tau", "N m")
             for i in range(3):
                 axes[k + i].plot(self.tt, tau[:, i], color=ps.AXIS_COLORS[i])
                 axes[k + i].set_ylabel(f"τ_{AX[i]} [{un}]")
+                robust_ylim(axes[k + i], tau[:, i])
         self.finish(fig, axes, "f_inputs.png", "(f) Inputs u and τ")
 
     def fig_V(self):
@@ -287,6 +309,7 @@ class TracePlotter:
                 axes[k].plot(self.tt, jt[:, i], color=ps.AXIS_COLORS[i], label=f"joint {i + 1}")
             ps.legend_above(axes[k])
             axes[k].set_ylabel(f"joint torque [{self.unit('joint_torque', 'N m')}]")
+            robust_ylim(axes[k], jt)
         self.finish(fig, axes, "arm.png", "Arm joint angles, tracking errors and torques")
 
     def fig_xy(self):

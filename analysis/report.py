@@ -356,8 +356,13 @@ class CampaignReport:
         info = {k: at.get(k) for k in ("format", "format_version", "uamc_version",
                                         "git_revision", "created_utc", "command_line", "seed",
                                         "n_trials", "design", "complete", "wall_time_s",
-                                        "threads", "ranks")}
+                                        "threads", "ranks", "shard_index", "shard_count",
+                                        "saltelli_n_base", "saltelli_k", "saltelli_layout")
+                if k in at}
         info["file"] = self.a.file
+        for k in ("campaign_file", "scenario_file"):
+            if k in self.camp.texts:
+                info[k] = self.camp.texts[k]
         info["n_rows"] = tt.n_rows_total
         info["n_done"] = tt.n_done
         info["n_not_run"] = tt.n_rows_total - tt.n_done
@@ -367,9 +372,11 @@ class CampaignReport:
         info["metrics_on"] = "successful trials" if self.a.successful_only else \
             "all completed trials"
         self.rep.summary["run"] = info
-        keys = ["file", "uamc_version", "git_revision", "created_utc", "command_line", "seed",
-                "n_trials", "n_done", "n_not_run", "design", "complete", "wall_time_s",
-                "threads", "ranks", "n_parameters", "n_metrics", "metrics_on"]
+        keys = ["file", "campaign_file", "scenario_file", "uamc_version", "git_revision",
+                "created_utc", "command_line", "seed", "n_trials", "n_done", "n_not_run",
+                "design", "saltelli_n_base", "saltelli_k", "saltelli_layout", "complete",
+                "wall_time_s", "threads", "ranks", "shard_index", "shard_count",
+                "n_parameters", "n_metrics", "metrics_on"]
         body = run_table(info, keys)
         if info["n_not_run"]:
             body += (f'<p class="warn">{info["n_not_run"]} of {info["n_rows"]} trials have '
@@ -598,10 +605,10 @@ class CampaignReport:
         salt = None
         if "saltelli" in self.camp.design.lower():
             salt = self.saltelli_layout()
-            if salt[0] is not None:
+            if salt["layout"] is not None:
                 # Spearman/PRCC on the independent A and B rows only
                 ab = np.zeros(len(tt), bool)
-                r = salt[1][:2].ravel()
+                r = salt["rows"][:2].ravel()
                 ab[r[r >= 0]] = True
                 rows_used &= ab
                 note = ("Saltelli design: Spearman and PRCC use the independent A and B rows "
@@ -682,28 +689,63 @@ class CampaignReport:
         return self.rep.figure(fig, f"scatter_{m}", f"{m} against its top {len(params)} "
                                f"parameters by |PRCC|; {shown}.")
 
-    def saltelli_layout(self):
-        tt = self.tt
-        n_total = int(self.camp.attrs.get("n_trials", tt.n_rows_total) or tt.n_rows_total)
-        return S.saltelli_rows(tt.index, tt.param_matrix(self.params), n_total)
+    def saltelli_layout(self) -> Dict:
+        """The Saltelli rows: declared by the file's saltelli_* attributes (uamc run) or
+        detected from the parameter values. Returns a dict with layout (None if unknown),
+        rows (k + 2, N), names of the k inputs, source, and checks."""
+        tt, at = self.tt, self.camp.attrs
+        if "saltelli_n_base" in at and "saltelli_k" in at:
+            N, k = int(at["saltelli_n_base"]), int(at["saltelli_k"])
+            text = str(at.get("saltelli_layout", "sample-major"))
+            layout = "blocks" if text.strip().lower().startswith("block") else "interleaved"
+            rows = S.saltelli_rows_declared(tt.index, N, k, layout)
+            dims = self.camp.design_dims
+            names = dims if len(dims) == k else [f"u[{j}]" for j in range(k)]
+            # consistency check where a design dimension is itself a stored parameter:
+            # AB_j must carry B's value of it and A's value of every other such parameter
+            bad = []
+            full = np.all(rows >= 0, axis=0)
+            if full.any():
+                r = rows[:, full]
+                for j, nm in enumerate(names):
+                    if nm in tt.params:
+                        col = tt.params[nm]
+                        if not np.allclose(col[r[2 + j]], col[r[1]], equal_nan=True):
+                            bad.append(nm)
+            return {"layout": layout, "rows": rows, "names": names, "N": N, "k": k,
+                    "source": "declared by the file (saltelli_n_base, saltelli_k, "
+                              "saltelli_layout)", "layout_text": text,
+                    "inconsistent_inputs": bad}
+        n_total = int(at.get("n_trials", tt.n_rows_total) or tt.n_rows_total)
+        layout, rows = S.saltelli_rows(tt.index, tt.param_matrix(self.params), n_total)
+        if layout is None:
+            return {"layout": None, "reason": rows}
+        return {"layout": layout, "rows": rows, "names": list(self.params),
+                "N": int(rows.shape[1]), "k": len(self.params),
+                "source": "detected from the parameter values", "inconsistent_inputs": []}
 
     def sobol_html(self, salt) -> str:
         rep, tt = self.rep, self.tt
-        layout, rows = salt
-        if layout is None:
-            rep.summary["sobol"] = {"available": False, "reason": rows}
+        if salt["layout"] is None:
+            rep.summary["sobol"] = {"available": False, "reason": salt["reason"]}
             return (f"<h3>Sobol indices</h3><p class=\"warn\">The design attribute says "
-                    f"Saltelli, but the layout was not recognised: {esc(rows)}.</p>"
+                    f"Saltelli, but the layout was not recognised: {esc(salt['reason'])}.</p>"
                     f"<pre>{esc(S.SALTELLI_DOC)}</pre>")
-        d = len(self.params)
+        layout, rows, names = salt["layout"], salt["rows"], salt["names"]
+        d = len(names)
         N = rows.shape[1]
-        res = {"available": True, "layout": layout, "N_design": int(N), "parameters":
-               self.params, "n_boot": self.a.sobol_boot, "metrics": {}}
-        body = (f"<h3>Sobol indices</h3><p>Saltelli design, layout <code>{layout}</code>, "
-                f"N = {N} base samples × (d + 2 = {d + 2}). First order: Saltelli (2010); "
-                f"total: Jansen (1999); {int(round(100 * self.level))} % percentile-bootstrap "
-                f"CIs over the base samples ({self.a.sobol_boot} resamples). Base samples with "
-                f"a missing trial or a non-finite metric are left out.</p>")
+        res = {"available": True, "layout": layout, "source": salt["source"],
+               "N_design": int(N), "k": d, "parameters": names, "n_boot": self.a.sobol_boot,
+               "inconsistent_inputs": salt["inconsistent_inputs"], "metrics": {}}
+        body = (f"<h3>Sobol indices</h3><p>Saltelli design ({esc(salt['source'])}), layout "
+                f"<code>{layout}</code>, N = {N} base samples × (k + 2 = {d + 2}). First "
+                f"order: Saltelli (2010); total: Jansen (1999); "
+                f"{int(round(100 * self.level))} % percentile-bootstrap CIs over the base "
+                f"samples ({self.a.sobol_boot} resamples). Base samples with a missing trial "
+                f"or a non-finite metric are left out.</p>")
+        if salt["inconsistent_inputs"]:
+            body += (f'<p class="warn">The stored parameter values do not follow the declared '
+                     f'layout for: {esc(", ".join(salt["inconsistent_inputs"]))}.</p>')
         for i, m in enumerate(self.metrics):
             ok = rows >= 0
             vals = np.full(rows.shape, np.nan)
@@ -726,7 +768,7 @@ class CampaignReport:
         for m in res["metrics"]:
             hdr += [f"{esc(m)} S<sub>1</sub>", f"{esc(m)} S<sub>T</sub>"]
         trs = []
-        for j, p in enumerate(self.params):
+        for j, p in enumerate(names):
             r = [esc(p)]
             for m, si in res["metrics"].items():
                 r.append(f"{fmt(si['S1'][j])}<br><small>{fmt_ci(si['S1_ci'][j])}</small>")
@@ -752,7 +794,7 @@ class CampaignReport:
                        label="first order S₁" if k == "S1" else "total S_T")
             ax.set_ylabel(f"{m}\nSobol index")
             ax.set_xticks(x)
-            ax.set_xticklabels(self.params if ax is axes[-1, 0] else [""] * d, rotation=30,
+            ax.set_xticklabels(names if ax is axes[-1, 0] else [""] * d, rotation=30,
                                ha="right")
             ax.axhline(0, color="0.4", lw=0.7)
         ps.legend_above(axes[0, 0], ncol=2)

@@ -246,11 +246,14 @@ def prcc(X, y) -> Tuple[np.ndarray, np.ndarray]:
 # Sobol indices from a Saltelli design
 
 SALTELLI_LAYOUTS = ("blocks", "interleaved")
-SALTELLI_DOC = """Saltelli design with N base samples and d dispersed parameters, N (d + 2)
-trials. A and B are two independent N x d sample matrices; AB_i is A with column i taken
-from B. Two row layouts are recognised (detected from the parameter values):
-  blocks      (default): trial j = A_j, N + j = B_j, (2 + i) N + j = AB_i,j
-  interleaved          : trial j (d+2) = A_j, j (d+2) + 1 + i = AB_i,j, j (d+2) + d + 1 = B_j
+SALTELLI_DOC = """Saltelli design with N base samples and k inputs, N (k + 2) trials. A and
+B are two independent N x k sample matrices; AB_i is A with input i taken from B.
+When the file declares the design (root attributes saltelli_n_base, saltelli_k,
+saltelli_layout, as uamc run writes them), that is used, with the inputs named by the
+/trials attribute design_dims. Otherwise the layout is detected from the parameter values
+(k = the number of parameter columns); two row layouts are recognised:
+  interleaved (uamc, SALib): trial s (k+2) = A_s, s (k+2) + 1 + i = AB_i,s, s (k+2) + k + 1 = B_s
+  blocks                   : trial s = A_s, N + s = B_s, (2 + i) N + s = AB_i,s
 """
 
 
@@ -337,12 +340,27 @@ def saltelli_rows(trial_index: np.ndarray, P: np.ndarray, n_total: int,
     return None, "parameter values match neither the 'blocks' nor the 'interleaved' layout"
 
 
+def saltelli_rows_declared(trial_index: np.ndarray, n_base: int, k: int,
+                           layout: str = "interleaved") -> np.ndarray:
+    """Table rows of a Saltelli design whose size and layout the file declares (uamc writes
+    root attributes saltelli_n_base, saltelli_k and saltelli_layout; its layout is
+    sample-major = 'interleaved'). Returns (k + 2, N) row positions, -1 where a trial is
+    not available; row 2 + j is AB_j of design dimension j."""
+    n_total = int(n_base) * (int(k) + 2)
+    pos = np.full(n_total, -1, dtype=np.int64)
+    ti = np.asarray(trial_index, dtype=np.int64)
+    okt = (ti >= 0) & (ti < n_total)
+    pos[ti[okt]] = np.nonzero(okt)[0]
+    return pos[_layout_rows(layout, int(n_base), int(k))]
+
+
 def _sobol_stat(fA, fB, fAB, axis=-1):
     """Saltelli 2010 first-order and Jansen total indices, vectorised along ``axis``.
     fA, fB: (..., N); fAB: (d, ..., N). Returns (2, d, ...)."""
     var = np.var(np.concatenate([fA, fB], axis=axis), axis=axis)
-    s1 = np.mean(fB * (fAB - fA), axis=axis) / var
-    st = 0.5 * np.mean((fA - fAB) ** 2, axis=axis) / var
+    with np.errstate(invalid="ignore", divide="ignore"):  # a resample may be constant
+        s1 = np.mean(fB * (fAB - fA), axis=axis) / var
+        st = 0.5 * np.mean((fA - fAB) ** 2, axis=axis) / var
     return np.stack([s1, st])
 
 

@@ -21,39 +21,44 @@ import stats as S
 STR = h5py.string_dtype("utf-8")
 
 SCENARIO_YAML = """\
-name: {name}
+# uamc scenario, fully resolved (synthetic, in the layout of uamc's emit_scenario)
+name: "{name}"  # scenario name, recorded in every output
 vehicle:
-  mass: {mass}
-  inertia_B: [[0.03, 0, 0], [0, 0.03, 0], [0, 0, 0.05]]
-  thrust_min: 0
-  thrust_max: 60
-  torque_max: 5
+  mass: {mass}  # kg; UAV mass without the arm
+  inertia: [[0.03, 0, 0], [0, 0.03, 0], [0, 0, 0.05]]  # kg m²
+  thrust_min: 0  # N
+  thrust_max: 60  # N
+  torque_max: 5  # N m
   arm:
-    present: true
-    mount_B: [0, 0, 0]
-    links:
-      - mass: {m1}
-        length: 0.2
-        inertia: [7.508e-4, 7.533e-4, 0.0417e-4]
-        com_fraction: 0.5
-      - mass: {m2}
-        length: 0.3
-        inertia: [7.508e-4, 7.533e-4, 0.0417e-4]
-        com_fraction: 0.5
-      - mass: {m3}
-        length: 0.1
-        inertia: [1.667e-4, 1.667e-4, 1.667e-4]
-        com_fraction: 0.5
+    present: true  # simulate the 2-DoF arm
+    mount_b: [0, 0, 0]  # m
+    link1:
+      mass: {m1}  # kg
+      length: 0.2  # m
+      inertia: [0.0007508, 0.0007533, 0.00000417]  # kg m²
+      com_fraction: 0.5
+    link2:
+      mass: {m2}  # kg
+      length: 0.3  # m
+      inertia: [0.0007508, 0.0007533, 0.00000417]  # kg m²
+      com_fraction: 0.5
+    link3:
+      mass: {m3}  # kg
+      length: 0.1  # m
+      inertia: [0.0001667, 0.0001667, 0.0001667]  # kg m²
+      com_fraction: 0.5
 payload:
-  mass: 0.1
-  size: 0.1
+  mass: 0.1  # kg
+  size: 0.1  # m
 disturbance:
-  force_W: [0.3, 0.3, 0.3]
-  torque_B: [0, 0, 0]
+  force_w: [0.3, 0.3, 0.3]  # N
+  torque_b: [0, 0, 0]  # N m
 physics:
   plant: bullet
   integrator: rk4
-  dt: 0.0005
+  dt: 0.0005  # s
+  nominal:
+    lump_arm_mass: true
 controller:
   k1: 0.4
   k2: 0.5
@@ -64,8 +69,8 @@ reference:
 arm_motion:
   kind: sinusoid
 run:
-  duration: {duration}
-  log_period: {dt}
+  duration: {duration}  # s
+  log_period: {dt}  # s
 """
 
 CAMPAIGN_YAML = """\
@@ -77,8 +82,8 @@ seed: {seed}
 design: {design}
 dispersions:
   vehicle.mass: {{uniform: [1.12, 2.08]}}
-  disturbance.force_W: {{uniform: [-0.5, 0.5]}}
-  disturbance.torque_B: {{uniform: [-0.5, 0.5]}}
+  disturbance.force_w: {{uniform: [-0.5, 0.5]}}
+  disturbance.torque_b: {{uniform: [-0.5, 0.5]}}
 """
 
 
@@ -283,28 +288,28 @@ def write_trace(path: str, name: str = "figure8_moving_arm", duration: float = 2
 
 PARAMS = [  # (scenario path, unit, low, high)
     ("vehicle.mass", "kg", 1.12, 2.08),
-    ("vehicle.inertia_B[0][0]", "kg m^2", 0.018, 0.042),
-    ("vehicle.inertia_B[1][1]", "kg m^2", 0.018, 0.042),
-    ("vehicle.inertia_B[2][2]", "kg m^2", 0.03, 0.07),
-    ("disturbance.force_W[0]", "N", -0.5, 0.5),
-    ("disturbance.force_W[1]", "N", -0.5, 0.5),
-    ("disturbance.force_W[2]", "N", -0.5, 0.5),
-    ("disturbance.torque_B[0]", "N m", -0.5, 0.5),
-    ("disturbance.torque_B[1]", "N m", -0.5, 0.5),
-    ("disturbance.torque_B[2]", "N m", -0.5, 0.5),
-    ("vehicle.arm.links[0].mass", "kg", 0.07, 0.13),
-    ("vehicle.arm.links[1].mass", "kg", 0.07, 0.13),
-    ("vehicle.arm.links[0].length", "m", 0.17, 0.23),
-    ("vehicle.arm.links[1].length", "m", 0.255, 0.345),
-    ("initial.p_W[0]", "m", -2.5, -1.5),
+    ("vehicle.inertia[0][0]", "kg m^2", 0.018, 0.042),
+    ("vehicle.inertia[1][1]", "kg m^2", 0.018, 0.042),
+    ("vehicle.inertia[2][2]", "kg m^2", 0.03, 0.07),
+    ("disturbance.force_w[0]", "N", -0.5, 0.5),
+    ("disturbance.force_w[1]", "N", -0.5, 0.5),
+    ("disturbance.force_w[2]", "N", -0.5, 0.5),
+    ("disturbance.torque_b[0]", "N m", -0.5, 0.5),
+    ("disturbance.torque_b[1]", "N m", -0.5, 0.5),
+    ("disturbance.torque_b[2]", "N m", -0.5, 0.5),
+    ("vehicle.arm.link1.mass", "kg", 0.07, 0.13),
+    ("vehicle.arm.link2.mass", "kg", 0.07, 0.13),
+    ("vehicle.arm.link1.length", "m", 0.17, 0.23),
+    ("vehicle.arm.link2.length", "m", 0.255, 0.345),
+    ("initial.p_w[0]", "m", -2.5, -1.5),
 ]
 
 
 def campaign_metrics(P: np.ndarray, names: Sequence[str], rng, duration: float = 20.0,
                      scale: Optional[Dict[str, float]] = None, noise: float = 1.0):
-    """Metric table with known monotone dependences: rms_pos_err grows with force_W[0],
-    force_W[1] and the mass, rms_yaw_err with torque_B[2] and Jzz; a trial fails when
-    |torque_B[0..1]| is large (tilt_limit) or mass and force_W[0] are both large
+    """Metric table with known monotone dependences: rms_pos_err grows with force_w[0],
+    force_w[1] and the mass, rms_yaw_err with torque_b[2] and Jzz; a trial fails when
+    |torque_b[0..1]| is large (tilt_limit) or mass and force_w[0] are both large
     (singular_thrust)."""
     n = P.shape[0]
     col = {nm: P[:, i] for i, nm in enumerate(names)}
@@ -313,9 +318,9 @@ def campaign_metrics(P: np.ndarray, names: Sequence[str], rng, duration: float =
         return col.get(name, np.full(n, default))
 
     mass = c("vehicle.mass", 1.6)
-    fx, fy, fz = (c(f"disturbance.force_W[{i}]", 0.0) for i in range(3))
-    tx, ty, tz = (c(f"disturbance.torque_B[{i}]", 0.0) for i in range(3))
-    jzz = c("vehicle.inertia_B[2][2]", 0.05)
+    fx, fy, fz = (c(f"disturbance.force_w[{i}]", 0.0) for i in range(3))
+    tx, ty, tz = (c(f"disturbance.torque_b[{i}]", 0.0) for i in range(3))
+    jzz = c("vehicle.inertia[2][2]", 0.05)
     lf = lambda s: np.exp(s * rng.standard_normal(n))  # noqa: E731 (multiplicative noise)
     rms = (0.05 + 0.10 * (fx + 0.5) + 0.05 * (fy + 0.5) + 0.01 * (fz + 0.5)
            + 0.10 * (mass - 1.12)) * lf(0.1 * noise)
@@ -391,9 +396,13 @@ def write_campaign(path: str, n_trials: int = 400, n_params: int = 6, seed: int 
                    n_timeseries: int = 20, n_samples: int = 401, duration: float = 20.0,
                    n_not_run: int = 0, scale: Optional[Dict[str, float]] = None,
                    noise: float = 1.0, metric_seed: Optional[int] = None,
-                   with_timeseries: bool = True, name: str = "synthetic") -> str:
+                   with_timeseries: bool = True, name: str = "synthetic",
+                   declare_saltelli: bool = True, n_unknown_series: int = 0) -> str:
     """Write a synthetic ``uamc-campaign``. Trials [n - n_not_run, n) are left not run.
-    ``scale`` multiplies metrics (a paired 'other controller' with the same seed)."""
+    ``scale`` multiplies metrics (a paired 'other controller' with the same seed).
+    A Saltelli design is declared by root attributes as uamc run does (saltelli_n_base,
+    saltelli_k, saltelli_layout) unless ``declare_saltelli`` is False. ``n_unknown_series``
+    extra /timeseries rows have trial_index -1 (not yet known), as in a running campaign."""
     P, names, units = campaign_params(n_trials, n_params, seed, design, layout)
     rng = np.random.default_rng(seed + 1000 if metric_seed is None else metric_seed)
     metrics, outcome, ftime = campaign_metrics(P, names, rng, duration, scale, noise)
@@ -413,21 +422,35 @@ def write_campaign(path: str, n_trials: int = 400, n_params: int = 6, seed: int 
         f.attrs["wall_time_s"] = np.float64(12.5 + 0.01 * n_trials)
         f.attrs["threads"] = np.int64(2)
         f.attrs["ranks"] = np.int64(1)
+        f.attrs["shard_index"] = np.int64(0)
+        f.attrs["shard_count"] = np.int64(1)
+        if design == "saltelli" and declare_saltelli:
+            f.attrs["saltelli_n_base"] = np.int64(n_trials // (n_params + 2))
+            f.attrs["saltelli_k"] = np.int64(n_params)
+            f.attrs["saltelli_layout"] = (
+                "sample-major: row s*(k+2) is A, s*(k+2)+1+j is AB_j, s*(k+2)+k+1 is B"
+                if layout == "interleaved" else
+                "blocks: row s is A, N+s is B, (2+j)N+s is AB_j")
         src = CAMPAIGN_YAML.format(name=name, n=n_trials, seed=seed, design=design)
         _text(f, "campaign_source", src)
+        _text(f, "campaign_file", f"campaigns/{name}.yaml")
+        _text(f, "scenario_file", "scenarios/figure8_moving_arm.yaml")
+        _text(f, "scenario_source", "name: figure8_moving_arm\n")
         _text(f, "campaign_resolved", src + "resolved: true\n")
         _text(f, "base_scenario", SCENARIO_YAML.format(
             name="figure8_moving_arm", mass=1.6, m1=0.1, m2=0.1, m3=0.1,
             duration=duration, dt=0.01))
-        write_trial_table(f.create_group("trials"), P, names, metrics, outcome, ftime,
-                          status, units)
+        g = f.create_group("trials")
+        write_trial_table(g, P, names, metrics, outcome, ftime, status, units)
+        g.attrs["design_dims"] = np.array(names, dtype=object)
         if with_timeseries and n_timeseries > 0:
             done = np.nonzero(status == 1)[0]
             step = max(1, done.size // n_timeseries)
             sel = done[::step][:n_timeseries]
             ts = f.create_group("timeseries")
             ts.attrs["selection"] = f"every_nth={step}"
-            _ds(ts, "trial_index", sel.astype(np.int64), "1", "trials", dtype=np.int64)
+            _ds(ts, "trial_index", np.r_[sel, -np.ones(n_unknown_series, int)].astype(np.int64),
+                "1", "trial of each row (-1: not yet known)", dtype=np.int64)
             t = np.linspace(0.0, duration, n_samples)
             _ds(ts, "t", t, "s", "common time grid")
             K = sel.size
@@ -456,6 +479,9 @@ def write_campaign(path: str, n_trials: int = 400, n_params: int = 6, seed: int 
                 arr = np.array(arr, dtype=float)
                 after = t[None, :] > tf[:, None]
                 arr[after] = np.nan
+                if n_unknown_series:
+                    arr = np.concatenate([arr, np.full((n_unknown_series,) + arr.shape[1:],
+                                                       np.nan)])
                 _ds(ts, k, arr, unit, k, frame, "x,y,z" if arr.ndim == 3 else None,
                     compress=True)
     return path

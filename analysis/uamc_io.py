@@ -209,6 +209,7 @@ class TrialTable:
     metric_meta: Dict[str, Dict[str, str]] = field(default_factory=dict)
     n_rows_total: int = 0               # rows in the file (done or not)
     n_done: int = 0
+    attrs: Dict[str, Any] = field(default_factory=dict)  # attributes of the trials group
 
     def __len__(self) -> int:
         return int(self.index.size)
@@ -286,7 +287,8 @@ def load_trial_table(group, only_done: bool = True) -> TrialTable:
     return TrialTable(index=index[mask], outcome=outcome[mask].astype(np.int64),
                       failure_time=ftime[mask], params=params, metrics=metrics,
                       outcome_names=list(names), param_meta=pmeta, metric_meta=mmeta,
-                      n_rows_total=n, n_done=int(np.count_nonzero(status == 1)))
+                      n_rows_total=n, n_done=int(np.count_nonzero(status == 1)),
+                      attrs=attrs_dict(group))
 
 
 # ----------------------------------------------------------------------------------------
@@ -310,10 +312,19 @@ class Campaign:
     base_scenario: str
     trials: TrialTable
     timeseries: Optional[CampaignTimeseries]
+    texts: Dict[str, str] = field(default_factory=dict)  # campaign_file, scenario_source, ...
 
     @property
     def design(self) -> str:
         return str(self.attrs.get("design", ""))
+
+    @property
+    def design_dims(self) -> List[str]:
+        """Names of the design's u-dimensions (/trials attribute design_dims), if stored."""
+        d = self.trials.attrs.get("design_dims")
+        if d is None:
+            return []
+        return _names_attr(d) if not isinstance(d, list) else [str(x) for x in d]
 
 
 def _load_campaign_timeseries(g) -> Optional[CampaignTimeseries]:
@@ -334,6 +345,10 @@ def _load_campaign_timeseries(g) -> Optional[CampaignTimeseries]:
     if ti is None:
         k = next(iter(signals.values())).shape[0] if signals else 0
         ti = np.arange(k, dtype=np.int64)
+    keep = ti >= 0  # uamc writes -1 for rows whose trial is not known yet
+    if not np.all(keep):
+        ti = ti[keep]
+        signals = {k: v[keep] for k, v in signals.items()}
     sel = str(_to_py(g.attrs.get("selection", "")))
     return CampaignTimeseries(trial_index=ti, t=t, signals=signals, selection=sel,
                               signal_meta=meta)
@@ -352,7 +367,9 @@ def load_campaign(path: str, only_done: bool = True) -> Campaign:
                         campaign_source=_read_text(f, "campaign_source") or "",
                         campaign_resolved=_read_text(f, "campaign_resolved") or "",
                         base_scenario=_read_text(f, "base_scenario") or "",
-                        trials=load_trial_table(f["trials"], only_done), timeseries=ts)
+                        trials=load_trial_table(f["trials"], only_done), timeseries=ts,
+                        texts={k: _read_text(f, k) for k in ("campaign_file", "scenario_source",
+                                                            "scenario_file") if k in f})
 
 
 # ----------------------------------------------------------------------------------------
@@ -772,6 +789,9 @@ def scenario_facts(text: str) -> ScenarioFacts:
         links = arm.get("links", [])
         if isinstance(links, dict):  # links: {link1: {...}, ...}
             links = list(links.values())
+        if not links:  # uamc's resolved scenarios: arm.link1, arm.link2, arm.link3
+            links = [arm[k] for k in sorted(arm) if re.fullmatch(r"link_?\d+", str(k))
+                     and isinstance(arm[k], dict)]
         if isinstance(links, list):
             for li in links:
                 m = num(li.get("mass")) if isinstance(li, dict) else None

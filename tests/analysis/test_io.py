@@ -16,7 +16,7 @@ def test_trace_reader_returns_every_signal_metric_and_outcome(files):
     assert tr.signal_meta["p"]["unit"] == "m" and tr.signal_meta["p"]["frame"] == "W"
     assert set(io.METRIC_UNITS) <= set(tr.metrics)
     assert tr.outcome == 0 and tr.outcome_name == "success" and tr.succeeded
-    assert "name: figure8_moving_arm" in tr.scenario
+    assert 'name: "figure8_moving_arm"' in tr.scenario
 
 
 def test_failed_trace_carries_reason_and_time(files):
@@ -46,7 +46,11 @@ def test_campaign_reader_keeps_only_completed_rows(files):
     assert t.outcome_names[:3] == ["success", "non_finite_state", "tilt_limit"]
     assert t.metric_unit("rms_pos_err") == "m" and t.param_unit("vehicle.mass") == "kg"
     assert c.attrs["seed"] == 1 and c.design == "monte_carlo"
+    # 20 stored trials; the 3 rows with trial_index -1 (not yet known) are dropped
     assert c.timeseries is not None and c.timeseries.signals["pos_err"].shape[0] == 20
+    assert np.all(c.timeseries.trial_index >= 0)
+    assert c.design_dims == list(t.params) or set(c.design_dims) == set(t.params)
+    assert c.texts["campaign_file"] == "campaigns/synthetic.yaml"
     every = io.load_campaign(files["campaign"], only_done=False).trials
     assert len(every) == 400 and np.all(every.outcome[385:] == 8)
 
@@ -136,3 +140,12 @@ def test_true_a_is_one_over_vehicle_plus_link_masses():
     assert nominal.total_mass == pytest.approx(1.8)
     assert io.scenario_facts("").a_true is None
     assert io.scenario_facts("not: [valid").a_true is None
+
+
+def test_scenario_facts_read_uamcs_link1_link2_link3_layout():
+    text = synthetic.SCENARIO_YAML.format(name="x", mass=1.7, m1=0.1, m2=0.2, m3=0.05,
+                                          duration=5, dt=0.01)
+    f = io.scenario_facts(text)
+    assert f.name == "x" and f.link_masses == [0.1, 0.2, 0.05]
+    assert f.total_mass == pytest.approx(2.05)
+    assert io.parse_simple_yaml(text)["vehicle"]["arm"]["link2"]["mass"] == 0.2

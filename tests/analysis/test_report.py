@@ -142,8 +142,8 @@ def test_campaign_sensitivity_finds_the_parameters_the_metric_depends_on(files,
         assert sens["prcc"]["rms_pos_err"]["r"][name] == pytest.approx(r[j])
         assert sens["prcc"]["rms_pos_err"]["p"][name] == pytest.approx(p[j])
     top = sens["top3_by_abs_prcc"]["rms_pos_err"]
-    assert {"disturbance.force_W[0]", "vehicle.mass"} <= set(top)
-    assert sens["prcc"]["rms_pos_err"]["p"]["vehicle.inertia_B[1][1]"] > 1e-3
+    assert {"disturbance.force_w[0]", "vehicle.mass"} <= set(top)
+    assert sens["prcc"]["rms_pos_err"]["p"]["vehicle.inertia[1][1]"] > 1e-3
     assert "failed" in sens["metrics"]
     assert 'class="heat"' in html
 
@@ -193,12 +193,13 @@ def test_saltelli_campaign_report_has_sobol_indices(files, tmp_path_factory):
     _, s, html = build(tmp_path_factory, files["saltelli"])
     so = s["sobol"]
     assert so["available"] and so["layout"] == "interleaved" and so["N_design"] == 128
-    t = io.load_campaign(files["saltelli"]).trials
-    assert so["parameters"] == list(t.params)
+    c = io.load_campaign(files["saltelli"])
+    t = c.trials
+    assert so["source"].startswith("declared") and so["parameters"] == c.design_dims
     si = so["metrics"]["rms_pos_err"]
     assert len(si["S1"]) == len(si["ST"]) == 6 and si["N"] == 128
-    # recompute from the design rows
-    lay, rows = S.saltelli_rows(t.index, t.param_matrix(), 8 * 128)
+    # recompute from the declared sample-major rows
+    rows = S.saltelli_rows_declared(t.index, 128, 6, "interleaved")
     y = t.metrics["rms_pos_err"]
     ref = S.sobol_indices(y[rows[0]], y[rows[1]], y[rows[2:]].T, n_boot=200,
                           seed=0 + 31 * report.ordered_metrics(t.metrics).index("rms_pos_err"))
@@ -208,6 +209,35 @@ def test_saltelli_campaign_report_has_sobol_indices(files, tmp_path_factory):
     assert s["sensitivity"]["n"] == 2 * 128
     assert "Sobol indices" in html and "fig_sobol" in html
     check_figures(s, html)
+
+
+def test_saltelli_layout_is_detected_from_values_when_the_file_does_not_declare_it(
+        files, tmp_path_factory):
+    _, s, _ = build(tmp_path_factory, files["saltelli_undeclared"])
+    so = s["sobol"]
+    assert so["available"] and so["layout"] == "blocks" and so["N_design"] == 64
+    assert so["source"] == "detected from the parameter values"
+
+
+def test_declared_saltelli_with_more_parameter_columns_than_inputs(files, tmp_path_factory,
+                                                                   tmp_path):
+    # uamc's inertia dispersion: 6 design dimensions drive 6 inertia entries, so the stored
+    # parameter columns are not the inputs; the declared attributes must be used.
+    import shutil
+    import h5py
+    p = str(tmp_path / "salt_extra.h5")
+    shutil.copy(files["saltelli"], p)
+    with h5py.File(p, "a") as f:
+        a = f["trials/params/vehicle.mass"][()]
+        b = f["trials/params/disturbance.force_w[0]"][()]
+        d = f.create_dataset("trials/params/vehicle.inertia[0][1]", data=0.01 * a * b)
+        d.attrs["unit"] = "kg m^2"
+    _, s, _ = build(tmp_path_factory, p)
+    so = s["sobol"]
+    assert so["available"] and so["k"] == 6 and so["layout"] == "interleaved"
+    assert "vehicle.inertia[0][1]" not in so["parameters"]
+    assert so["inconsistent_inputs"] == []
+    assert len(s["sensitivity"]["parameters"]) == 7
 
 
 def test_tune_report_end_to_end(files, tmp_path_factory):

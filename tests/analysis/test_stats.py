@@ -245,6 +245,23 @@ def test_saltelli_layout_is_found_whatever_the_column_order_and_with_missing_tri
         assert diff.tolist() == [c == j for c in range(d)]
 
 
+def test_declared_saltelli_rows_follow_uamcs_sample_major_layout():
+    N, k = 5, 3
+    idx = np.arange(N * (k + 2))
+    rows = S.saltelli_rows_declared(idx, N, k, "interleaved")
+    s = np.arange(N)
+    assert rows[0].tolist() == (s * (k + 2)).tolist()              # A_s
+    assert rows[1].tolist() == (s * (k + 2) + k + 1).tolist()      # B_s
+    for j in range(k):
+        assert rows[2 + j].tolist() == (s * (k + 2) + 1 + j).tolist()  # AB_j,s
+    part = S.saltelli_rows_declared(idx[idx != 7], N, k, "interleaved")
+    assert (part == -1).sum() == 1 and part[2 + 1, 1] == -1        # trial 7 = AB_1 of s = 1
+    # the same indices as the layout of saltelli_design()
+    A = np.arange(N * k, dtype=float).reshape(N, k)
+    P = S.saltelli_design(A, A + 100, "interleaved")
+    assert np.array_equal(P[rows[1]], A + 100) and np.array_equal(P[rows[0]], A)
+
+
 def test_saltelli_layout_not_recognised_for_a_plain_monte_carlo_table():
     P = np.random.default_rng(0).uniform(size=(50, 3))
     lay, reason = S.saltelli_rows(np.arange(50), P, 50)
