@@ -5,3 +5,9 @@ add_library(uamc_sampling STATIC sampling.cpp distributions.cpp)
 target_include_directories(uamc_sampling PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(uamc_sampling PUBLIC uamc_common Eigen3::Eigen
                                     PRIVATE Boost::headers uamc_warnings)
+
+# uamc_campaign: the campaign engine and the glue between sim, config and storage
+# (trace files, campaign result files, resume, replay, merge).
+add_library(uamc_campaign STATIC output_file.cpp trace_file.cpp campaign.cpp runner.cpp)
+target_link_libraries(uamc_campaign PUBLIC uamc_sim uamc_config uamc_storage uamc_sampling OpenMP::OpenMP_CXX
+                                    PRIVATE uamc_warnings)

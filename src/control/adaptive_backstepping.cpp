@@ -29,6 +29,27 @@ AbcState AbcState::operator*(double c) const {
   return r;
 }
 
+void AbcState::pack(double* o) const {
+  o[0] = u;
+  o[1] = a_hat;
+  for (int i = 0; i < 3; ++i) o[2 + i] = d_f_hat(i);
+  for (int i = 0; i < 6; ++i) o[5 + i] = J_v_hat(i);
+  for (int i = 0; i < 3; ++i) o[11 + i] = d_tau_hat(i);
+  for (int i = 0; i < 3; ++i) o[14 + i] = w_d_filt(i);
+  o[17] = o[18] = o[19] = 0.0;  // spare
+}
+
+AbcState AbcState::unpack(const double* in) {
+  AbcState s;
+  s.u = in[0];
+  s.a_hat = in[1];
+  for (int i = 0; i < 3; ++i) s.d_f_hat(i) = in[2 + i];
+  for (int i = 0; i < 6; ++i) s.J_v_hat(i) = in[5 + i];
+  for (int i = 0; i < 3; ++i) s.d_tau_hat(i) = in[11 + i];
+  for (int i = 0; i < 3; ++i) s.w_d_filt(i) = in[14 + i];
+  return s;
+}
+
 namespace {
 
 template <class T>
@@ -245,9 +266,28 @@ ControlCommand AdaptiveBacksteppingController::update(const MeasuredState& x, co
   tel_.w_d_dot_B = ev.w_d_dot;
   tel_.a_hat_at_bound = ev.a_hat_at_bound;
   if (ev.fault != ControllerFault::kNone && fault_ == ControllerFault::kNone) fault_ = ev.fault;
-  // Explicit Euler over the controller period with the measurement held (zero-order hold).
-  s_ += ev.dot * dt;
-  if (k_.project_a_hat) s_.a_hat = std::clamp(s_.a_hat, k_.a_min, k_.a_max);
+  // Classical RK4 over the controller period with the measurement and reference held
+  // (zero-order hold). The adaptation is stiff: linearised about hover, â relaxes with rate
+  // λ (k1 + k2) u² ≈ 1000 1/s for Table 3's gains, so explicit Euler at a 0.5 ms period is
+  // at the edge of accuracy (the figure-8 error at 20 s was 0.41 m against 0.037 m for the
+  // continuous law); RK4 resolves it at that period (see README, "Controller integration").
+  const TrueParameters* o = has_oracle_ ? &oracle_ : nullptr;
+  auto clampa = [&](AbcState s) {
+    if (k_.project_a_hat) s.a_hat = std::clamp(s.a_hat, k_.a_min, k_.a_max);
+    return s;
+  };
+  AbcState s2 = s_, s3 = s_, s4 = s_;
+  s2 += ev.dot * (dt / 2);
+  const AbcState d2 = evaluate_abc(k_, clampa(s2), x, r, o).dot;
+  s3 += d2 * (dt / 2);
+  const AbcState d3 = evaluate_abc(k_, clampa(s3), x, r, o).dot;
+  s4 += d3 * dt;
+  const AbcState d4 = evaluate_abc(k_, clampa(s4), x, r, o).dot;
+  s_ += ev.dot * (dt / 6);
+  s_ += d2 * (dt / 3);
+  s_ += d3 * (dt / 3);
+  s_ += d4 * (dt / 6);
+  s_ = clampa(s_);
   return ev.cmd;
 }
 

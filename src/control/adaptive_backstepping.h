@@ -39,6 +39,10 @@ struct AbcState {
 
   AbcState& operator+=(const AbcState& o);
   AbcState operator*(double s) const;
+
+  static constexpr int kSize = 20;  // doubles in pack()/unpack() order
+  void pack(double* out) const;
+  static AbcState unpack(const double* in);
 };
 
 /// Everything the law computes at one instant: the command, the state derivative, and the

@@ -15,6 +15,10 @@ class JointPid {
   void reset() { integral_.setZero(); }
   /// Torques for the current joint state; advances the integral by dt.
   Vec2 update(const Vec2& alpha, const Vec2& alpha_dot, const ArmRefSample& ref, double dt);
+  /// The same law as a pure function of an explicit integral state; `integral_dot`
+  /// receives its derivative (zero while saturated: anti-windup).
+  Vec2 torque(const Vec2& alpha, const Vec2& alpha_dot, const ArmRefSample& ref, const Vec2& integral,
+              Vec2* integral_dot) const;
 
  private:
   JointControlParams p_;

@@ -133,7 +133,13 @@ struct ControllerParams {
   Vec3 d_tau_hat0 = Vec3::Zero();
   double u0 = -1.0;  // initial thrust state, N; negative = hover for the estimate, g / a_hat0
 
-  double dt = 0.0005;  // controller period, s (zero-order hold between updates)
+  // Discretisation. sampled = false and dt equal to the physics step: the law is evaluated at
+  // every stage of the plant's integrator and its states are integrated with the plant's
+  // (the continuous-time closed loop of the theorems). sampled = true, or dt a multiple of
+  // the physics step: a sampled-data controller, zero-order hold between updates, its states
+  // integrated by RK4 over each period with the measurement held.
+  bool sampled = false;
+  double dt = 0.0005;  // controller period, s
 
   // Singularity guards: fail the trial when |cos φ|, |cos θ| or â u fall below these.
   double min_cos_tilt = 0.05;

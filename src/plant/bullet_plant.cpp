@@ -160,6 +160,50 @@ struct BulletPlant::Impl {
     mb->clearForcesAndTorques();
   }
 
+  // The PlantState (project frames) of a stage state.
+  PlantState stage_state(const State& s, double t_stage) const {
+    PlantState o;
+    o.t = t_stage;
+    o.p_W = s.p;
+    o.v_W = s.v;
+    o.R_WB = as_quat(s.q).normalized().toRotationMatrix() * R_PB;
+    o.w_B = o.R_WB.transpose() * s.w;
+    o.alpha = s.a;
+    o.alpha_dot = s.ad;
+    return o;
+  }
+
+  void step_coupled_rk4(StageController& c, double* xc, double h) {
+    using Xc = std::array<double, StageController::kMaxStates>;
+    const int n = c.num_states();
+    const State y0 = y;
+    Xc x0{}, xs{}, k1x{}, k2x{}, k3x{}, k4x{};
+    std::copy(xc, xc + n, x0.begin());
+    auto stage = [&](int i, const State& s, double dt_off, const Xc& x, Xc& kx) {
+      const PlantInput in = c.evaluate(i, t + dt_off, stage_state(s, t + dt_off), x.data(), kx.data());
+      return eval(s, in);
+    };
+    auto xadd = [&](const Xc& k, double a) {
+      for (int j = 0; j < n; ++j) xs[j] = x0[j] + a * k[j];
+      return xs;
+    };
+    const Deriv k1 = stage(0, y0, 0.0, x0, k1x);
+    const Deriv k2 = stage(1, add(y0, 0.5 * h, k1), 0.5 * h, xadd(k1x, 0.5 * h), k2x);
+    const Deriv k3 = stage(2, add(y0, 0.5 * h, k2), 0.5 * h, xadd(k2x, 0.5 * h), k3x);
+    const Deriv k4 = stage(3, add(y0, h, k3), h, xadd(k3x, h), k4x);
+    const double cc = h / 6.0;
+    y.p = y0.p + cc * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
+    y.q = y0.q + cc * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
+    y.v = y0.v + cc * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+    y.w = y0.w + cc * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
+    y.a = y0.a + cc * (k1.da + 2.0 * k2.da + 2.0 * k3.da + k4.da);
+    y.ad = y0.ad + cc * (k1.dad + 2.0 * k2.dad + 2.0 * k3.dad + k4.dad);
+    y.q.normalize();
+    for (int j = 0; j < n; ++j) xc[j] = x0[j] + cc * (k1x[j] + 2.0 * k2x[j] + 2.0 * k3x[j] + k4x[j]);
+    load(y);
+    mb->clearForcesAndTorques();
+  }
+
   void step_semi_implicit(const PlantInput& in, double h) {
     apply_forces(as_quat(y.q).toRotationMatrix(), in);
     // v⁺ = v + h a(q, v)  (Bullet clamps to ±maxCoordinateVelocity, set to "no limit").
@@ -220,6 +264,19 @@ void BulletPlant::step(const PlantInput& in, double dt) {
     d.step_rk4(in, dt);
   else
     d.step_semi_implicit(in, dt);
+  d.t += dt;
+}
+
+void BulletPlant::step_coupled(StageController& c, double* xc, double dt) {
+  Impl& d = *impl_;
+  if (d.integrator == BulletIntegrator::kRk4) {
+    d.step_coupled_rk4(c, xc, dt);
+  } else {
+    std::array<double, StageController::kMaxStates> xdot{};
+    const PlantInput in = c.evaluate(0, d.t, d.stage_state(d.y, d.t), xc, xdot.data());
+    d.step_semi_implicit(in, dt);
+    for (int j = 0; j < c.num_states(); ++j) xc[j] += dt * xdot[j];
+  }
   d.t += dt;
 }
 

@@ -1,5 +1,7 @@
 #include "plant/nominal_plant.h"
 
+#include <array>
+
 #include <Eigen/LU>
 
 #include "common/math.h"
@@ -68,6 +70,48 @@ void NominalPlant::step(const PlantInput& in, double h) {
   x_.v = x0.v + c * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
   x_.R = orthonormalize(x0.R + c * (k1.R + 2.0 * k2.R + 2.0 * k3.R + k4.R));
   x_.w = x0.w + c * (k1.w + 2.0 * k2.w + 2.0 * k3.w + k4.w);
+  t_ += h;
+}
+
+void NominalPlant::step_coupled(StageController& c, double* xc, double h) {
+  using Xc = std::array<double, StageController::kMaxStates>;
+  const int n = c.num_states();
+  auto add = [](const State& y, double a, const State& k) {
+    State r;
+    r.p = y.p + a * k.p;
+    r.v = y.v + a * k.v;
+    r.R = y.R + a * k.R;
+    r.w = y.w + a * k.w;
+    return r;
+  };
+  const State x0 = x_;
+  Xc c0{}, cs{}, k1x{}, k2x{}, k3x{}, k4x{};
+  std::copy(xc, xc + n, c0.begin());
+  auto stage = [&](int i, const State& s, double off, const Xc& x, Xc& kx) {
+    PlantState ps;
+    ps.t = t_ + off;
+    ps.p_W = s.p;
+    ps.v_W = s.v;
+    ps.R_WB = s.R;
+    ps.w_B = s.w;
+    ps.alpha = alpha0_;
+    const PlantInput in = c.evaluate(i, t_ + off, ps, x.data(), kx.data());
+    return deriv(s, in);
+  };
+  auto xadd = [&](const Xc& k, double a) {
+    for (int j = 0; j < n; ++j) cs[j] = c0[j] + a * k[j];
+    return cs;
+  };
+  const State k1 = stage(0, x0, 0.0, c0, k1x);
+  const State k2 = stage(1, add(x0, 0.5 * h, k1), 0.5 * h, xadd(k1x, 0.5 * h), k2x);
+  const State k3 = stage(2, add(x0, 0.5 * h, k2), 0.5 * h, xadd(k2x, 0.5 * h), k3x);
+  const State k4 = stage(3, add(x0, h, k3), h, xadd(k3x, h), k4x);
+  const double cc = h / 6.0;
+  x_.p = x0.p + cc * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
+  x_.v = x0.v + cc * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
+  x_.R = orthonormalize(x0.R + cc * (k1.R + 2.0 * k2.R + 2.0 * k3.R + k4.R));
+  x_.w = x0.w + cc * (k1.w + 2.0 * k2.w + 2.0 * k3.w + k4.w);
+  for (int j = 0; j < n; ++j) xc[j] = c0[j] + cc * (k1x[j] + 2.0 * k2x[j] + 2.0 * k3x[j] + k4x[j]);
   t_ += h;
 }
 

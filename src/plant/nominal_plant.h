@@ -47,6 +47,7 @@ class NominalPlant final : public Plant {
 
   void reset(const Scenario& scenario, const Vec2& alpha0, const Vec2& alpha_dot0) override;
   void step(const PlantInput& in, double dt) override;
+  void step_coupled(StageController& c, double* xc, double dt) override;
   PlantState state() const override;
   void set_payload_attached(bool attached) override;
   PlantInvariants invariants() const override;

@@ -40,6 +40,20 @@ struct PlantInvariants {
   double total_mass = 0.0;
 };
 
+/// A controller evaluated at every stage of the plant's integrator, whose own states are
+/// integrated together with the plant's: the continuous-time closed loop of the paper's
+/// theorems (no zero-order hold). The plant does not know what the controller is.
+class StageController {
+ public:
+  static constexpr int kMaxStates = 32;
+  virtual ~StageController() = default;
+  virtual int num_states() const = 0;
+  /// Inputs at stage time `t` for the plant stage state `s` and controller stage state
+  /// `xc`; writes the controller state derivative to `xc_dot`. `stage` is 0 for the first
+  /// evaluation of a step (the state at the start of the step).
+  virtual PlantInput evaluate(int stage, double t, const PlantState& s, const double* xc, double* xc_dot) = 0;
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -48,6 +62,10 @@ class Plant {
   virtual void reset(const Scenario& scenario, const Vec2& alpha0, const Vec2& alpha_dot0) = 0;
   /// Advances by dt with inputs held constant.
   virtual void step(const PlantInput& in, double dt) = 0;
+  /// Advances plant and controller together by dt: the controller is evaluated at each
+  /// stage of the integrator (four for RK4, one for semi-implicit Euler, whose controller
+  /// states then take an explicit Euler step). `xc` holds c.num_states() values.
+  virtual void step_coupled(StageController& c, double* xc, double dt) = 0;
   virtual PlantState state() const = 0;
   /// Attaches (true) or releases (false) the payload at the end effector.
   virtual void set_payload_attached(bool attached) = 0;

@@ -86,7 +86,90 @@ void reference_scales(const Scenario& sc, double& p_scale, double& psi_scale) {
 
 }  // namespace
 
-TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink) {
+namespace {
+
+/// The continuous-time loop: the adaptive law and the arm joint loop evaluated at every
+/// integrator stage, their states (AbcState, then the two PID integrals) integrated with
+/// the plant's. Stage 0 of each step is evaluated once, before the step, for logging,
+/// metrics and limits; the plant's own stage-0 call returns that cached result.
+class CoupledLoop final : public StageController {
+ public:
+  static constexpr int kN = AbcState::kSize + 2;
+  CoupledLoop(const Scenario& sc, const TrueParameters* oracle) : sc_(sc), oracle_(oracle), pid_(sc.joints) {}
+  int num_states() const override { return kN; }
+
+  PlantInput evaluate(int stage, double t, const PlantState& s, const double* xc, double* xc_dot) override {
+    if (stage == 0 && cached_) {
+      cached_ = false;
+      std::copy(dot0_, dot0_ + kN, xc_dot);
+      return in0_;
+    }
+    AbcState cs = AbcState::unpack(xc);
+    const ControllerParams& k = sc_.controller;
+    if (k.project_a_hat) cs.a_hat = std::clamp(cs.a_hat, k.a_min, k.a_max);
+    const RefSample r = evaluate_reference(sc_.reference, t);
+    const ArmRefSample ar = evaluate_arm_reference(sc_.arm_motion, sc_.reference, t);
+    const MeasuredState meas{t, s.p_W, s.v_W, s.R_WB, s.w_B};
+    const AbcEvaluation ev = evaluate_abc(k, cs, meas, r, oracle_);
+    if (ev.fault != ControllerFault::kNone && fault == ControllerFault::kNone) {
+      fault = ev.fault;
+      fault_time = t;
+    }
+    PlantInput in = base_input;
+    in.u = std::clamp(ev.cmd.u, sc_.vehicle.thrust_min, sc_.vehicle.thrust_max);
+    in.tau_B = ev.cmd.tau_B.cwiseMax(-sc_.vehicle.torque_max).cwiseMin(sc_.vehicle.torque_max);
+    ev.dot.pack(xc_dot);
+    if (sc_.vehicle.arm.present) {
+      Vec2 idot;
+      in.joint_torque = pid_.torque(s.alpha, s.alpha_dot, ar, Vec2(xc[AbcState::kSize], xc[AbcState::kSize + 1]), &idot);
+      xc_dot[AbcState::kSize] = idot(0);
+      xc_dot[AbcState::kSize + 1] = idot(1);
+    } else {
+      in.joint_torque.setZero();
+      xc_dot[AbcState::kSize] = xc_dot[AbcState::kSize + 1] = 0.0;
+    }
+    if (stage == 0) {
+      ev0 = ev;
+      state0 = cs;
+      u_cmd0 = ev.cmd.u;
+    }
+    return in;
+  }
+
+  /// Evaluates stage 0 at the start of a step and caches it for the plant's first call.
+  const PlantInput& prepare(double t, const PlantState& s, const double* xc) {
+    cached_ = false;
+    in0_ = evaluate(0, t, s, xc, dot0_);
+    cached_ = true;
+    return in0_;
+  }
+
+  PlantInput base_input;  // disturbances
+  AbcEvaluation ev0;
+  AbcState state0;
+  double u_cmd0 = 0;
+  ControllerFault fault = ControllerFault::kNone;
+  double fault_time = 0;
+  void set_oracle(const TrueParameters* o) { oracle_ = o; }
+
+ private:
+  const Scenario& sc_;
+  const TrueParameters* oracle_;
+  JointPid pid_;
+  bool cached_ = false;
+  PlantInput in0_;
+  double dot0_[kN] = {};
+};
+
+Outcome outcome_of(ControllerFault f) {
+  return f == ControllerFault::kSingularAttitude ? Outcome::kSingularAttitude
+         : f == ControllerFault::kSingularThrust ? Outcome::kSingularThrust
+                                                 : Outcome::kControllerNonFinite;
+}
+
+}  // namespace
+
+TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::atomic<bool>* cancel) {
   std::unique_ptr<Plant>& slot = sc.physics.plant == PlantKind::kBullet ? bullet_ : nominal_;
   if (!slot) slot = make_plant(sc.physics.plant);
   Plant& plant = *slot;
@@ -94,6 +177,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink) {
   const double dt = sc.physics.dt;
   const long n_steps = std::lround(sc.run.duration / dt);
   const long ctrl_every = std::max(1L, std::lround(sc.controller.dt / dt));
+  const bool coupled = !sc.controller.sampled && ctrl_every == 1;
   const double dt_ctrl = ctrl_every * dt;
   const long log_every = sc.run.log_period <= 0 ? 1 : std::max(1L, std::lround(sc.run.log_period / dt));
 
@@ -104,10 +188,13 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink) {
   bool attached = payload_attached(sc.reference, 0.0);
   plant.set_payload_attached(attached);
 
-  AdaptiveBacksteppingController ctrl(sc.controller);
+  const bool exact = sc.controller.omega_d_dot == OmegaDotMode::kExact;
   TrueParameters truth = scenario_truth(sc, attached);
-  if (sc.controller.omega_d_dot == OmegaDotMode::kExact) ctrl.set_oracle(truth);
+  AdaptiveBacksteppingController ctrl(sc.controller);  // sampled-data mode
+  if (exact) ctrl.set_oracle(truth);
   JointPid joints(sc.joints);
+  CoupledLoop loop(sc, exact ? &truth : nullptr);
+  double xc[CoupledLoop::kN] = {};
 
   double p_scale, psi_scale;
   reference_scales(sc, p_scale, psi_scale);
@@ -127,11 +214,20 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink) {
     res.outcome.time = t;
     res.outcome.reason = std::move(why);
   };
+  auto fault_text = [](Outcome o, double t, const AbcState& cs, const Mat3& R) {
+    std::ostringstream os;
+    os << outcome_name(o) << " at t = " << t << " s (a_hat u = " << cs.a_hat * cs.u << " m/s^2, tilt "
+       << tilt_angle(R) << " rad)";
+    return os.str();
+  };
 
   ControlCommand cmd;
   PlantInput in;
   in.force_ext_W = sc.disturbance.force_W;
   in.torque_ext_B = sc.disturbance.torque_B;
+  loop.base_input = in;
+  ControllerTelemetry tel;
+  AbcState cs;  // controller state at t (for V)
   double bound_time = 0;
   double t = 0;
   long i = 0;
@@ -147,32 +243,56 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink) {
       attached = now_attached;
       plant.set_payload_attached(attached);
       truth = scenario_truth(sc, attached);
-      if (sc.controller.omega_d_dot == OmegaDotMode::kExact) ctrl.set_oracle(truth);
+      if (exact) ctrl.set_oracle(truth);
     }
     const RefSample r = evaluate_reference(sc.reference, t);
     const ArmRefSample ar = evaluate_arm_reference(sc.arm_motion, sc.reference, t);
     const MeasuredState meas{t, st.p_W, st.v_W, st.R_WB, st.w_B};
-    if (i % ctrl_every == 0) {
-      if (i == 0) ctrl.reset(meas, r);
-      cmd = ctrl.update(meas, r, dt_ctrl);
-      const ControllerFault f = ctrl.fault();
-      if (f != ControllerFault::kNone) {
-        const Outcome o = f == ControllerFault::kSingularAttitude ? Outcome::kSingularAttitude
-                          : f == ControllerFault::kSingularThrust ? Outcome::kSingularThrust
-                                                                  : Outcome::kControllerNonFinite;
-        std::ostringstream os;
-        os << outcome_name(o) << " at t = " << t << " s (a_hat u = " << ctrl.state().a_hat * ctrl.state().u
-           << " m/s^2, tilt " << tilt_angle(st.R_WB) << " rad)";
-        fail(o, t, os.str());
+    double u_cmd = 0;
+    if (coupled) {
+      if (i == 0) {
+        initial_abc_state(sc.controller, meas, r).pack(xc);
+        xc[AbcState::kSize] = xc[AbcState::kSize + 1] = 0.0;
+      }
+      in = loop.prepare(t, st, xc);
+      if (loop.fault != ControllerFault::kNone) {
+        const Outcome o = outcome_of(loop.fault);
+        fail(o, t, fault_text(o, t, loop.state0, st.R_WB));
         break;
       }
+      const AbcEvaluation& ev = loop.ev0;
+      cs = loop.state0;
+      u_cmd = loop.u_cmd0;
+      tel.a_hat = cs.a_hat;
+      tel.d_f_hat = cs.d_f_hat;
+      tel.d_tau_hat = cs.d_tau_hat;
+      tel.J_v_hat = cs.J_v_hat;
+      tel.z1 = ev.z1;
+      tel.z2 = ev.z2;
+      tel.z3 = ev.z3;
+      tel.z4 = ev.z4;
+      tel.z_psi = ev.z_psi;
+      tel.w_d_B = ev.w_d;
+      tel.w_d_dot_B = ev.w_d_dot;
+      tel.a_hat_at_bound = ev.a_hat_at_bound;
+    } else {
+      if (i % ctrl_every == 0) {
+        if (i == 0) ctrl.reset(meas, r);
+        cs = ctrl.state();
+        cmd = ctrl.update(meas, r, dt_ctrl);
+        if (ctrl.fault() != ControllerFault::kNone) {
+          const Outcome o = outcome_of(ctrl.fault());
+          fail(o, t, fault_text(o, t, cs, st.R_WB));
+          break;
+        }
+        tel = ctrl.telemetry();
+      }
+      u_cmd = cmd.u;
+      in.u = std::clamp(cmd.u, sc.vehicle.thrust_min, sc.vehicle.thrust_max);
+      in.tau_B = cmd.tau_B.cwiseMax(-sc.vehicle.torque_max).cwiseMin(sc.vehicle.torque_max);
+      in.joint_torque = sc.vehicle.arm.present ? joints.update(st.alpha, st.alpha_dot, ar, dt) : Vec2::Zero();
     }
-    const ControllerTelemetry& tel = ctrl.telemetry();
-    // Inputs (zero-order hold); actuator limits of the vehicle.
-    in.u = std::clamp(cmd.u, sc.vehicle.thrust_min, sc.vehicle.thrust_max);
-    const bool clamped = in.u != cmd.u;
-    in.tau_B = cmd.tau_B.cwiseMax(-sc.vehicle.torque_max).cwiseMin(sc.vehicle.torque_max);
-    in.joint_torque = sc.vehicle.arm.present ? joints.update(st.alpha, st.alpha_dot, ar, dt) : Vec2::Zero();
+    const bool clamped = in.u != u_cmd;
 
     const double pos_err = (st.p_W - r.p).norm();
     const Vec3 rpy = euler_zyx(st.R_WB);
@@ -201,7 +321,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink) {
       put1(rpy(2));
       put1(r.psi);
       put1(in.u);
-      put1(cmd.u);
+      put1(u_cmd);
       put(in.tau_B);
       put(in.joint_torque);
       put1(tel.a_hat);
@@ -214,7 +334,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink) {
       put(tel.z4);
       put1(tel.z_psi);
       put(tel.w_d_B);
-      put1(ctrl.lyapunov(meas, r, truth));
+      put1(lyapunov_abc(sc.controller, cs, meas, r, truth));
       put(in.force_ext_W);
       put(in.torque_ext_B);
       put1(pos_err);
@@ -238,8 +358,22 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink) {
       break;
     }
     if (i == n_steps) break;
+    if (cancel && i % 1000 == 0 && cancel->load(std::memory_order_relaxed)) {
+      res.cancelled = true;
+      break;
+    }
     acc.add(t, dt, pos_err, yaw_err, in.u, in.tau_B.squaredNorm(), tilt, clamped, tel.a_hat_at_bound, joint_err);
-    plant.step(in, dt);
+    if (coupled) {
+      plant.step_coupled(loop, xc, dt);
+      if (sc.controller.project_a_hat) xc[1] = std::clamp(xc[1], sc.controller.a_min, sc.controller.a_max);
+      if (loop.fault != ControllerFault::kNone) {
+        const Outcome o = outcome_of(loop.fault);
+        fail(o, loop.fault_time, fault_text(o, loop.fault_time, loop.state0, st.R_WB));
+        break;
+      }
+    } else {
+      plant.step(in, dt);
+    }
   }
   if (res.outcome.code == Outcome::kSuccess) res.outcome.time = t;
   res.metrics = acc.finish(t);

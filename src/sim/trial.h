@@ -1,6 +1,7 @@
 // One closed-loop trial: plant + controller + arm joint loop + references + metrics.
 #pragma once
 
+#include <atomic>
 #include <memory>
 
 #include "control/controller.h"
@@ -15,6 +16,7 @@ namespace uamc {
 struct TrialResult {
   TrialOutcome outcome;
   TrialMetrics metrics;
+  bool cancelled = false;  // stopped early by the cancel flag: not a result, do not record
 };
 
 /// The constants of model (4) that the scenario implies (plant/nominal_plant.h,
@@ -28,7 +30,9 @@ class TrialRunner {
   TrialRunner();
   ~TrialRunner();
   /// Runs the scenario to its end or its first failure. `sink` may be null (no logging).
-  TrialResult run(const Scenario& sc, TraceSink* sink = nullptr);
+  /// `cancel`, when given, is polled every 1000 steps; a cancelled trial returns with
+  /// `cancelled` set (an interrupted campaign abandons its trials in flight).
+  TrialResult run(const Scenario& sc, TraceSink* sink = nullptr, const std::atomic<bool>* cancel = nullptr);
 
  private:
   std::unique_ptr<Plant> bullet_, nominal_;

@@ -1,0 +1,623 @@
+#include "campaign/campaign.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "campaign/output_file.h"
+#include "config/scenario_yaml.h"
+#include "sim/metrics.h"
+#include "sim/trace_sink.h"
+
+namespace uamc {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Collects problems while reading a YAML map, with 1-based locations.
+struct Reader {
+  std::string file;
+  std::vector<InputProblem> problems;
+
+  SourceLocation at(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    if (m.line < 0) return {file, 0, 0};
+    return {file, m.line + 1, m.column + 1};
+  }
+  static std::string text(const YAML::Node& n) {
+    if (n.IsScalar()) return n.Scalar();
+    if (n.IsSequence()) return "<list>";
+    if (n.IsMap()) return "<map>";
+    return "";
+  }
+  void problem(const YAML::Node& n, const std::string& key, const std::string& expected) {
+    problems.push_back({at(n), key, text(n), expected});
+  }
+  /// Unknown keys of a map, with a suggestion.
+  void check_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& allowed) {
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string k = it->first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+        std::string exp = "unknown key";
+        const std::string s = closest_match(k, allowed);
+        if (!s.empty()) exp += "; did you mean '" + s + "'?";
+        else {
+          exp += "; allowed keys:";
+          for (const auto& a : allowed) exp += " " + a;
+        }
+        problems.push_back({at(it->first), prefix.empty() ? k : prefix + "." + k, k, exp});
+      }
+    }
+  }
+  std::optional<double> number(const YAML::Node& n, const std::string& key, const char* unit_hint = "") {
+    if (!n.IsScalar()) {
+      problem(n, key, std::string("expected a number") + unit_hint);
+      return std::nullopt;
+    }
+    const std::string& s = n.Scalar();
+    const std::string t = [&] {
+      std::string x = s;
+      for (auto& c : x) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      return x;
+    }();
+    if (t == ".inf" || t == "inf" || t == "+.inf") return std::numeric_limits<double>::infinity();
+    if (t == "-.inf" || t == "-inf") return -std::numeric_limits<double>::infinity();
+    try {
+      size_t used = 0;
+      const double v = std::stod(s, &used);
+      if (used == s.size() && !std::isnan(v)) return v;
+    } catch (const std::exception&) {
+    }
+    problem(n, key, std::string("expected a number") + unit_hint);
+    return std::nullopt;
+  }
+  std::optional<std::int64_t> integer(const YAML::Node& n, const std::string& key, std::int64_t min) {
+    if (n.IsScalar()) {
+      try {
+        size_t used = 0;
+        const long long v = std::stoll(n.Scalar(), &used);
+        if (used == n.Scalar().size() && v >= min) return v;
+      } catch (const std::exception&) {
+      }
+    }
+    problem(n, key, "expected an integer >= " + std::to_string(min));
+    return std::nullopt;
+  }
+  std::optional<std::string> string(const YAML::Node& n, const std::string& key) {
+    if (n.IsScalar()) return n.Scalar();
+    problem(n, key, "expected a string");
+    return std::nullopt;
+  }
+  std::optional<bool> boolean(const YAML::Node& n, const std::string& key) {
+    if (n.IsScalar()) {
+      const std::string& s = n.Scalar();
+      if (s == "true" || s == "yes" || s == "on") return true;
+      if (s == "false" || s == "no" || s == "off") return false;
+    }
+    problem(n, key, "expected true or false");
+    return std::nullopt;
+  }
+};
+
+const std::vector<std::string> kTopKeys = {"name", "scenario", "trials", "seed", "design", "set", "dispersions", "timeseries"};
+const std::vector<std::string> kDistKeys = {"path", "distribution", "relative", "value", "lo", "hi", "mean", "sd",
+                                            "values", "weights", "scale", "max_angle_deg"};
+const std::vector<std::string> kTsKeys = {"every_nth", "worst_k", "worst_metric", "period", "signals"};
+
+}  // namespace
+
+std::string design_name(CampaignDesign d) {
+  switch (d) {
+    case CampaignDesign::kRandom: return "random";
+    case CampaignDesign::kLatinHypercube: return "latin_hypercube";
+    case CampaignDesign::kSobol: return "sobol";
+    case CampaignDesign::kSaltelli: return "saltelli";
+  }
+  return "";
+}
+
+namespace {
+
+/// Reads a distribution (all but `path`) from a map node.
+std::optional<Distribution> read_distribution(Reader& rd, const YAML::Node& n, const std::string& key) {
+  const YAML::Node dn = n["distribution"];
+  if (!dn) {
+    rd.problem(n, key + ".distribution", "missing; expected one of constant, uniform, normal, truncated_normal, log_uniform, choice");
+    return std::nullopt;
+  }
+  const auto name = rd.string(dn, key + ".distribution");
+  if (!name) return std::nullopt;
+  const auto kind = distribution_kind_from_string(*name);
+  if (!kind) {
+    rd.problem(dn, key + ".distribution", "expected one of constant, uniform, normal, truncated_normal, log_uniform, choice" +
+                                              std::string(n["path"] ? " (or inertia for a tensor)" : ""));
+    return std::nullopt;
+  }
+  Distribution d;
+  d.kind = *kind;
+  bool ok = true;
+  if (n["relative"]) {
+    if (auto b = rd.boolean(n["relative"], key + ".relative")) d.relative = *b;
+    else ok = false;
+  }
+  auto need = [&](const char* k, double& out) {
+    const YAML::Node v = n[k];
+    if (!v) {
+      rd.problem(n, key + "." + k, std::string("missing; required by distribution ") + *name);
+      ok = false;
+      return;
+    }
+    if (auto x = rd.number(v, key + "." + k)) out = *x;
+    else ok = false;
+  };
+  auto forbid_others = [&](std::initializer_list<const char*> used) {
+    for (const char* k : {"value", "lo", "hi", "mean", "sd", "values", "weights"}) {
+      if (!n[k]) continue;
+      bool allowed = false;
+      for (const char* u : used) allowed |= std::string(u) == k;
+      if (!allowed) {
+        rd.problem(n[k], key + "." + k, std::string("not a parameter of distribution ") + *name);
+        ok = false;
+      }
+    }
+  };
+  switch (d.kind) {
+    case DistributionKind::kConstant: need("value", d.value); forbid_others({"value"}); break;
+    case DistributionKind::kUniform:
+    case DistributionKind::kLogUniform: need("lo", d.lo); need("hi", d.hi); forbid_others({"lo", "hi"}); break;
+    case DistributionKind::kNormal: need("mean", d.mean); need("sd", d.sd); forbid_others({"mean", "sd"}); break;
+    case DistributionKind::kTruncatedNormal:
+      need("mean", d.mean); need("sd", d.sd); need("lo", d.lo); need("hi", d.hi);
+      forbid_others({"mean", "sd", "lo", "hi"});
+      break;
+    case DistributionKind::kChoice: {
+      forbid_others({"values", "weights"});
+      auto list = [&](const char* k, std::vector<double>& out, bool required) {
+        const YAML::Node v = n[k];
+        if (!v) {
+          if (required) {
+            rd.problem(n, key + "." + k, "missing; expected a list of numbers");
+            ok = false;
+          }
+          return;
+        }
+        if (!v.IsSequence() || v.size() == 0) {
+          rd.problem(v, key + "." + k, "expected a non-empty list of numbers");
+          ok = false;
+          return;
+        }
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          if (auto x = rd.number(v[i], key + "." + k + "[" + std::to_string(i) + "]")) out.push_back(*x);
+          else ok = false;
+        }
+      };
+      list("values", d.values, true);
+      list("weights", d.weights, false);
+      if (ok && !d.weights.empty() && d.weights.size() != d.values.size()) {
+        rd.problem(n["weights"], key + ".weights", "expected as many weights as values (" + std::to_string(d.values.size()) + ")");
+        ok = false;
+      }
+      break;
+    }
+  }
+  if (!ok) return std::nullopt;
+  if (auto p = validate_distribution(d)) {
+    const YAML::Node at = n[p->field] ? n[p->field] : n;
+    rd.problem(at, key + "." + p->field, p->message);
+    return std::nullopt;
+  }
+  return d;
+}
+
+std::vector<std::string> component_paths(const std::string& path) {
+  std::vector<std::string> out;
+  for (const auto& p : numeric_paths())
+    if (p.size() > path.size() && p.compare(0, path.size(), path) == 0 && p[path.size()] == '[') out.push_back(p);
+  return out;
+}
+
+bool is_matrix_path(const std::string& path) {
+  for (const auto& p : matrix_paths())
+    if (p == path) return true;
+  return false;
+}
+
+std::string upper_entry(const std::string& path, int i, int j) {
+  return path + "[" + std::to_string(i) + "][" + std::to_string(j) + "]";
+}
+
+}  // namespace
+
+std::vector<std::string> Campaign::param_names() const {
+  std::vector<std::string> out;
+  for (const auto& d : dispersions) {
+    if (d.kind == DispersionKind::kScalar) out.push_back(d.path);
+    else
+      for (int i = 0; i < 3; ++i)
+        for (int j = i; j < 3; ++j) out.push_back(upper_entry(d.path, i, j));
+  }
+  return out;
+}
+
+std::vector<std::string> Campaign::design_dim_names() const {
+  std::vector<std::string> out;
+  for (const auto& d : dispersions) {
+    if (d.kind == DispersionKind::kScalar) out.push_back(d.path);
+    else {
+      for (int i = 0; i < 3; ++i) out.push_back(d.path + ".moment_scale[" + std::to_string(i) + "]");
+      for (int i = 0; i < 3; ++i) out.push_back(d.path + ".rotation[" + std::to_string(i) + "]");
+    }
+  }
+  return out;
+}
+
+TrialFactory::TrialFactory(const Campaign& c) : c_(c) {
+  if (c.design == CampaignDesign::kSaltelli) {
+    saltelli_.emplace(SaltelliSpec{DesignKind::kSobol, c.seed, static_cast<std::uint64_t>(c.n_base), c.n_dims});
+  } else {
+    const DesignKind k = c.design == CampaignDesign::kRandom           ? DesignKind::kRandom
+                         : c.design == CampaignDesign::kLatinHypercube ? DesignKind::kLatinHypercube
+                                                                       : DesignKind::kSobol;
+    design_.emplace(DesignSpec{k, c.seed, static_cast<std::uint64_t>(c.n_trials), c.n_dims});
+  }
+}
+
+std::vector<double> TrialFactory::design_row(std::int64_t index) const {
+  std::vector<double> u(c_.n_dims);
+  if (c_.n_dims == 0) return u;
+  if (saltelli_) saltelli_->row(static_cast<std::uint64_t>(index), u);
+  else design_->row(static_cast<std::uint64_t>(index), u);
+  return u;
+}
+
+Scenario TrialFactory::make(std::int64_t index, std::vector<double>* params) const {
+  const std::vector<double> u = design_row(index);
+  YAML::Node tree = YAML::Clone(c_.base_tree);
+  if (!tree.IsMap()) tree = YAML::Node(YAML::NodeType::Map);
+  if (params) params->clear();
+  for (const auto& d : c_.dispersions) {
+    if (d.kind == DispersionKind::kScalar) {
+      const double nominal = *get_numeric(c_.base, d.path);
+      const double v = sample(d.dist, u[d.first_dim], nominal);
+      set_numeric(tree, d.path, v);
+      if (params) params->push_back(v);
+    } else {
+      const Mat3 J0 = *get_matrix(c_.base, d.path);
+      const InertiaDraw draw = disperse_inertia(J0, d.inertia, std::span<const double, kInertiaDims>(u.data() + d.first_dim, kInertiaDims));
+      set_matrix(tree, d.path, draw.J);
+      if (params)
+        for (int i = 0; i < 3; ++i)
+          for (int j = i; j < 3; ++j) params->push_back(draw.J(i, j));
+    }
+  }
+  return parse_scenario(tree, c_.scenario_file);
+}
+
+Campaign load_campaign_from_text(const std::string& campaign_text, const std::string& campaign_file,
+                                 const std::string& scenario_text, const std::string& scenario_file,
+                                 const CampaignOverrides& ov, bool dry_run) {
+  Campaign c;
+  c.file = campaign_file;
+  c.source = campaign_text;
+  c.scenario_file = scenario_file;
+  c.scenario_source = scenario_text;
+  Reader rd{campaign_file, {}};
+  YAML::Node root;
+  try {
+    root = YAML::Load(campaign_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(InputProblem{{campaign_file, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax error: " + e.msg});
+  }
+  if (!root.IsMap()) throw InputError(InputProblem{rd.at(root), "", "", "expected a campaign (a YAML map with keys scenario, trials, seed, dispersions, ...)"});
+  rd.check_keys(root, "", kTopKeys);
+
+  c.name = root["name"] ? rd.string(root["name"], "name").value_or("") : fs::path(campaign_file).stem().string();
+  c.n_trials = 100;
+  if (root["trials"])
+    if (auto v = rd.integer(root["trials"], "trials", 1)) c.n_trials = *v;
+  if (ov.trials) c.n_trials = *ov.trials;
+  if (root["seed"])
+    if (auto v = rd.integer(root["seed"], "seed", 0)) c.seed = static_cast<std::uint64_t>(*v);
+  if (ov.seed) c.seed = *ov.seed;
+  if (root["design"]) {
+    const auto s = rd.string(root["design"], "design").value_or("");
+    if (s == "random") c.design = CampaignDesign::kRandom;
+    else if (s == "latin_hypercube") c.design = CampaignDesign::kLatinHypercube;
+    else if (s == "sobol") c.design = CampaignDesign::kSobol;
+    else if (s == "saltelli") c.design = CampaignDesign::kSaltelli;
+    else rd.problem(root["design"], "design", "expected one of random, latin_hypercube, sobol, saltelli");
+  }
+
+  // Base scenario and the fixed overrides of `set`.
+  try {
+    c.base_tree = scenario_text.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(scenario_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(InputProblem{{scenario_file, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax error: " + e.msg});
+  }
+  if (!c.base_tree.IsMap()) c.base_tree = YAML::Node(YAML::NodeType::Map);
+  if (const YAML::Node set = root["set"]) {
+    if (!set.IsMap()) rd.problem(set, "set", "expected a map of scenario paths to numbers, e.g. run.duration: 30");
+    else
+      for (auto it = set.begin(); it != set.end(); ++it) {
+        const std::string path = it->first.as<std::string>();
+        if (auto bad = check_path(path)) {
+          rd.problems.push_back({rd.at(it->first), "set." + path, path, *bad});
+          continue;
+        }
+        if (auto v = rd.number(it->second, "set." + path))
+          if (!set_numeric(c.base_tree, path, *v)) rd.problem(it->second, "set." + path, "cannot set this scenario path");
+      }
+  }
+  if (!rd.problems.empty()) throw InputError(rd.problems);
+  c.base = parse_scenario(c.base_tree, scenario_file);
+
+  // Dispersions.
+  std::set<std::string> seen;
+  if (const YAML::Node ds = root["dispersions"]) {
+    if (!ds.IsSequence()) rd.problem(ds, "dispersions", "expected a list of dispersions (- path: ..., distribution: ...)");
+    else
+      for (std::size_t i = 0; i < ds.size(); ++i) {
+        const YAML::Node n = ds[i];
+        const std::string key = "dispersions[" + std::to_string(i) + "]";
+        if (!n.IsMap()) {
+          rd.problem(n, key, "expected a map with path and distribution");
+          continue;
+        }
+        rd.check_keys(n, key, kDistKeys);
+        if (!n["path"]) {
+          rd.problem(n, key + ".path", "missing; expected a scenario path such as vehicle.mass");
+          continue;
+        }
+        const std::string path = rd.string(n["path"], key + ".path").value_or("");
+        const bool inertia = n["distribution"] && n["distribution"].IsScalar() && n["distribution"].Scalar() == "inertia";
+        Dispersion d;
+        d.where = rd.at(n);
+        d.key = key;
+        if (inertia) {
+          if (!is_matrix_path(path)) {
+            rd.problem(n["path"], key + ".path", "distribution inertia needs a tensor path; tensor paths:" + [] {
+              std::string s;
+              for (const auto& p : matrix_paths()) s += " " + p;
+              return s;
+            }());
+            continue;
+          }
+          for (const char* k : {"value", "lo", "hi", "mean", "sd", "values", "weights", "relative"})
+            if (n[k]) rd.problem(n[k], key + "." + k, "not a parameter of distribution inertia (use scale: {...} and max_angle_deg)");
+          d.kind = DispersionKind::kInertia;
+          d.path = path;
+          if (const YAML::Node s = n["scale"]) {
+            if (!s.IsMap()) rd.problem(s, key + ".scale", "expected a distribution map for the principal-moment scale, e.g. {distribution: uniform, lo: -0.4, hi: 0.4}");
+            else {
+              rd.check_keys(s, key + ".scale", {"distribution", "relative", "value", "lo", "hi", "mean", "sd", "values", "weights"});
+              if (auto dist = read_distribution(rd, s, key + ".scale")) {
+                d.inertia.scale = *dist;
+                d.inertia.scale.relative = true;  // always relative: J_i = J_i0 (1 + x)
+              }
+            }
+          }
+          if (n["max_angle_deg"])
+            if (auto a = rd.number(n["max_angle_deg"], key + ".max_angle_deg", " (degrees, 0 to 180)")) {
+              if (*a < 0 || *a > 180) rd.problem(n["max_angle_deg"], key + ".max_angle_deg", "expected an angle in [0, 180] degrees");
+              d.inertia.max_angle = *a * kPi / 180.0;
+            }
+          if (auto p = validate_inertia_dispersion(d.inertia, *get_matrix(c.base, path)))
+            rd.problem(n, key + "." + p->field, p->message);
+          if (!seen.insert(path).second) rd.problem(n["path"], key + ".path", "dispersed twice");
+          c.dispersions.push_back(d);
+          continue;
+        }
+        if (is_matrix_path(path)) {
+          rd.problem(n["path"], key + ".path",
+                     "is a tensor: use distribution: inertia (principal moments and rotation, always physical), or address one entry as " + path + "[i][j]");
+          continue;
+        }
+        std::vector<std::string> targets;
+        if (auto bad = check_path(path)) {
+          targets = component_paths(path);
+          if (targets.empty()) {
+            rd.problem(n["path"], key + ".path", *bad);
+            continue;
+          }
+        } else {
+          targets = {path};
+        }
+        const auto dist = read_distribution(rd, n, key);
+        if (!dist) continue;
+        for (const auto& t : targets) {
+          if (!seen.insert(t).second) {
+            rd.problem(n["path"], key + ".path", "parameter " + t + " is dispersed twice");
+            continue;
+          }
+          Dispersion e = d;
+          e.path = t;
+          e.dist = *dist;
+          c.dispersions.push_back(e);
+        }
+      }
+  }
+  std::uint32_t dim = 0;
+  for (auto& d : c.dispersions) {
+    d.first_dim = dim;
+    dim += d.n_dims();
+  }
+  c.n_dims = dim;
+  if (c.design == CampaignDesign::kSaltelli) {
+    c.n_base = c.n_trials;
+    c.n_trials = c.n_base * (static_cast<std::int64_t>(c.n_dims) + 2);
+    if (c.n_dims == 0) rd.problem(root["design"], "design", "saltelli needs at least one dispersion");
+  }
+
+  // Time series selection.
+  if (const YAML::Node ts = root["timeseries"]) {
+    if (!ts.IsMap()) rd.problem(ts, "timeseries", "expected a map with every_nth, worst_k, worst_metric, period, signals");
+    else {
+      rd.check_keys(ts, "timeseries", kTsKeys);
+      if (ts["every_nth"])
+        if (auto v = rd.integer(ts["every_nth"], "timeseries.every_nth", 0)) c.timeseries.every_nth = *v;
+      if (ts["worst_k"])
+        if (auto v = rd.integer(ts["worst_k"], "timeseries.worst_k", 0)) c.timeseries.worst_k = *v;
+      if (ts["worst_metric"]) {
+        const auto m = rd.string(ts["worst_metric"], "timeseries.worst_metric").value_or("");
+        if (metric_index(m) < 0) {
+          std::vector<std::string> names;
+          for (const auto& md : kMetricDefs) names.push_back(md.name);
+          const std::string s = closest_match(m, names);
+          rd.problem(ts["worst_metric"], "timeseries.worst_metric", "expected a metric name" + (s.empty() ? std::string() : "; did you mean '" + s + "'?"));
+        } else c.timeseries.worst_metric = m;
+      }
+      if (ts["period"])
+        if (auto v = rd.number(ts["period"], "timeseries.period", " (s)")) {
+          if (!(*v > 0) || !std::isfinite(*v)) rd.problem(ts["period"], "timeseries.period", "expected a positive time step in s");
+          else c.timeseries.period = *v;
+        }
+      if (const YAML::Node sg = ts["signals"]) {
+        if (!sg.IsSequence()) rd.problem(sg, "timeseries.signals", "expected a list of trace signal names");
+        else {
+          c.timeseries.signals.clear();
+          std::vector<std::string> names;
+          for (const auto& s : trace_signals()) names.push_back(s.name);
+          for (std::size_t i = 0; i < sg.size(); ++i) {
+            const auto s = rd.string(sg[i], "timeseries.signals").value_or("");
+            if (std::find(names.begin(), names.end(), s) == names.end()) {
+              const std::string m = closest_match(s, names);
+              rd.problem(sg[i], "timeseries.signals[" + std::to_string(i) + "]",
+                         "expected a trace signal name (docs/FORMAT.md)" + (m.empty() ? std::string() : "; did you mean '" + m + "'?"));
+            } else if (s != "t") c.timeseries.signals.push_back(s);
+          }
+        }
+      }
+      if (c.timeseries.period < c.base.physics.dt)
+        rd.problem(ts["period"] ? ts["period"] : ts, "timeseries.period", "expected at least the physics step " + format_double(c.base.physics.dt) + " s");
+    }
+  }
+  if (!rd.problems.empty()) throw InputError(rd.problems);
+  if (auto bad = c.design == CampaignDesign::kSaltelli
+                     ? validate_saltelli({DesignKind::kSobol, c.seed, static_cast<std::uint64_t>(c.n_base), c.n_dims})
+                     : validate_design({DesignKind::kRandom, c.seed, static_cast<std::uint64_t>(c.n_trials), c.n_dims}))
+    throw InputError(InputProblem{rd.at(root), "design", design_name(c.design), *bad});
+
+  // Dry run: every trial's scenario must be valid. A problem names the dispersion entry of
+  // the campaign file, the trial and the drawn value.
+  if (dry_run) {
+    TrialFactory f(c);
+    std::vector<InputProblem> problems;
+    for (std::int64_t i = 0; i < c.n_trials && problems.size() < 5; ++i) {
+      try {
+        (void)f.make(i);
+      } catch (const InputError& e) {
+        for (const auto& p : e.problems()) {
+          const Dispersion* by = nullptr;
+          for (const auto& d : c.dispersions)
+            if (p.key.rfind(d.path.substr(0, d.path.find('[')), 0) == 0) by = &d;
+          InputProblem q;
+          q.where = by ? by->where : rd.at(root);
+          q.key = by ? by->key + " (" + p.key + ")" : p.key;
+          q.value = p.value;
+          q.expected = "trial " + std::to_string(i) + " draws a value the scenario rejects: " + p.expected +
+                       "; narrow or truncate the distribution";
+          problems.push_back(q);
+        }
+      }
+    }
+    if (!problems.empty()) throw InputError(problems);
+  }
+  return c;
+}
+
+Campaign load_campaign(const std::string& path, const CampaignOverrides& ov) {
+  const std::string text = read_text_file(path);
+  // The scenario path is relative to the campaign file's folder.
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(InputProblem{{path, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax error: " + e.msg});
+  }
+  if (!root.IsMap() || !root["scenario"] || !root["scenario"].IsScalar()) {
+    const YAML::Mark m = root.IsMap() ? root.Mark() : YAML::Mark();
+    throw InputError(InputProblem{{path, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0}, "scenario", "",
+                                  "missing; expected the path of the base scenario file (relative to the campaign file)"});
+  }
+  const fs::path sp = fs::path(path).parent_path() / root["scenario"].Scalar();
+  std::string scenario_text;
+  try {
+    scenario_text = read_text_file(sp.string());
+  } catch (const InputError&) {
+    const YAML::Mark m = root["scenario"].Mark();
+    throw InputError(InputProblem{{path, m.line + 1, m.column + 1}, "scenario", root["scenario"].Scalar(),
+                                  "cannot read the scenario file " + sp.string()});
+  }
+  return load_campaign_from_text(text, path, scenario_text, sp.lexically_normal().string(), ov);
+}
+
+std::string emit_campaign_resolved(const Campaign& c) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << c.name;
+  e << YAML::Key << "scenario" << YAML::Value << c.scenario_file;
+  e << YAML::Key << "trials" << YAML::Value << c.n_trials;
+  if (c.design == CampaignDesign::kSaltelli) e << YAML::Key << "saltelli_n_base" << YAML::Value << c.n_base;
+  e << YAML::Key << "seed" << YAML::Value << c.seed;
+  e << YAML::Key << "design" << YAML::Value << design_name(c.design);
+  e << YAML::Key << "dispersions" << YAML::Value << YAML::BeginSeq;
+  auto dist = [&](const Distribution& d) {
+    e << YAML::Key << "distribution" << YAML::Value << std::string(to_string(d.kind));
+    e << YAML::Key << "relative" << YAML::Value << d.relative;
+    switch (d.kind) {
+      case DistributionKind::kConstant: e << YAML::Key << "value" << YAML::Value << format_double(d.value); break;
+      case DistributionKind::kUniform:
+      case DistributionKind::kLogUniform:
+        e << YAML::Key << "lo" << YAML::Value << format_double(d.lo) << YAML::Key << "hi" << YAML::Value << format_double(d.hi);
+        break;
+      case DistributionKind::kNormal:
+        e << YAML::Key << "mean" << YAML::Value << format_double(d.mean) << YAML::Key << "sd" << YAML::Value << format_double(d.sd);
+        break;
+      case DistributionKind::kTruncatedNormal:
+        e << YAML::Key << "mean" << YAML::Value << format_double(d.mean) << YAML::Key << "sd" << YAML::Value << format_double(d.sd);
+        e << YAML::Key << "lo" << YAML::Value << format_double(d.lo) << YAML::Key << "hi" << YAML::Value << format_double(d.hi);
+        break;
+      case DistributionKind::kChoice:
+        e << YAML::Key << "values" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+        for (double v : d.values) e << format_double(v);
+        e << YAML::EndSeq;
+        if (!d.weights.empty()) {
+          e << YAML::Key << "weights" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+          for (double v : d.weights) e << format_double(v);
+          e << YAML::EndSeq;
+        }
+        break;
+    }
+  };
+  for (const auto& d : c.dispersions) {
+    e << YAML::BeginMap << YAML::Key << "path" << YAML::Value << d.path;
+    if (d.kind == DispersionKind::kScalar) {
+      e << YAML::Key << "nominal" << YAML::Value << format_double(*get_numeric(c.base, d.path));
+      dist(d.dist);
+    } else {
+      e << YAML::Key << "distribution" << YAML::Value << "inertia";
+      e << YAML::Key << "scale" << YAML::Value << YAML::BeginMap;
+      dist(d.inertia.scale);
+      e << YAML::EndMap;
+      e << YAML::Key << "max_angle_deg" << YAML::Value << format_double(d.inertia.max_angle * 180.0 / kPi);
+    }
+    e << YAML::Key << "design_dims" << YAML::Value << YAML::Flow << YAML::BeginSeq << d.first_dim << d.n_dims() << YAML::EndSeq;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "timeseries" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "every_nth" << YAML::Value << c.timeseries.every_nth;
+  e << YAML::Key << "worst_k" << YAML::Value << c.timeseries.worst_k;
+  e << YAML::Key << "worst_metric" << YAML::Value << c.timeseries.worst_metric;
+  e << YAML::Key << "period" << YAML::Value << format_double(c.timeseries.period);
+  e << YAML::Key << "signals" << YAML::Value << YAML::Flow << c.timeseries.signals;
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace uamc

@@ -1,0 +1,106 @@
+// Campaign files: a base scenario, fixed overrides and dispersions, a sampling design and
+// a seed. A trial's scenario is a pure function of (campaign, trial index): Drake's
+// MonteCarloSimulation discipline, so results never depend on threads, ranks or order.
+//
+// File format: docs/CAMPAIGN.md. Validation is complete before any trial runs: every
+// problem is reported with file:line:col, the key, the value and what was expected
+// (InputError, exit code 2, nothing written).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "campaign/distributions.h"
+#include "campaign/sampling.h"
+#include "common/error.h"
+#include "model/scenario.h"
+
+namespace uamc {
+
+enum class DispersionKind { kScalar, kInertia };
+
+/// One dispersed scalar (vector fields are expanded to one per component) or one inertia
+/// tensor. `first_dim` is its first column of the design.
+struct Dispersion {
+  std::string path;  // scenario path (scalar path, or the matrix path for kInertia)
+  DispersionKind kind = DispersionKind::kScalar;
+  Distribution dist;           // kScalar
+  InertiaDispersion inertia;   // kInertia
+  std::uint32_t first_dim = 0;
+  SourceLocation where;        // of the dispersion entry in the campaign file
+  std::string key;             // e.g. "dispersions[3]"
+  std::uint32_t n_dims() const { return kind == DispersionKind::kInertia ? kInertiaDims : 1; }
+};
+
+struct TimeseriesSelection {
+  std::int64_t every_nth = 0;  // record trials 0, n, 2n, ... (0 = none, 1 = all)
+  std::int64_t worst_k = 0;    // replayed after the run: the k worst by worst_metric
+  std::string worst_metric = "rms_pos_err";
+  double period = 0.1;         // s
+  std::vector<std::string> signals{"pos_err", "yaw_err", "p", "p_d", "psi", "psi_d", "u", "tau", "a_hat"};
+};
+
+enum class CampaignDesign { kRandom, kLatinHypercube, kSobol, kSaltelli };
+std::string design_name(CampaignDesign d);
+
+struct Campaign {
+  std::string file;             // campaign file path as given ("" when from text)
+  std::string source;           // the campaign file text
+  std::string name;
+  std::string scenario_file;    // as resolved (relative to the campaign file)
+  std::string scenario_source;  // the scenario file text
+  std::int64_t n_trials = 0;    // total trials (for saltelli: n_base * (k + 2))
+  std::int64_t n_base = 0;      // saltelli only: base samples N
+  std::uint64_t seed = 0;
+  CampaignDesign design = CampaignDesign::kRandom;
+  YAML::Node base_tree;         // the base scenario tree with `set` overrides applied
+  Scenario base;                // parsed base_tree
+  std::vector<Dispersion> dispersions;
+  std::uint32_t n_dims = 0;
+  TimeseriesSelection timeseries;
+
+  /// Names of the per-trial parameter columns (scalar paths; an inertia dispersion adds its
+  /// six upper-triangle entries path[i][j]).
+  std::vector<std::string> param_names() const;
+  /// Names of the design's input dimensions (for sensitivity analysis).
+  std::vector<std::string> design_dim_names() const;
+};
+
+struct CampaignOverrides {
+  std::optional<std::int64_t> trials;
+  std::optional<std::uint64_t> seed;
+};
+
+/// Loads and validates a campaign file (and its base scenario), including a dry run that
+/// builds and validates every trial's scenario.
+Campaign load_campaign(const std::string& path, const CampaignOverrides& ov = {});
+
+/// The same from stored texts (replay, resume and merge read them from result files).
+Campaign load_campaign_from_text(const std::string& campaign_text, const std::string& campaign_file,
+                                 const std::string& scenario_text, const std::string& scenario_file,
+                                 const CampaignOverrides& ov = {}, bool dry_run = true);
+
+/// The resolved campaign (every default spelled out) as YAML text.
+std::string emit_campaign_resolved(const Campaign& c);
+
+/// Builds the scenario of trial `index` and the values of its parameter columns.
+/// Pure: depends only on (campaign, index). Throws InputError if the drawn values make an
+/// invalid scenario (load_campaign's dry run makes that impossible for its trials).
+class TrialFactory {
+ public:
+  explicit TrialFactory(const Campaign& c);
+  Scenario make(std::int64_t index, std::vector<double>* params = nullptr) const;
+  /// The design's u-vector of a trial.
+  std::vector<double> design_row(std::int64_t index) const;
+
+ private:
+  const Campaign& c_;
+  std::optional<Design> design_;
+  std::optional<SaltelliDesign> saltelli_;
+};
+
+}  // namespace uamc

@@ -1,0 +1,392 @@
+#include "campaign/runner.h"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <numeric>
+
+#include "campaign/output_file.h"
+#include "config/scenario_yaml.h"
+#include "storage/row_array.h"
+#include "storage/trial_table.h"
+
+namespace uamc {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool>& interrupt_flag() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+extern "C" void uamc_on_signal(int) { interrupt_flag().store(true); }
+
+void install_interrupt_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = uamc_on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string in_progress_path(const std::string& output) { return output + ".part"; }
+
+SeriesLayout series_layout(const Campaign& c) {
+  SeriesLayout L;
+  const auto& sigs = trace_signals();
+  for (const auto& name : c.timeseries.signals) {
+    int off = 0;
+    for (const auto& s : sigs) {
+      if (s.name == name) {
+        L.offsets.push_back(off);
+        L.widths.push_back(s.width);
+        L.row_width += s.width;
+        break;
+      }
+      off += s.width;
+    }
+  }
+  const double dt = c.base.physics.dt;
+  const long every = std::max(1L, std::lround(c.timeseries.period / dt));
+  const long n_steps = std::lround(c.base.run.duration / dt);
+  for (long k = 0; k * every <= n_steps; ++k) L.t.push_back(k * every * dt);
+  return L;
+}
+
+namespace {
+
+/// Keeps the selected columns of each logged row, in a preallocated S x width buffer.
+class DownsampleSink final : public TraceSink {
+ public:
+  DownsampleSink(const SeriesLayout& L, std::vector<double>& out) : L_(L), out_(out) {}
+  void begin(const std::vector<SignalSpec>&) override {
+    out_.assign(L_.t.size() * L_.row_width, std::numeric_limits<double>::quiet_NaN());
+    k_ = 0;
+  }
+  void append(const double* row) override {
+    if (k_ >= L_.t.size()) return;
+    double* o = out_.data() + k_ * L_.row_width;
+    for (std::size_t s = 0; s < L_.offsets.size(); ++s)
+      for (int j = 0; j < L_.widths[s]; ++j) *o++ = row[L_.offsets[s] + j];
+    ++k_;
+  }
+  void end() override {}
+
+ private:
+  const SeriesLayout& L_;
+  std::vector<double>& out_;
+  std::size_t k_ = 0;
+};
+
+}  // namespace
+
+void run_trials(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
+                const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
+                const std::atomic<bool>* cancel, const std::function<void(Scenario&)>& modify) {
+  const SeriesLayout L = series_layout(c);
+  const TrialFactory factory(c);
+  std::mutex mu;
+  std::exception_ptr error;
+  const long n = static_cast<long>(indices.size());
+  if (threads <= 0) threads = omp_get_max_threads();
+#pragma omp parallel num_threads(threads)
+  {
+    TrialRunner runner;
+#pragma omp for schedule(dynamic, 1)
+    for (long k = 0; k < n; ++k) {
+      if ((cancel && cancel->load()) || error) continue;
+      try {
+        TrialRecord rec;
+        rec.index = indices[k];
+        Scenario sc = factory.make(rec.index, &rec.params);
+        if (modify) modify(sc);
+        const bool series = series_for && series_for(rec.index);
+        if (series) {
+          sc.run.log_period = c.timeseries.period;
+          DownsampleSink ds(L, rec.series);
+          rec.result = runner.run(sc, &ds, cancel);
+        } else {
+          rec.result = runner.run(sc, nullptr, cancel);
+        }
+        if (rec.result.cancelled) continue;
+        std::lock_guard<std::mutex> lock(mu);
+        sink(std::move(rec));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+      }
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+namespace {
+
+storage::TrialTableSpec table_spec(const Campaign& c) {
+  storage::TrialTableSpec spec;
+  spec.n_rows = c.n_trials;
+  for (const auto& p : c.param_names()) spec.params.push_back({p, {"", "dispersed scenario parameter " + p, "", ""}});
+  for (const auto& m : kMetricDefs) spec.metrics.push_back({m.name, {m.unit, m.description, "", ""}});
+  spec.outcome_names.assign(kOutcomeNames.begin(), kOutcomeNames.end());
+  spec.not_run_outcome = static_cast<std::int32_t>(Outcome::kNotRun);
+  return spec;
+}
+
+storage::TrialRow to_row(const TrialRecord& r) {
+  storage::TrialRow row;
+  row.index = r.index;
+  row.outcome = static_cast<std::int32_t>(r.result.outcome.code);
+  row.failure_time = r.result.outcome.time;
+  row.params = r.params;
+  row.metrics.assign(r.result.metrics.values.begin(), r.result.metrics.values.end());
+  return row;
+}
+
+/// Row of the /timeseries arrays for a trial recorded by every_nth, or -1.
+std::int64_t every_row(const Campaign& c, std::int64_t trial) {
+  const std::int64_t n = c.timeseries.every_nth;
+  return n > 0 && trial % n == 0 ? trial / n : -1;
+}
+
+std::int64_t n_every_rows(const Campaign& c) {
+  const std::int64_t n = c.timeseries.every_nth;
+  return n > 0 ? (c.n_trials + n - 1) / n : 0;
+}
+
+struct SeriesArrays {
+  std::vector<storage::RowArray> arrays;
+  std::vector<double> tmp;
+  void write(const SeriesLayout& L, std::int64_t row, const std::vector<double>& series) {
+    const std::size_t S = L.t.size();
+    std::size_t col = 0;
+    for (std::size_t s = 0; s < arrays.size(); ++s) {
+      const int w = L.widths[s];
+      tmp.resize(S * w);
+      for (std::size_t k = 0; k < S; ++k)
+        for (int j = 0; j < w; ++j) tmp[k * w + j] = series[k * L.row_width + col + j];
+      arrays[s].write_row(static_cast<std::uint64_t>(row), tmp.data());
+      col += w;
+    }
+  }
+};
+
+void create_layout(storage::H5File& f, const Campaign& c, const RunOptions& opt, const SeriesLayout& L) {
+  write_file_header(f, opt.campaign_format, command_line());
+  f.set_attr("/", "seed", static_cast<std::int64_t>(c.seed));
+  f.set_attr("/", "n_trials", static_cast<std::int64_t>(c.n_trials));
+  f.set_attr("/", "design", design_name(c.design));
+  f.set_attr("/", "complete", std::int8_t{0});
+  f.set_attr("/", "shard_index", static_cast<std::int64_t>(opt.shard.index));
+  f.set_attr("/", "shard_count", static_cast<std::int64_t>(opt.shard.count));
+  f.write_string("/campaign_source", c.source, {"1", "the campaign file as given", "", ""});
+  f.write_string("/campaign_resolved", emit_campaign_resolved(c), {"1", "the resolved campaign", "", ""});
+  f.write_string("/campaign_file", c.file, {"1", "path of the campaign file as given", "", ""});
+  f.write_string("/scenario_source", c.scenario_source, {"1", "the base scenario file as given", "", ""});
+  f.write_string("/scenario_file", c.scenario_file, {"1", "path of the base scenario file", "", ""});
+  f.write_string("/base_scenario", emit_scenario(c.base), {"1", "the resolved base scenario", "", ""});
+  storage::TrialTable::create(f, "/trials", table_spec(c));
+  const std::vector<std::string> dims = c.design_dim_names();
+  f.set_attr("/trials", "design_dims", dims);
+  if (c.design == CampaignDesign::kSaltelli) {
+    f.set_attr("/", "saltelli_n_base", static_cast<std::int64_t>(c.n_base));
+    f.set_attr("/", "saltelli_k", static_cast<std::int64_t>(c.n_dims));
+    f.set_attr("/", "saltelli_layout", std::string("sample-major: row s*(k+2) is A, s*(k+2)+1+j is AB_j, s*(k+2)+k+1 is B"));
+  }
+  const std::int64_t K = n_every_rows(c) + c.timeseries.worst_k;
+  if (K > 0) {
+    f.create_group("/timeseries");
+    std::string sel;
+    if (c.timeseries.every_nth > 0) sel += "every_nth=" + std::to_string(c.timeseries.every_nth);
+    if (c.timeseries.worst_k > 0)
+      sel += (sel.empty() ? "" : "; ") + std::string("worst_k=") + std::to_string(c.timeseries.worst_k) + " by " + c.timeseries.worst_metric;
+    f.set_attr("/timeseries", "selection", sel);
+    std::vector<std::int64_t> idx(K, -1);
+    for (std::int64_t r = 0; r < n_every_rows(c); ++r) idx[r] = r * c.timeseries.every_nth;
+    f.write_array<std::int64_t>("/timeseries/trial_index", idx, {"1", "trial of each row (-1: not yet known)", "", ""});
+    f.write_array<double>("/timeseries/t", L.t, {"s", "time grid", "", ""});
+    const auto& sigs = trace_signals();
+    for (const auto& name : c.timeseries.signals)
+      for (const auto& s : sigs)
+        if (s.name == name) {
+          storage::Dims shape{static_cast<std::uint64_t>(L.t.size())};
+          if (s.width > 1) shape.push_back(static_cast<std::uint64_t>(s.width));
+          storage::RowArray::create(f, "/timeseries/" + name, static_cast<std::uint64_t>(K), shape,
+                                    {s.unit, s.description + " (NaN after a failure)", s.frame, s.components});
+        }
+  }
+  f.flush();
+}
+
+class Progress {
+ public:
+  Progress(std::int64_t total, std::int64_t done, bool enabled)
+      : total_(total), start_done_(done), done_(done), enabled_(enabled), tty_(isatty(STDERR_FILENO)), t0_(Clock::now()), last_(t0_) {}
+  void add(bool failed) {
+    ++done_;
+    failures_ += failed;
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!enabled_ || (since < (tty_ ? 0.25 : 10.0) && done_ != total_)) return;
+    last_ = now;
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    const double rate = (done_ - start_done_) / std::max(el, 1e-9);
+    const double eta = rate > 0 ? (total_ - done_) / rate : 0;
+    std::fprintf(stderr, "%s%lld/%lld trials  %.2f trials/s  ETA %.0f s  failures %lld%s", tty_ ? "\r" : "",
+                 static_cast<long long>(done_), static_cast<long long>(total_), rate, eta, static_cast<long long>(failures_),
+                 tty_ ? "   " : "\n");
+    if (tty_ && done_ == total_) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (enabled_ && tty_ && done_ != total_) std::fputc('\n', stderr);
+  }
+
+ private:
+  std::int64_t total_, start_done_, done_, failures_ = 0;
+  bool enabled_, tty_;
+  Clock::time_point t0_, last_;
+};
+
+}  // namespace
+
+RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
+  const auto t0 = Clock::now();
+  RunSummary sum;
+  const std::string part = in_progress_path(opt.output);
+  const bool final_exists = fs::exists(opt.output), part_exists = fs::exists(part);
+  if (opt.resume && opt.overwrite)
+    throw InputError(InputProblem{{opt.output, 0, 0}, "", "", "--resume and --overwrite exclude each other"});
+  if (!opt.resume && !opt.overwrite && final_exists)
+    throw InputError(InputProblem{{opt.output, 0, 0}, "", "", "output file exists; pass --overwrite to replace it or --resume to complete it"});
+  if (!opt.resume && !opt.overwrite && part_exists)
+    throw InputError(InputProblem{{part, 0, 0}, "", "",
+                                  "an interrupted run of this output exists; pass --resume to complete it or --overwrite to start over"});
+  const SeriesLayout L = series_layout(c);
+  std::string path;
+  bool fresh = true;
+  if (opt.resume && (part_exists || final_exists)) {
+    path = part_exists ? part : opt.output;
+    fresh = false;
+  } else {
+    path = part;
+    if (opt.overwrite) {
+      std::error_code ec;
+      fs::remove(part, ec);
+    }
+  }
+
+  storage::H5File f = fresh ? storage::H5File::create(path, true) : storage::H5File::open_rw(path);
+  if (fresh) create_layout(f, c, opt, L);
+  else {
+    const std::string stored = f.read_string("/campaign_resolved");
+    if (stored != emit_campaign_resolved(c))
+      throw InputError(InputProblem{{path, 0, 0}, "", "",
+                                    "cannot resume: this file was written by a different campaign (its resolved campaign, seed or trial count differ)"});
+    if (f.get_attr_int64("/", "shard_index") != opt.shard.index || f.get_attr_int64("/", "shard_count") != opt.shard.count)
+      throw InputError(InputProblem{{path, 0, 0}, "", "", "cannot resume: this file holds another shard"});
+  }
+  storage::TrialTable table = storage::TrialTable::open(f, "/trials");
+  SeriesArrays series;
+  if (f.has("/timeseries"))
+    for (const auto& name : c.timeseries.signals) series.arrays.push_back(storage::RowArray::open(f, "/timeseries/" + name));
+
+  const std::vector<std::uint8_t> status = table.status();
+  std::vector<std::int64_t> todo;
+  for (std::int64_t i = 0; i < c.n_trials; ++i) {
+    if (!opt.shard.contains(i)) continue;
+    ++sum.total;
+    if (!status[i]) todo.push_back(i);
+  }
+  const std::vector<std::int32_t> outcomes0 = table.read_outcome();
+  std::int64_t done_before = 0, failures_before = 0;
+  for (std::int64_t i = 0; i < c.n_trials; ++i)
+    if (opt.shard.contains(i) && status[i]) {
+      ++done_before;
+      failures_before += outcomes0[i] != 0;
+    }
+
+  install_interrupt_handlers();
+  std::atomic<bool>& stop = interrupt_flag();
+  Progress progress(sum.total, done_before, opt.progress);
+  std::vector<storage::TrialRow> batch;
+  auto last_flush = Clock::now();
+  std::int64_t failures = failures_before;
+  auto flush = [&] {
+    if (batch.empty()) return;
+    table.write_rows(batch);  // data, flush, status, flush
+    batch.clear();
+    last_flush = Clock::now();
+  };
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  // Batches bounded by the thread count keep memory independent of the number of trials.
+  const std::size_t max_batch = static_cast<std::size_t>(std::max(8, 4 * threads));
+  run_trials(
+      c, todo, threads, [&](std::int64_t i) { return !series.arrays.empty() && every_row(c, i) >= 0; },
+      [&](TrialRecord&& rec) {
+        if (!rec.series.empty()) series.write(L, every_row(c, rec.index), rec.series);
+        const bool failed = rec.result.outcome.code != Outcome::kSuccess;
+        failures += failed;
+        batch.push_back(to_row(rec));
+        ++sum.ran;
+        progress.add(failed);
+        if (batch.size() >= max_batch || std::chrono::duration<double>(Clock::now() - last_flush).count() > 2.0) flush();
+      },
+      &stop);
+  flush();
+  progress.finish();
+
+  sum.done = done_before + sum.ran;
+  sum.failures = failures;
+  sum.interrupted = stop.load() && sum.done < sum.total;
+  sum.complete = sum.done == sum.total;
+
+  if (sum.complete && c.timeseries.worst_k > 0 && opt.shard.count == 1 && f.has("/timeseries")) {
+    // The k worst trials by the chosen metric (failed trials and NaN first), replayed.
+    const std::vector<double> m = table.read_metric(c.timeseries.worst_metric);
+    const std::vector<std::int32_t> oc = table.read_outcome();
+    std::vector<std::int64_t> order(c.n_trials);
+    std::iota(order.begin(), order.end(), 0);
+    auto badness = [&](std::int64_t i) { return oc[i] != 0 || std::isnan(m[i]) ? std::numeric_limits<double>::infinity() : m[i]; };
+    std::stable_sort(order.begin(), order.end(), [&](std::int64_t a, std::int64_t b) { return badness(a) > badness(b); });
+    order.resize(std::min<std::int64_t>(c.timeseries.worst_k, c.n_trials));
+    auto idx = f.read_array_int64("/timeseries/trial_index");
+    const std::int64_t base_row = n_every_rows(c);
+    std::vector<std::int64_t> rows_for(c.n_trials, -1);
+    for (std::size_t r = 0; r < order.size(); ++r) rows_for[order[r]] = base_row + static_cast<std::int64_t>(r);
+    run_trials(
+        c, order, threads, [](std::int64_t) { return true; },
+        [&](TrialRecord&& rec) { series.write(L, rows_for[rec.index], rec.series); }, &stop);
+    for (std::size_t r = 0; r < order.size(); ++r) idx.data[base_row + r] = order[r];
+    f.remove("/timeseries/trial_index");
+    f.write_array<std::int64_t>("/timeseries/trial_index", idx.data, {"1", "trial of each row (-1: not yet known)", "", ""});
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double wall_before = f.has_attr("/", "wall_time_s") ? f.get_attr_double("/", "wall_time_s") : 0.0;
+  f.set_attr("/", "wall_time_s", wall_before + wall);
+  f.set_attr("/", "threads", static_cast<std::int64_t>(threads));
+  f.set_attr("/", "ranks", std::int64_t{1});
+  f.set_attr("/", "complete", static_cast<std::int8_t>(sum.complete ? 1 : 0));
+  f.flush();
+  f.close();
+  // Destroy the objects holding the file before renaming it.
+  series.arrays.clear();
+  { storage::TrialTable drop = std::move(table); }
+  sum.wall_time = wall;
+  if (sum.complete && path != opt.output) {
+    fs::rename(path, opt.output);
+  }
+  sum.final_path = sum.complete ? opt.output : path;
+  return sum;
+}
+
+}  // namespace uamc

@@ -1,0 +1,81 @@
+// The campaign engine: runs a campaign's trials in parallel (OpenMP, dynamic schedule, one
+// TrialRunner per thread), writes each completed batch to the result file, survives
+// interruption (SIGINT/SIGTERM: abandon the trials in flight, close cleanly; kill -9: the
+// file stays consistent as of its last flush) and resumes (`--resume`) by running only the
+// missing trials. File layout `uamc-campaign`, docs/FORMAT.md.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "campaign/campaign.h"
+#include "sim/trial.h"
+
+namespace uamc {
+
+/// Which trials a process runs: index % count == index_of_shard.
+struct Shard {
+  std::int64_t index = 0;
+  std::int64_t count = 1;
+  bool contains(std::int64_t trial) const { return trial % count == index; }
+};
+
+struct RunOptions {
+  std::string output;
+  bool overwrite = false;
+  bool resume = false;
+  int threads = 0;          // 0 = OpenMP default
+  Shard shard;
+  bool progress = true;     // progress display on stderr
+  std::string campaign_format = "uamc-campaign";
+};
+
+struct RunSummary {
+  std::int64_t total = 0;      // trials of this shard
+  std::int64_t done = 0;       // done in the file now
+  std::int64_t ran = 0;        // run by this invocation
+  std::int64_t failures = 0;   // failed outcomes among done
+  double wall_time = 0;        // s, this invocation
+  bool interrupted = false;
+  bool complete = false;
+  std::string final_path;      // where the file is now
+};
+
+/// Path of the in-progress file of an output (renamed to the output when complete).
+std::string in_progress_path(const std::string& output);
+
+/// Runs (or resumes) a campaign. Returns a summary; throws InputError for refused
+/// outputs (existing file without --overwrite/--resume, a partial file of another campaign).
+RunSummary run_campaign(const Campaign& c, const RunOptions& opt);
+
+/// Runs trials [given indices] of a campaign in parallel and hands each result to `sink`
+/// (called under a lock, in completion order). Shared by run, tune and replay.
+struct TrialRecord {
+  std::int64_t index = 0;
+  TrialResult result;
+  std::vector<double> params;
+  std::vector<double> series;  // selected time series (S x width), empty if not selected
+};
+using RecordSink = std::function<void(TrialRecord&&)>;
+/// `series_for(i)` tells whether trial i records its selected time series.
+void run_trials(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
+                const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
+                const std::atomic<bool>* cancel, const std::function<void(Scenario&)>& modify = {});
+
+/// Time grid and row width of the selected series of a campaign.
+struct SeriesLayout {
+  std::vector<double> t;
+  std::vector<int> offsets, widths;  // per selected signal: column in a full trace row, width
+  int row_width = 0;                 // sum of widths
+};
+SeriesLayout series_layout(const Campaign& c);
+
+/// Install SIGINT/SIGTERM handlers that set the returned flag (idempotent).
+std::atomic<bool>& interrupt_flag();
+void install_interrupt_handlers();
+
+}  // namespace uamc
