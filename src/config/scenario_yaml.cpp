@@ -524,21 +524,48 @@ std::optional<std::string> parse_path(const std::string& path, ParsedPath* out) 
   return std::nullopt;
 }
 
-/// Finds (creating sections as needed) the node of field `f` in `root`; false when a
-/// section on the way is not a map.
-bool navigate(YAML::Node& root, const Field& f, YAML::Node* leaf) {
+/// The current node of field `f` in `root`, read-only. `ok` is false when a section on the
+/// way is not a map; `absent` when the key (or a section above it) is not in the tree.
+struct Peek {
+  bool ok = true;
+  bool absent = true;
+  YAML::Node node;
+};
+
+Peek peek(const YAML::Node& root, const Field& f) {
+  YAML::Node cur = root;
+  for (const std::string& name : split(f.path, '.')) {
+    if (!cur.IsDefined() || cur.IsNull()) return {};
+    if (!cur.IsMap()) return {false, false, {}};
+    const YAML::Node& const_cur = cur;  // const operator[] creates nothing
+    const YAML::Node next = const_cur[name];
+    if (!next.IsDefined()) return {};  // (an invalid node, which reset() refuses)
+    cur.reset(next);
+  }
+  if (!cur.IsDefined() || cur.IsNull()) return {};
+  return {true, false, cur};
+}
+
+/// Puts `value` (a fresh node) at field `f`, creating sections as needed. YAML aliases
+/// share one node between several places (`link2: *link1`), so every section on the way is
+/// replaced by its own copy and the leaf by a new node: only this one place changes.
+/// Precondition: peek(root, f).ok.
+void write(YAML::Node& root, const Field& f, const YAML::Node& value) {
   const auto comps = split(f.path, '.');
-  // A default-constructed or null root gets a map of its own first: copies of a Node that
-  // has no underlying node yet would not share what is created through them.
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   YAML::Node cur = root;
-  for (size_t k = 0; k < comps.size(); ++k) {
-    if (cur.IsDefined() && !(cur.IsMap() || cur.IsNull())) return false;
+  for (size_t k = 0; k + 1 < comps.size(); ++k) {
+    const YAML::Node& const_cur = cur;
+    const YAML::Node child = const_cur[comps[k]];
+    const YAML::Node copy = child.IsDefined() && child.IsMap() ? YAML::Clone(child)
+                                                                : YAML::Node(YAML::NodeType::Map);
+    cur.remove(comps[k]);
+    cur[comps[k]] = copy;
     YAML::Node next = cur[comps[k]];
     cur.reset(next);
   }
-  leaf->reset(cur);
-  return true;
+  cur.remove(comps.back());
+  cur[comps.back()] = value;
 }
 
 /// Reads the current matrix from an existing node (either form), or nullopt.
@@ -754,36 +781,37 @@ bool set_numeric(YAML::Node& root, const std::string& path, double value) {
   ParsedPath p;
   if (parse_path(path, &p)) return false;
   const Field& f = *p.field;
-  YAML::Node leaf;
-  if (!navigate(root, f, &leaf)) return false;
-  const bool absent = !leaf.IsDefined() || leaf.IsNull();
+  const Peek current = peek(root, f);
+  if (!current.ok) return false;
   const Scenario defaults;
   switch (f.type) {
     case FieldType::kDouble:
-      if (!absent && !leaf.IsScalar()) return false;
-      leaf = format_double(value);
+      if (!current.absent && !current.node.IsScalar()) return false;
+      write(root, f, YAML::Node(format_double(value)));
       return true;
     case FieldType::kMat3: {
-      std::optional<Mat3> J = absent ? get_matrix(defaults, f.path) : node_matrix(leaf);
+      std::optional<Mat3> J =
+          current.absent ? get_matrix(defaults, f.path) : node_matrix(current.node);
       if (!J) return false;
       (*J)(p.i, p.j) = value;
       (*J)(p.j, p.i) = value;
-      leaf = matrix_node(*J);
+      write(root, f, matrix_node(*J));
       return true;
     }
-    default: {  // vectors
+    default: {  // vectors: a new list, the other components copied (or the defaults)
       const int n = f.components();
-      if (absent) {
-        YAML::Node seq(YAML::NodeType::Sequence);
-        const FieldRef d = schema::cref(f, defaults);
-        for (int k = 0; k < n; ++k)
-          seq.push_back(format_double(k == p.component ? value : schema::component(d, k)));
-        seq.SetStyle(YAML::EmitterStyle::Flow);
-        leaf = seq;
-        return true;
+      if (!current.absent &&
+          (!current.node.IsSequence() || current.node.size() != static_cast<size_t>(n)))
+        return false;
+      YAML::Node seq(YAML::NodeType::Sequence);
+      const FieldRef d = schema::cref(f, defaults);
+      for (int k = 0; k < n; ++k) {
+        if (k == p.component) seq.push_back(format_double(value));
+        else if (current.absent) seq.push_back(format_double(schema::component(d, k)));
+        else seq.push_back(YAML::Clone(static_cast<const YAML::Node&>(current.node)[k]));
       }
-      if (!leaf.IsSequence() || leaf.size() != static_cast<size_t>(n)) return false;
-      leaf[p.component] = format_double(value);
+      seq.SetStyle(YAML::EmitterStyle::Flow);
+      write(root, f, seq);
       return true;
     }
   }
@@ -792,9 +820,8 @@ bool set_numeric(YAML::Node& root, const std::string& path, double value) {
 bool set_matrix(YAML::Node& root, const std::string& path, const Mat3& value) {
   const Field* f = schema::find_field(path);
   if (!f || f->type != FieldType::kMat3) return false;
-  YAML::Node leaf;
-  if (!navigate(root, *f, &leaf)) return false;
-  leaf = matrix_node(value);
+  if (!peek(root, *f).ok) return false;
+  write(root, *f, matrix_node(value));
   return true;
 }
 

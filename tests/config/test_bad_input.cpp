@@ -38,6 +38,16 @@ TEST_CASE("A tab in the indentation is a syntax error at its position", "[config
   }
 }
 
+TEST_CASE("A file with two YAML documents is rejected", "[config][bad]") {
+  const std::string path = write_temp("two.yaml", "name: a\n---\nname: b\n");
+  try {
+    load_yaml_file(path);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK_THAT(std::string(e.what()), Contains(path + ":3:1: error: expected one YAML document, found 2"));
+  }
+}
+
 TEST_CASE("A missing file is an input error naming the file", "[config][bad]") {
   const std::string path = "/nonexistent/dir/scenario.yaml";
   try {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "common/math.h"
 #include "config/scenario_yaml.h"
@@ -222,6 +223,41 @@ TEST_CASE("set_numeric refuses unknown paths and values of the wrong shape", "[c
   CHECK(YAML::Dump(y) == before);
 }
 
+TEST_CASE("set_numeric changes only the aliased place it names", "[config][paths]") {
+  // YAML aliases share one node; a dispersion of link 1 must not move link 2.
+  YAML::Node y = YAML::Load(
+      "vehicle:\n  arm:\n    link1: &link {mass: 0.1, length: 0.25}\n    link2: *link\n"
+      "disturbance:\n  force_w: &v [0.1, 0.2, 0.3]\n  torque_b: *v\n"
+      "controller:\n  k2: &k 0.5\n  k3: *k\n");
+  const Scenario before = parse_scenario(y, "");
+  REQUIRE(set_numeric(y, "vehicle.arm.link1.length", 0.3));
+  REQUIRE(set_numeric(y, "disturbance.force_w[0]", 1.0));
+  REQUIRE(set_numeric(y, "controller.k2", 0.6));
+  const Scenario after = parse_scenario(y, "");
+  CHECK(join_lines(differing_fields(before, after)) ==
+        "vehicle.arm.link1.length\ndisturbance.force_w\ncontroller.k2\n");
+  CHECK(after.vehicle.arm.links[1].length == 0.25);
+  CHECK(after.disturbance.torque_B == Vec3(0.1, 0.2, 0.3));
+  CHECK(after.controller.k3 == 0.5);
+}
+
+TEST_CASE("A dispersed value that breaks a constraint is reported by key without a false location", "[config][paths]") {
+  const std::string path = write_temp("base.yaml", "name: base\nvehicle:\n  mass: 1.6\n");
+  YAML::Node y = load_yaml_file(path);
+  REQUIRE(set_numeric(y, "vehicle.mass", -0.5));
+  try {
+    parse_scenario(y, path);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    REQUIRE(e.problems().size() == 1);
+    const InputProblem& p = e.problems().front();
+    CHECK(p.key == "vehicle.mass");
+    CHECK(p.value == "-0.5");
+    CHECK(p.where.line == 0);  // the value exists only in memory
+    CHECK_THAT(std::string(e.what()), Contains(path + ": error: key 'vehicle.mass': value '-0.5'"));
+  }
+}
+
 TEST_CASE("set_matrix writes a full tensor that parses back exactly", "[config][paths]") {
   Mat3 J;
   J << 0.031, 0.0011, -0.0007,  //
@@ -301,6 +337,48 @@ TEST_CASE("The schema table is consistent with the scenario aggregate", "[config
     INFO(f.path);
     CHECK(differing_fields(s, Scenario{}) == std::vector<std::string>{f.path});
   }
+}
+
+namespace {
+// Number of members of an aggregate: the largest N for which T{x1, ..., xN} compiles with
+// arguments convertible to anything (the technique of Boost.PFR).
+struct AnyValue {
+  template <class T>
+  constexpr operator T() const;  // declared only: used in unevaluated contexts
+};
+template <class T, class... A>
+constexpr std::size_t member_count() {
+  if constexpr (requires { T{std::declval<A>()..., std::declval<AnyValue>()}; })
+    return member_count<T, A..., AnyValue>();
+  else
+    return sizeof...(A);
+}
+}  // namespace
+
+TEST_CASE("Every member of the scenario aggregate has a row in the schema table", "[config][schema]") {
+  // When this fails, a member was added to (or removed from) src/model/scenario.h: add its
+  // row to the table in src/config/schema.cpp and regenerate docs/SCENARIO.md.
+  auto rows = [](const char* section) { return schema::section_children(section).size(); };
+  CHECK(member_count<Scenario>() == rows(""));
+  CHECK(member_count<VehicleParams>() == rows("vehicle"));
+  CHECK(member_count<ArmParams>() + 2 == rows("vehicle.arm"));  // links[3] -> link1, link2, link3
+  for (const char* link : {"vehicle.arm.link1", "vehicle.arm.link2", "vehicle.arm.link3"})
+    CHECK(member_count<LinkParams>() == rows(link));
+  CHECK(member_count<PayloadParams>() == rows("payload"));
+  CHECK(member_count<JointControlParams>() == rows("joints"));
+  CHECK(member_count<DisturbanceParams>() == rows("disturbance"));
+  CHECK(member_count<InitialState>() == rows("initial"));
+  CHECK(member_count<PhysicsParams>() == rows("physics"));
+  CHECK(member_count<NominalModelParams>() == rows("physics.nominal"));
+  CHECK(member_count<ControllerParams>() == rows("controller"));
+  CHECK(member_count<ReferenceParams>() == rows("reference"));
+  CHECK(member_count<Figure8Params>() == rows("reference.figure8"));
+  CHECK(member_count<SetpointParams>() == rows("reference.setpoint"));
+  CHECK(member_count<PointToPointParams>() == rows("reference.point_to_point"));
+  CHECK(member_count<PickPlaceParams>() == rows("reference.pick_place"));
+  CHECK(member_count<ArmMotionParams>() == rows("arm_motion"));
+  CHECK(member_count<RunParams>() == rows("run"));
+  CHECK(member_count<MetricsParams>() == rows("metrics"));
 }
 
 TEST_CASE("docs SCENARIO.md is up to date with schema_markdown", "[config][docs]") {
