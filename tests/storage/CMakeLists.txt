@@ -1,5 +1,5 @@
 uamc_add_test(test_storage
-  SOURCES test_h5file.cpp test_series_writer.cpp test_trial_table.cpp test_append_table.cpp test_crash.cpp
+  SOURCES test_h5file.cpp test_series_writer.cpp test_trial_table.cpp test_append_table.cpp test_row_array.cpp test_crash.cpp
   LIBS uamc_storage)
 # The tests inspect chunk addresses and filters through the HDF5 C API directly.
 if(TARGET hdf5::hdf5)

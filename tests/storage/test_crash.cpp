@@ -17,6 +17,7 @@
 
 #include "storage/append_table.h"
 #include "storage/h5file.h"
+#include "storage/row_array.h"
 #include "storage/trial_table.h"
 #include "storage_test_util.h"
 
@@ -38,6 +39,15 @@ TrialTableSpec crash_spec() {
   s.outcome_names = {"success", "a", "b", "c", "d", "e", "f", "g", "not_run"};
   s.not_run_outcome = kNotRun;
   return s;
+}
+
+constexpr std::int64_t kEvery = 10;     // every 10th trial has a down-sampled series row
+constexpr std::uint64_t kSamples = 64;
+
+std::vector<double> series_row(std::int64_t i) {
+  std::vector<double> v(kSamples * 3);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = std::cos(static_cast<double>(i) + 0.01 * static_cast<double>(k));
+  return v;
 }
 
 TrialRow crash_row(std::int64_t i) {
@@ -140,11 +150,16 @@ TEST_CASE("After SIGKILL at any moment every trial row with status 1 is complete
     auto [pid, fd] = spawn([&](int wfd) {
       H5File f = H5File::create(path, true);
       TrialTable t = TrialTable::create(f, "/trials", crash_spec());
+      RowArray series = RowArray::create(f, "/timeseries/p", kRows / kEvery, {kSamples, 3}, {"m", "p", "W", "x,y,z"});
+      f.flush();
       send(wfd, 'c');
       for (std::int64_t b = 0; b < kRows / kBatch; ++b) {
         std::vector<TrialRow> rows;
         for (std::int64_t k = 0; k < kBatch; ++k) rows.push_back(crash_row(order[static_cast<std::size_t>(b * kBatch + k)]));
         send(wfd, 'w');
+        // As the campaign does: series rows of the batch's recorded trials, then the rows.
+        for (const auto& r : rows)
+          if (r.index % kEvery == 0) series.write_row(static_cast<std::uint64_t>(r.index / kEvery), series_row(r.index).data());
         t.write_rows(rows);
         send(wfd, 'b');
         ::usleep(200);
@@ -190,6 +205,18 @@ TEST_CASE("After SIGKILL at any moment every trial row with status 1 is complete
       }
       REQUIRE(bad == 0);
       REQUIRE(done >= committed * kBatch);  // nothing acknowledged is lost
+      // The series row of every done recorded trial is complete too (written before the
+      // data flush that precedes the status).
+      RowArray series = RowArray::open(f, "/timeseries/p");
+      std::int64_t bad_series = 0;
+      for (std::int64_t i = 0; i < kRows; i += kEvery)
+        if (status[static_cast<std::size_t>(i)] == 1) {
+          const auto got = series.read_row(static_cast<std::uint64_t>(i / kEvery));
+          const auto want = series_row(i);
+          for (std::size_t k = 0; k < got.size(); ++k)
+            if (!same_bits(got[k], want[k])) ++bad_series;
+        }
+      REQUIRE(bad_series == 0);
       // Resume: the missing rows, and more structure, go into the same file.
       t.write_rows(rest);
       f.write_string("/after_crash", "resumed");

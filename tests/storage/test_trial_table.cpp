@@ -7,6 +7,7 @@
 #include <random>
 
 #include "storage/h5file.h"
+#include "storage/row_array.h"
 #include "storage/trial_table.h"
 #include "storage_test_util.h"
 
@@ -172,15 +173,19 @@ TEST_CASE("write_rows rejects bad rows before writing any of them", "[storage][t
   REQUIRE_THROWS_AS(TrialTable::create(f, "/other2", slash), StorageError);
 }
 
-TEST_CASE("Writing trial rows changes no byte outside the chunks of the columns", "[storage][trials]") {
+TEST_CASE("Writing trial rows and series rows changes no byte outside their chunks", "[storage][trials]") {
   // The crash-safety argument: once created, a table's metadata never changes.
   const std::string path = temp_file("trials_bytes");
   H5File f = H5File::create(path, false);
   TrialTable t = TrialTable::create(f, "/trials", spec(30000));
+  // A campaign file also fills down-sampled series rows during the run.
+  RowArray series = RowArray::create(f, "/timeseries/p", 40, {100, 3}, {"m", "position", "W", "x,y,z"});
   f.flush();
   const auto before = uamc::storage::test::file_bytes(path);
   std::vector<std::int64_t> some;
   for (std::int64_t i = 5; i < 30000; i += 3) some.push_back(i);
+  const std::vector<double> row(300, 1.25);
+  for (std::uint64_t r : {3u, 0u, 39u}) series.write_row(r, row.data());
   t.write_rows(rows_of(some));
   t.write_rows(rows_of({0, 1, 2}));
   t.write_param_column("arm.link1_mass", std::vector<double>(30000, 0.25));
@@ -205,6 +210,22 @@ TEST_CASE("Writing trial rows changes no byte outside the chunks of the columns"
       unsigned mask = 0;
       haddr_t addr = 0;
       REQUIRE(H5Dget_chunk_info(d, space, k, &offset, &mask, &addr, &size) >= 0);
+      chunks.emplace_back(addr, size);
+    }
+    H5Sclose(space);
+    H5Dclose(d);
+  }
+  {
+    const hid_t d = H5Dopen2(f.native_id(), "/timeseries/p", H5P_DEFAULT);
+    const hid_t space = H5Dget_space(d);
+    hsize_t nchunks = 0;
+    REQUIRE(H5Dget_num_chunks(d, space, &nchunks) >= 0);
+    REQUIRE(nchunks == 40);
+    for (hsize_t k = 0; k < nchunks; ++k) {
+      hsize_t offset[3] = {0, 0, 0}, size = 0;
+      unsigned mask = 0;
+      haddr_t addr = 0;
+      REQUIRE(H5Dget_chunk_info(d, space, k, offset, &mask, &addr, &size) >= 0);
       chunks.emplace_back(addr, size);
     }
     H5Sclose(space);
