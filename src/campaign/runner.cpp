@@ -184,6 +184,7 @@ void create_layout(storage::H5File& f, const Campaign& c, const RunOptions& opt,
   write_file_header(f, opt.campaign_format, command_line());
   f.set_attr("/", "seed", static_cast<std::int64_t>(c.seed));
   f.set_attr("/", "n_trials", static_cast<std::int64_t>(c.n_trials));
+  f.set_attr("/", "trials_setting", static_cast<std::int64_t>(c.design == CampaignDesign::kSaltelli ? c.n_base : c.n_trials));
   f.set_attr("/", "design", design_name(c.design));
   f.set_attr("/", "complete", std::int8_t{0});
   f.set_attr("/", "shard_index", static_cast<std::int64_t>(opt.shard.index));

@@ -7,7 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "campaign/campaign.h"
+#include "campaign/check.h"
 #include "campaign/output_file.h"
+#include "campaign/replay.h"
+#include "campaign/runner.h"
 #include "campaign/trace_file.h"
 #include "config/scenario_yaml.h"
 #include "sim/metrics.h"
@@ -75,13 +79,115 @@ void add_sim(CLI::App& app) {
   };
 }
 
+/// Parses "I/N" for --shard.
+Shard parse_shard(const std::string& s) {
+  const auto slash = s.find('/');
+  try {
+    if (slash != std::string::npos) {
+      const long long i = std::stoll(s.substr(0, slash)), n = std::stoll(s.substr(slash + 1));
+      if (n >= 1 && i >= 0 && i < n) return {i, n};
+    }
+  } catch (const std::exception&) {
+  }
+  throw InputError(InputProblem{{"--shard", 0, 0}, "", s, "expected I/N with 0 <= I < N, e.g. 0/4"});
+}
+
+void add_run(CLI::App& app) {
+  struct Opts {
+    std::string campaign, out, shard;
+    bool overwrite = false, resume = false, quiet = false;
+    int threads = 0;
+    std::optional<std::int64_t> trials;
+    std::optional<std::uint64_t> seed;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* c = app.add_subcommand("run", "Run a Monte Carlo campaign and write its result file (HDF5)");
+  c->add_option("campaign", o->campaign, "campaign file (YAML)")->required();
+  c->add_option("-o,--output", o->out, "result file to write (HDF5)")->required();
+  c->add_option("--trials", o->trials, "number of trials (overrides the file)")->check(CLI::PositiveNumber);
+  c->add_option("--seed", o->seed, "campaign seed (overrides the file)");
+  c->add_option("--threads", o->threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  c->add_option("--shard", o->shard, "run shard I of N (trials with index % N == I), e.g. 0/4");
+  c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
+  c->add_flag("--resume", o->resume, "complete an interrupted run: run only the missing trials");
+  c->add_flag("-q,--quiet", o->quiet, "no progress display");
+  g_actions[c] = [o]() {
+    const Campaign camp = load_campaign(o->campaign, {o->trials, o->seed});
+    RunOptions opt;
+    opt.output = o->out;
+    opt.overwrite = o->overwrite;
+    opt.resume = o->resume;
+    opt.threads = o->threads;
+    opt.progress = !o->quiet;
+    if (!o->shard.empty()) opt.shard = parse_shard(o->shard);
+    const RunSummary s = run_campaign(camp, opt);
+    std::cout << s.done << "/" << s.total << " trials done (" << s.ran << " run now, " << s.failures
+              << " failed) in " << s.wall_time << " s\n";
+    if (s.interrupted || !s.complete) {
+      std::cerr << "uamc: interrupted; the " << s.done << " completed trials are in " << s.final_path
+                << ". Resume with:\n  uamc run " << o->campaign << " -o " << o->out
+                << (o->shard.empty() ? "" : " --shard " + o->shard) << " --resume\n";
+      return 130;
+    }
+    std::cout << "wrote " << s.final_path << '\n';
+    return 0;
+  };
+}
+
+void add_replay(CLI::App& app) {
+  struct Opts {
+    std::string results, out;
+    std::int64_t trial = -1;
+    bool overwrite = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* c = app.add_subcommand("replay", "Re-run one trial of a result file with full time series");
+  c->add_option("results", o->results, "campaign result file (HDF5)")->required();
+  c->add_option("--trial", o->trial, "trial index")->required()->check(CLI::NonNegativeNumber);
+  c->add_option("-o,--output", o->out, "trace file to write (HDF5)")->required();
+  c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
+  g_actions[c] = [o]() {
+    const ReplayResult r = replay_trial(o->results, o->trial, o->out, o->overwrite);
+    print_result(r.result);
+    if (r.recorded) {
+      std::cout << (r.identical ? "metrics identical to the campaign's record (bit for bit)\n"
+                                : "WARNING: metrics differ from the campaign's record\n");
+    } else {
+      std::cout << "(the trial has no record in the file yet)\n";
+    }
+    std::cout << "wrote " << o->out << '\n';
+    return r.recorded && !r.identical ? 1 : 0;
+  };
+}
+
+void add_check(CLI::App& app) {
+  struct Opts {
+    std::string results;
+    std::vector<std::string> reqs;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* c = app.add_subcommand("check", "Gate on statistics of a result file (exit 1 when a requirement is missed)");
+  c->add_option("results", o->results, "campaign result file (HDF5)")->required();
+  c->add_option("--require", o->reqs, "requirement, e.g. 'p95(rms_pos_err) < 0.05' or 'failure_rate == 0' (repeatable)")
+      ->required();
+  g_actions[c] = [o]() {
+    const CheckReport rep = check_requirements(o->results, o->reqs);
+    for (const auto& line : rep.lines) std::cout << line << '\n';
+    std::cout << (rep.all_passed ? "all requirements met\n" : "requirements missed\n");
+    return rep.all_passed ? 0 : 1;
+  };
+}
+
 }  // namespace
 
 void register_commands(CLI::App& app) {
   add_sim(app);
+  add_run(app);
+  add_replay(app);
+  add_check(app);
 }
 
-int run_selected(CLI::App& app) {
+int run_selected(CLI::App&) {
   for (auto& [cmd, action] : g_actions)
     if (cmd->parsed()) return action();
   return 2;

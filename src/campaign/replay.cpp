@@ -1,0 +1,50 @@
+#include "campaign/replay.h"
+
+#include <cstring>
+
+#include "campaign/trace_file.h"
+#include "storage/trial_table.h"
+
+namespace uamc {
+
+Campaign campaign_from_results(const std::string& path) {
+  storage::H5File f = storage::H5File::open_ro(path);
+  const std::string fmt = f.has_attr("/", "format") ? f.get_attr_string("/", "format") : "";
+  if (fmt != "uamc-campaign")
+    throw InputError(InputProblem{{path, 0, 0}, "format", fmt, "expected a uamc-campaign result file (written by uamc run)"});
+  CampaignOverrides ov;
+  ov.trials = f.get_attr_int64("/", "trials_setting");
+  ov.seed = static_cast<std::uint64_t>(f.get_attr_int64("/", "seed"));
+  return load_campaign_from_text(f.read_string("/campaign_source"), f.read_string("/campaign_file"),
+                                 f.read_string("/scenario_source"), f.read_string("/scenario_file"), ov,
+                                 /*dry_run=*/false);
+}
+
+ReplayResult replay_trial(const std::string& path, std::int64_t trial, const std::string& out, bool overwrite) {
+  const Campaign c = campaign_from_results(path);
+  if (trial < 0 || trial >= c.n_trials)
+    throw InputError(InputProblem{{path, 0, 0}, "--trial", std::to_string(trial),
+                                  "expected a trial index from 0 to " + std::to_string(c.n_trials - 1)});
+  ReplayResult rr;
+  storage::TrialRow row;
+  {
+    storage::H5File f = storage::H5File::open_ro(path);
+    storage::TrialTable table = storage::TrialTable::open(f, "/trials");
+    rr.recorded = table.status()[trial] != 0;
+    if (rr.recorded) row = table.read_row(trial);
+  }
+  const TrialFactory factory(c);
+  const Scenario sc = factory.make(trial);
+  rr.result = write_trace_file(out, overwrite, sc,
+                               "# trial " + std::to_string(trial) + " of campaign " + c.name + " (" + path + ")\n" +
+                                   c.scenario_source);
+  if (rr.recorded) {
+    rr.identical = row.outcome == static_cast<std::int32_t>(rr.result.outcome.code) &&
+                   std::memcmp(&row.failure_time, &rr.result.outcome.time, sizeof(double)) == 0 &&
+                   row.metrics.size() == rr.result.metrics.values.size() &&
+                   std::memcmp(row.metrics.data(), rr.result.metrics.values.data(), row.metrics.size() * sizeof(double)) == 0;
+  }
+  return rr;
+}
+
+}  // namespace uamc
