@@ -18,6 +18,15 @@ StorageError::StorageError(const std::string& message, std::string file, std::st
 
 namespace {
 
+// File-access properties of every file: lock the file (one writer, or readers), but do not
+// fail on file systems without lock support (some NFS and Lustre mounts), where HDF5 1.10
+// would otherwise refuse to open anything. HDF5_USE_FILE_LOCKING still overrides this.
+Hid base_fapl(const std::string& path) {
+  Hid fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a property list", path, "");
+  check(H5Pset_file_locking(fapl.get(), 1, 1), "cannot configure file locking", path, "");
+  return fapl;
+}
+
 // File-access properties of every writable file.
 //
 // Metadata cache: automatic resizing off and evictions disabled, so that HDF5 writes dirty
@@ -29,8 +38,12 @@ namespace {
 // tables of this layer handle with their own commit order (see trial_table.h). The cost is
 // memory: the cache grows with the metadata dirtied between two flushes, which for this
 // program's files (tens of datasets, flushed at every table write) stays in the megabytes.
+// What it does not do: make a flush atomic. A kill in the middle of a flush that writes
+// dirty metadata can leave part of it written; the tables avoid having any dirty metadata
+// when they flush rows (trial_table.h). Test: "Writable files write no metadata to disk
+// between flushes".
 Hid writable_fapl(const std::string& path) {
-  Hid fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a property list", path, "");
+  Hid fapl = base_fapl(path);
   H5AC_cache_config_t cfg;
   cfg.version = H5AC__CURR_CACHE_CONFIG_VERSION;
   check(H5Pget_mdc_config(fapl.get(), &cfg), "cannot read the metadata cache configuration", path, "");
@@ -145,7 +158,8 @@ H5File H5File::open_ro(const std::string& path) {
   init_thread();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw StorageError("no such file", path);
-  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  Hid fapl = base_fapl(path);
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get());
   if (id < 0) fail("cannot open the file", path, "");
   return H5File(id, path, false);
 }

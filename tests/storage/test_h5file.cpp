@@ -281,3 +281,58 @@ TEST_CASE("The root header attributes round-trip and h5dump reads the file", "[s
   REQUIRE(out.find("H5T_CSET_UTF8") != std::string::npos);
 #endif
 }
+
+namespace {
+// Creates much metadata: groups with attributes.
+void make_metadata(hid_t file, int n) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  for (int g = 0; g < n; ++g) {
+    const std::string p = std::string("/g").append(std::to_string(g));
+    const hid_t grp = H5Gcreate2(file, p.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    for (int a = 0; a < 4; ++a) {
+      const double v = g + a;
+      const hid_t at = H5Acreate2(grp, std::string("value").append(std::to_string(a)).c_str(), H5T_IEEE_F64LE, space,
+                                  H5P_DEFAULT, H5P_DEFAULT);
+      H5Awrite(at, H5T_NATIVE_DOUBLE, &v);
+      H5Aclose(at);
+    }
+    H5Gclose(grp);
+  }
+  H5Sclose(space);
+}
+}  // namespace
+
+TEST_CASE("Writable files write no metadata to disk between flushes", "[storage]") {
+  // The metadata cache of writable files never evicts (h5file.cpp): creating more metadata
+  // than the default cache holds leaves the file bytes as the last flush wrote them, until
+  // the next flush. The same work on a file with the library's default cache does write.
+  constexpr int kGroups = 6000;
+  const std::string path = temp_file("no_eviction");
+  {
+    H5File f = H5File::create(path, false);
+    H5AC_cache_config_t cfg;
+    cfg.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+    REQUIRE(H5Fget_mdc_config(f.native_id(), &cfg) >= 0);
+    REQUIRE_FALSE(cfg.evictions_enabled);
+    f.write_string("/first", "x");
+    f.flush();
+    const auto before = uamc::storage::test::file_bytes(path);
+    make_metadata(f.native_id(), kGroups);
+    REQUIRE(uamc::storage::test::file_bytes(path) == before);
+    f.flush();
+    REQUIRE(uamc::storage::test::file_bytes(path).size() > before.size() + (1u << 20));
+  }
+  H5File r = H5File::open_ro(path);
+  REQUIRE(r.get_attr_double("/g5999", "value3") == 5999.0 + 3);
+
+  // Control: the library's default cache evicts (and so writes) before any flush.
+  const std::string control = temp_file("default_cache");
+  const hid_t fid = H5Fcreate(control.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  REQUIRE(fid >= 0);
+  H5Fflush(fid, H5F_SCOPE_LOCAL);
+  const auto before = uamc::storage::test::file_bytes(control);
+  make_metadata(fid, kGroups);
+  const auto during = uamc::storage::test::file_bytes(control);
+  H5Fclose(fid);
+  REQUIRE(during != before);
+}
