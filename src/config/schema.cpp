@@ -213,8 +213,12 @@ std::vector<Field> build_table() {
         "d̂_τ(0), frame B (Sec. 4.1: 0)");
   b.add("controller.u0", UAMC_MEMBER(controller.u0), finite(), "N",
         "initial thrust state u(0); negative = hover for the estimate, g / a_hat0 (ERRATA.md (18))");
+  b.add("controller.sampled", UAMC_MEMBER(controller.sampled), finite(), "",
+        "false with dt = physics.dt: the law is evaluated at every plant integrator stage (the "
+        "continuous-time loop of the theorems); true, or dt a larger multiple: sampled-data, "
+        "zero-order hold");
   b.add("controller.dt", UAMC_MEMBER(controller.dt), positive(), "s",
-        "controller period (zero-order hold); a multiple of physics.dt");
+        "controller period; a multiple of physics.dt");
   b.add("controller.min_cos_tilt", UAMC_MEMBER(controller.min_cos_tilt),
         range(0, 1, true, true), "", "fail the trial when |cos φ| or |cos θ| falls below this");
   b.add("controller.min_thrust_term", UAMC_MEMBER(controller.min_thrust_term), positive(), "m/s²",

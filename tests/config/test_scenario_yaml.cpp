@@ -73,17 +73,18 @@ TEST_CASE("Emitting then parsing the default scenario reproduces it exactly", "[
 
 TEST_CASE("Emitting then parsing reproduces a scenario with every field changed", "[config][roundtrip]") {
   Scenario s = every_number_nudged(Scenario{});
+  // Every bool flipped, every enum moved to its next name (this makes the plant nominal and
+  // omega_d_dot exact, which go together), the name full of characters YAML cares about.
+  for (const schema::Field& f : schema::fields()) {
+    if (f.type == schema::FieldType::kBool) *std::get<bool*>(f.ref(s)) ^= true;
+    if (f.type == schema::FieldType::kEnum) {
+      const auto e = std::get<schema::EnumRef>(f.ref(s));
+      e.set(e.object, (e.get(e.object) + 1) % static_cast<int>(f.enum_names.size()));
+    }
+  }
+  REQUIRE(s.physics.plant == PlantKind::kNominal);
+  REQUIRE(s.controller.omega_d_dot == OmegaDotMode::kExact);
   s.name = "quote \" backslash \\ colon: hash # tab\t unicode ψ";
-  s.vehicle.arm.present = false;
-  s.initial.alpha_from_reference = false;
-  s.physics.plant = PlantKind::kNominal;
-  s.physics.integrator = BulletIntegrator::kSemiImplicitEuler;
-  s.physics.nominal.lump_arm_mass = false;
-  s.physics.nominal.use_vehicle_inertia = false;
-  s.controller.omega_d_dot = OmegaDotMode::kExact;
-  s.controller.project_a_hat = false;
-  s.reference.kind = ReferenceKind::kPickPlace;
-  s.arm_motion.kind = ArmMotionKind::kSinusoid;
   s.vehicle.inertia_B << 0.03, -0.001, 0.0005, -0.001, 0.031, 0.0002, 0.0005, 0.0002, 0.05;
   s.reference.figure8.yaw_amplitude = kPi / 3;
   s.controller.a_hat0 = 1.0 / (0.7 * 1.8);
