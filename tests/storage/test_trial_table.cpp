@@ -144,7 +144,7 @@ TEST_CASE("A reopened trial table shows the status and the columns in creation o
     std::vector<std::int64_t> rest;
     for (std::int64_t i = 0; i < 500; ++i)
       if (!written[static_cast<std::size_t>(i)]) rest.push_back(i);
-    t.write_rows(rows_of(rest));
+    t.write_rows(rows_of(rest), Durability::power_loss);  // with fsync between the phases
     std::fill(written.begin(), written.end(), true);
   }
   H5File f = H5File::open_ro(path);
