@@ -187,6 +187,7 @@ void create_layout(storage::H5File& f, const Campaign& c, const RunOptions& opt,
   f.set_attr("/", "trials_setting", static_cast<std::int64_t>(c.design == CampaignDesign::kSaltelli ? c.n_base : c.n_trials));
   f.set_attr("/", "design", design_name(c.design));
   f.set_attr("/", "complete", std::int8_t{0});
+  f.set_attr("/", "sampling_algorithm_version", static_cast<std::int64_t>(kSamplingAlgorithmVersion));
   f.set_attr("/", "shard_index", static_cast<std::int64_t>(opt.shard.index));
   f.set_attr("/", "shard_count", static_cast<std::int64_t>(opt.shard.count));
   f.write_string("/campaign_source", c.source, {"1", "the campaign file as given", "", ""});
@@ -327,6 +328,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
     table.write_rows(batch);  // data, flush, status, flush
     batch.clear();
     last_flush = Clock::now();
+    if (opt.on_flush) opt.on_flush(done_before + sum.ran);
   };
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   // Batches bounded by the thread count keep memory independent of the number of trials.

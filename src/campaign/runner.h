@@ -32,6 +32,9 @@ struct RunOptions {
   Shard shard;
   bool progress = true;     // progress display on stderr
   std::string campaign_format = "uamc-campaign";
+  /// Called after each batch of rows reaches the file, with the number of trials done so
+  /// far (tests use it to interrupt or kill a run at a known point).
+  std::function<void(std::int64_t done)> on_flush;
 };
 
 struct RunSummary {
