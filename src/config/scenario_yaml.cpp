@@ -154,9 +154,11 @@ struct Ctx {
   SourceLocation where(const YAML::Mark& m) const {
     return SourceLocation{file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
   }
-  void add(const YAML::Mark& m, const std::string& path, const std::string& value,
+  void add(const YAML::Mark& m, const std::string& path, std::string value,
            const std::string& expected) {
-    problems.push_back(InputProblem{where(m), prefix + path, value, expected});
+    constexpr size_t kMaxValue = 100;  // a whole misplaced section is not worth quoting in full
+    if (value.size() > kMaxValue) value = value.substr(0, kMaxValue - 3) + "...";
+    problems.push_back(InputProblem{where(m), prefix + path, std::move(value), expected});
   }
 };
 
@@ -367,7 +369,7 @@ void walk(const YAML::Node& map, const std::string& section, Scenario& s, Ctx& c
                 "expected a map with keys " + join(schema::section_children(path), ", ") +
                     ", got " + what_it_is(v));
     } else {
-      ctx.add(km, path, "",
+      ctx.add(km, path, as_text(v),
               "unknown key" + std::string(section.empty() ? "" : " in '" + section + "'") + "; " +
                   suggest_key(section, name));
     }

@@ -60,7 +60,8 @@ TEST_CASE("A missing file is an input error naming the file", "[config][bad]") {
 }
 
 TEST_CASE("An unknown key is reported with a did-you-mean suggestion", "[config][bad]") {
-  expect_single_problem("vehicle:\n  mas: 1.6\n", "vehicle.mas", 2, 3, "did you mean 'mass'?");
+  const auto p = expect_single_problem("vehicle:\n  mas: 1.6\n", "vehicle.mas", 2, 3, "did you mean 'mass'?");
+  CHECK(p.value == "1.6");
   expect_single_problem("vehicle:\n  arm:\n    link2:\n      lenght: 0.3\n",
                         "vehicle.arm.link2.lenght", 4, 7, "did you mean 'length'?");
   expect_single_problem("controler:\n  k1: 0.4\n", "controler", 1, 1, "did you mean 'controller'?");

@@ -51,7 +51,7 @@ TEST_CASE("Every shipped scenario file parses and re-emits to the same scenario"
     CHECK(differing_fields(s, parse_scenario(YAML::Load(emit_scenario(s)), "")).empty());
     ++count;
   }
-  CHECK(count == 6);
+  CHECK(count >= 6);  // the six of the paper, ERRATA.md and the MATLAB files
 }
 
 TEST_CASE("The Fig. 4 scenario has the paper's parameters", "[config][shipped]") {
