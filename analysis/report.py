@@ -855,7 +855,7 @@ class CampaignReport:
         self.rep.section("comparison", f"Comparison with {name_b}", body)
 
     def build(self):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         self.rep.summary["kind"] = "campaign"
         self.rep.summary["settings"] = {
             "level": self.level, "n_boot": self.a.n_boot, "sobol_boot": self.a.sobol_boot,
@@ -871,6 +871,7 @@ class CampaignReport:
         if self.a.compare:
             self.compare_section()
         self.rep.summary["build_time_s"] = time.perf_counter() - t0
+        self.rep.summary["build_cpu_s"] = time.process_time() - c0
 
 
 # ----------------------------------------------------------------------------------------
@@ -919,7 +920,9 @@ class TuneReport:
         ev = {"index": tu.index, "objective": tu.objective, "feasible": feas,
               "best_so_far": best_so_far, "constraints": tu.constraints, "stats": tu.stats,
               "wall_time_s": tu.wall_time_s}
-        unit = ""
+        unit = pretty_unit(tu.meta.get("objective", {}).get("unit", ""))
+        ev["objective_unit"] = tu.meta.get("objective", {}).get("unit", "")
+        ev["objective_description"] = tu.meta.get("objective", {}).get("description", "")
         self.rep.summary["evaluations"] = ev
         self.rep.summary["best"] = {"row": bi, "evaluation": int(tu.index[bi]),
                                     "objective": float(tu.objective[bi]),
@@ -936,7 +939,9 @@ class TuneReport:
                     label="infeasible")
         ax.step(e, best_so_far, where="post", color="k", lw=1.4, label="best feasible so far")
         ax.plot(e[bi], tu.objective[bi], "*", ms=13, color="#ff7f0e", label="best")
-        ax.set_ylabel("objective" + (f" [{unit}]" if unit else ""))
+        ax.set_ylabel("objective" + (f" [{unit}]" if unit and unit != "1" else ""))
+        if ev["objective_description"]:
+            ax.set_title(ev["objective_description"][:70], loc="left", fontsize=9)
         obj = tu.objective[np.isfinite(tu.objective)]
         if obj.size and np.all(obj > 0) and obj.max() / obj.min() > 30:
             ps.logscale(ax, "y")
@@ -951,7 +956,9 @@ class TuneReport:
                 a2.set_ylim(top=top)
             a2.set_ylabel(f"{name}\n(≤ 0 ok)")
         axes[-1, 0].set_xlabel("evaluation")
-        body = (f"<p>{tu.n_evaluations} evaluations, {int(feas.sum())} feasible (every "
+        body = (f"<p>Objective: {esc(ev['objective_description'] or 'objective')}"
+                f"{' [' + esc(unit) + ']' if unit and unit != '1' else ''}. "
+                f"{tu.n_evaluations} evaluations, {int(feas.sum())} feasible (every "
                 f"constraint ≤ 0). Best: evaluation {int(tu.index[bi])}, objective "
                 f"{fmt(tu.objective[bi])}.</p>")
         body += self.rep.figure(fig, "convergence", "Objective per evaluation with the best "
@@ -1100,7 +1107,7 @@ class TuneReport:
         self.rep.section("heldout", "Held-out comparison", body)
 
     def build(self):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         self.rep.summary["kind"] = "tune"
         self.rep.summary["settings"] = {"level": self.level, "n_boot": self.a.n_boot,
                                         "seed": self.a.seed,
@@ -1110,6 +1117,7 @@ class TuneReport:
         self.gains_section()
         self.heldout_section()
         self.rep.summary["build_time_s"] = time.perf_counter() - t0
+        self.rep.summary["build_cpu_s"] = time.process_time() - c0
 
 
 # ----------------------------------------------------------------------------------------
@@ -1185,7 +1193,8 @@ def main(argv=None) -> int:
         return 2
     print(os.path.join(args.out, "index.html"))
     print(os.path.join(args.out, "summary.json"))
-    print(f"built in {rep.summary.get('build_time_s', float('nan')):.1f} s", file=sys.stderr)
+    print(f"built in {rep.summary.get('build_time_s', float('nan')):.1f} s "
+          f"({rep.summary.get('build_cpu_s', float('nan')):.1f} s CPU)", file=sys.stderr)
     return 0
 
 

@@ -123,9 +123,13 @@ def ecdf(x) -> Tuple[np.ndarray, np.ndarray]:
 
 
 def _pct_stat(sample, axis=-1):
+    """p5, median, p95, p99 and CVaR95 along ``axis`` with one partition (the p95 found for
+    the percentiles is the VaR of the CVaR)."""
     qs = [q for _, q in PERCENTILES]
     out = np.quantile(sample, qs, axis=axis)
-    return np.concatenate([out, cvar(sample, 0.95, axis=axis)[None, ...]], axis=0)
+    var95 = out[qs.index(0.95)]
+    tail = np.mean(np.maximum(sample - np.expand_dims(var95, axis), 0.0), axis=axis)
+    return np.concatenate([out, (var95 + tail / 0.05)[None, ...]], axis=0)
 
 
 def describe(x, level: float = DEFAULT_LEVEL, n_boot: int = DEFAULT_N_BOOT,
@@ -450,15 +454,15 @@ def paired_comparison(a, b, level: float = DEFAULT_LEVEL, n_boot: int = DEFAULT_
         out["mean_diff_ci_t"] = [c, c] if n > 1 else nan2
         out["p_ttest"] = 1.0 if n > 1 and c == 0 else float("nan")
         out["p_wilcoxon"] = float("nan")
-    lo, hi = bootstrap_ci((d,), lambda s, axis=-1: np.mean(s, axis=axis), n_boot=n_boot,
-                          level=level, seed=seed)
-    out["mean_diff_ci_boot"] = [_f(lo), _f(hi)]
     out["q_a"], out["q_b"] = _f(np.quantile(a, q)), _f(np.quantile(b, q))
     out["q_diff"] = out["q_b"] - out["q_a"]
-    lo, hi = bootstrap_ci((b, a), lambda x, y, axis=-1: np.quantile(x, q, axis=axis)
-                          - np.quantile(y, q, axis=axis), n_boot=n_boot, level=level,
-                          seed=seed + 1, paired=True)
-    out["q_diff_ci_boot"] = [_f(lo), _f(hi)]
+
+    def stat(x, y, axis=-1):  # one paired resampling for both statistics
+        return np.stack([np.mean(x - y, axis=axis),
+                         np.quantile(x, q, axis=axis) - np.quantile(y, q, axis=axis)])
+    lo, hi = bootstrap_ci((b, a), stat, n_boot=n_boot, level=level, seed=seed, paired=True)
+    out["mean_diff_ci_boot"] = [_f(lo[0]), _f(hi[0])]
+    out["q_diff_ci_boot"] = [_f(lo[1]), _f(hi[1])]
     ct = out["mean_diff_ci_t"]
     out["significant"] = bool(np.isfinite(ct[0]) and (ct[0] > 0 or ct[1] < 0))
     return out

@@ -391,6 +391,8 @@ class Tune:
     wall_time_s: Optional[np.ndarray]
     heldout: Dict[str, TrialTable]            # 'start', 'best' when present
     heldout_comparison: Dict[str, Any]        # attributes of /heldout/comparison
+    meta: Dict[str, Dict[str, str]] = field(default_factory=dict)  # unit, description of
+    #                                          objective, constraints/<n>, stats/<n>
 
     @property
     def n_evaluations(self) -> int:
@@ -476,6 +478,14 @@ def load_tune(path: str) -> Tune:
             for name, ds in ev["gains"].items():
                 gains[name] = np.asarray(ds[()], dtype=float)
                 gmeta[name] = attrs_dict(ds)
+        meta = {}
+        if "objective" in ev:
+            meta["objective"] = _meta(ev["objective"])
+        for sub in ("constraints", "stats"):
+            if sub in ev:
+                for name, ds in ev[sub].items():
+                    if isinstance(ds, h5py.Dataset):
+                        meta[f"{sub}/{name}"] = _meta(ds)
         heldout, comp = {}, {}
         if "heldout" in f:
             for which in ("start", "best"):
@@ -493,7 +503,7 @@ def load_tune(path: str) -> Tune:
                     stats=_group_arrays(ev.get("stats")),
                     wall_time_s=(np.asarray(ev["wall_time_s"][()], dtype=float)
                                  if "wall_time_s" in ev else None),
-                    heldout=heldout, heldout_comparison=comp)
+                    heldout=heldout, heldout_comparison=comp, meta=meta)
 
 
 # ----------------------------------------------------------------------------------------
