@@ -256,7 +256,7 @@ std::vector<std::string> Campaign::design_dim_names() const {
 
 TrialFactory::TrialFactory(const Campaign& c) : c_(c) {
   if (c.design == CampaignDesign::kSaltelli) {
-    saltelli_.emplace(SaltelliSpec{DesignKind::kSobol, c.seed, static_cast<std::uint64_t>(c.n_base), c.n_dims});
+    saltelli_.emplace(SaltelliSpec{DesignKind::kSobol, c.seed, static_cast<std::uint64_t>(c.n_base), c.n_dims, {}});
   } else {
     const DesignKind k = c.design == CampaignDesign::kRandom           ? DesignKind::kRandom
                          : c.design == CampaignDesign::kLatinHypercube ? DesignKind::kLatinHypercube
@@ -496,7 +496,7 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
   }
   if (!rd.problems.empty()) throw InputError(rd.problems);
   if (auto bad = c.design == CampaignDesign::kSaltelli
-                     ? validate_saltelli({DesignKind::kSobol, c.seed, static_cast<std::uint64_t>(c.n_base), c.n_dims})
+                     ? validate_saltelli({DesignKind::kSobol, c.seed, static_cast<std::uint64_t>(c.n_base), c.n_dims, {}})
                      : validate_design({DesignKind::kRandom, c.seed, static_cast<std::uint64_t>(c.n_trials), c.n_dims}))
     throw InputError(InputProblem{rd.at(root), "design", design_name(c.design), *bad});
 

@@ -19,13 +19,21 @@ struct SourceLocation {
   std::string file;  // path as given by the user
   int line = 0;      // 1-based; 0 = unknown
   int column = 0;    // 1-based; 0 = unknown
+  SourceLocation() = default;
+  SourceLocation(std::string f, int l = 0, int c = 0) : file(std::move(f)), line(l), column(c) {}  // NOLINT
+  SourceLocation(const char* f, int l = 0, int c = 0) : file(f), line(l), column(c) {}            // NOLINT
 };
 
+// Constructors (not an aggregate): g++ 12 reports false -Wmaybe-uninitialized warnings for
+// brace-initialised aggregates of strings in throw expressions.
 struct InputProblem {
   SourceLocation where;
   std::string key;       // dotted path, e.g. "vehicle.mass"
   std::string value;     // the offending value as written ("" if missing)
   std::string expected;  // what would have been accepted
+  InputProblem() = default;
+  InputProblem(SourceLocation w, std::string k, std::string v, std::string e)
+      : where(std::move(w)), key(std::move(k)), value(std::move(v)), expected(std::move(e)) {}
   std::string format() const;
 };
 
