@@ -173,15 +173,22 @@ TEST_CASE("set_numeric then parse changes exactly that value for every numeric p
     // The other components of a vector or matrix keep their bits (a matrix entry [i][j]
     // also sets [j][i]).
     const schema::Field& f = *schema::find_field(diff.front());
+    // (Paths built by append: GCC 12 warns falsely on "[" + std::to_string(k), PR 105651.)
+    auto index = [](int i) {
+      std::string s = "[";
+      s += std::to_string(i);
+      s += ']';
+      return s;
+    };
     for (int k = 0; k < f.components(); ++k) {
-      std::string q = f.path;
-      if (f.type == schema::FieldType::kMat3)
-        q += "[" + std::to_string(k / 3) + "][" + std::to_string(k % 3) + "]";
-      else if (f.type != schema::FieldType::kDouble)
-        q += "[" + std::to_string(k) + "]";
-      const std::string qt = f.type == schema::FieldType::kMat3
-                                 ? f.path + "[" + std::to_string(k % 3) + "][" + std::to_string(k / 3) + "]"
-                                 : q;
+      std::string q = f.path, qt = f.path;
+      if (f.type == schema::FieldType::kMat3) {
+        q += index(k / 3) + index(k % 3);
+        qt += index(k % 3) + index(k / 3);
+      } else if (f.type != schema::FieldType::kDouble) {
+        q += index(k);
+        qt = q;
+      }
       if (q == p || qt == p) CHECK(get_numeric(changed, q) == value);
       else CHECK(get_numeric(changed, q) == get_numeric(base, q));
     }
