@@ -62,11 +62,17 @@ def legend_above(ax, ncol=4, **kw):
 
 
 def logscale(ax, which: str = "x"):
-    """Log scale without minor tick labels (they overlap on short decades)."""
-    from matplotlib.ticker import NullFormatter
-    if which == "x":
-        ax.set_xscale("log")
-        ax.xaxis.set_minor_formatter(NullFormatter())
-    else:
-        ax.set_yscale("log")
-        ax.yaxis.set_minor_formatter(NullFormatter())
+    """Log scale labelled 1-2-5 (plain numbers) over up to four decades, decades beyond;
+    no minor labels (matplotlib's overlap on narrow axes). Call after plotting."""
+    import math
+
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    axis = ax.xaxis if which == "x" else ax.yaxis
+    (ax.set_xscale if which == "x" else ax.set_yscale)("log")
+    lo, hi = ax.get_xlim() if which == "x" else ax.get_ylim()
+    decades = math.log10(hi / lo) if lo > 0 and hi > lo else 10
+    subs = (1.0, 2.0, 5.0) if decades <= 2.5 else (1.0, 3.0) if decades <= 4 else (1.0,)
+    axis.set_major_locator(LogLocator(base=10, subs=subs))
+    if decades <= 4:
+        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())

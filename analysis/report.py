@@ -568,12 +568,17 @@ class CampaignReport:
             alive = np.count_nonzero(np.isfinite(Y), axis=0)
             out["signals"][s] = {"p5": q[0], "median": q[1], "p95": q[2], "n_alive": alive,
                                  "unit": ts.signal_meta.get(s, {}).get("unit", "")}
-            for row in Y[:200]:
-                ax.plot(ts.t, row, color="0.6", lw=0.4, alpha=0.35)
-            ax.fill_between(ts.t, q[0], q[2], color="#7a9cc6", alpha=0.45, lw=0,
+            # context: the few stored trials with the largest peak, under the band
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                peak = np.nanmax(np.where(np.isfinite(Y), Y, -np.inf), axis=1)
+            n_show = min(10, Y.shape[0])
+            for row in Y[np.argsort(-peak)[:n_show]]:
+                ax.plot(ts.t, row, color="0.55", lw=0.5, alpha=0.6, zorder=1)
+            ax.fill_between(ts.t, q[0], q[2], color="#7a9cc6", alpha=0.55, lw=0, zorder=2,
                             label="5–95 % band")
-            ax.plot(ts.t, q[1], color="#1f4e8c", lw=1.6, label="median")
-            ax.plot([], [], color="0.6", lw=0.6, label="single trials")
+            ax.plot(ts.t, q[1], color="#1f4e8c", lw=1.6, zorder=3, label="median")
+            ax.plot([], [], color="0.55", lw=0.6, label=f"{n_show} trials with the largest peak")
             unit = ts.signal_meta.get(s, {}).get("unit", "m" if s == "pos_err" else "rad")
             lab = "‖p − p_d‖" if s == "pos_err" else "|wrap(ψ − ψ_d)|"
             ax.set_ylabel(f"{lab} [{unit}]")
