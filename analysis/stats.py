@@ -219,6 +219,8 @@ def prcc(X, y) -> Tuple[np.ndarray, np.ndarray]:
     X, y = _finite_rows(X, np.asarray(y, dtype=float))
     n, k = X.shape
     r_out, p_out = np.full(k, np.nan), np.full(k, np.nan)
+    if n < 4:
+        return r_out, p_out
     live = [j for j in range(k) if np.ptp(X[:, j]) > 0]
     if n < 4 or np.ptp(y) == 0 or not live:
         return r_out, p_out

@@ -298,3 +298,19 @@ def test_report_cli_runs_as_a_program_and_exits_2_on_a_non_hdf5_file(files, tmp_
                               "100"], capture_output=True, text=True, env=env, timeout=300)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "r" / "index.html").exists() and (tmp_path / "r" / "summary.json").exists()
+
+
+@pytest.mark.parametrize("n_not_run", [50, 49, 0])
+def test_report_of_a_campaign_with_none_one_or_few_completed_trials(n_not_run, tmp_path,
+                                                                      tmp_path_factory):
+    import synthetic
+    n = 50 if n_not_run else 8
+    p = synthetic.write_campaign(str(tmp_path / "c.h5"), n_trials=n, n_params=3,
+                                 n_not_run=n_not_run, n_timeseries=0)
+    _, s, html = build(tmp_path_factory, p)
+    assert s["run"]["n_done"] == n - n_not_run
+    assert s["outcomes"]["n"] == n - n_not_run
+    if n_not_run == 50:
+        assert s["outcomes"]["estimate"] is None and s["metrics"]["rms_pos_err"]["n"] == 0
+        assert s["worst"]["trials"] == []
+    assert "What was run" in html
