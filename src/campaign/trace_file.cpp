@@ -18,7 +18,8 @@ class H5TraceSink final : public TraceSink {
     std::vector<storage::SignalSpec> specs;
     for (const auto& s : signals)
       specs.push_back({s.name, static_cast<std::size_t>(s.width), {s.unit, s.description, s.frame, s.components}});
-    w_.emplace(f_, "/timeseries", std::move(specs));
+    // deflate level 1: about 3x cheaper than 4 for double data, ~10 % larger (README, Speed).
+    w_.emplace(f_, "/timeseries", std::move(specs), 4096, 1);
   }
   void append(const double* row) override { w_->append(row); }
   void end() override { w_->finish(); }

@@ -124,8 +124,9 @@ struct BulletPlant::Impl {
   }
 
   // Accelerations at a stage state, without letting Bullet apply them (dt = 0).
-  Deriv eval(const State& s, const PlantInput& in) {
-    const Mat3 R_WP = load(s);
+  Deriv eval(const State& s, const PlantInput& in) { return eval_loaded(s, load(s), in); }
+  // The same for a state already written into the multibody by load().
+  Deriv eval_loaded(const State& s, const Mat3& R_WP, const PlantInput& in) {
     apply_forces(R_WP, in);
     mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r, scratch_v, scratch_m,
                                                              /*isConstraintPass=*/false,
@@ -162,11 +163,14 @@ struct BulletPlant::Impl {
 
   // The PlantState (project frames) of a stage state.
   PlantState stage_state(const State& s, double t_stage) const {
+    return stage_state(s, t_stage, as_quat(s.q).normalized().toRotationMatrix());
+  }
+  PlantState stage_state(const State& s, double t_stage, const Mat3& R_WP) const {
     PlantState o;
     o.t = t_stage;
     o.p_W = s.p;
     o.v_W = s.v;
-    o.R_WB = as_quat(s.q).normalized().toRotationMatrix() * R_PB;
+    o.R_WB = R_WP * R_PB;
     o.w_B = o.R_WB.transpose() * s.w;
     o.alpha = s.a;
     o.alpha_dot = s.ad;
@@ -180,8 +184,9 @@ struct BulletPlant::Impl {
     Xc x0{}, xs{}, k1x{}, k2x{}, k3x{}, k4x{};
     std::copy(xc, xc + n, x0.begin());
     auto stage = [&](int i, const State& s, double dt_off, const Xc& x, Xc& kx) {
-      const PlantInput in = c.evaluate(i, t + dt_off, stage_state(s, t + dt_off), x.data(), kx.data());
-      return eval(s, in);
+      const Mat3 R_WP = load(s);
+      const PlantInput in = c.evaluate(i, t + dt_off, stage_state(s, t + dt_off, R_WP), x.data(), kx.data());
+      return eval_loaded(s, R_WP, in);
     };
     auto xadd = [&](const Xc& k, double a) {
       for (int j = 0; j < n; ++j) xs[j] = x0[j] + a * k[j];

@@ -73,7 +73,7 @@ RefSample figure8(const Figure8Params& f, double t) {
   RefSample r;
   const double w = 2.0 * kPi / f.period;
   const double s1 = std::sin(w * t), c1 = std::cos(w * t);
-  const double s2 = std::sin(2 * w * t), c2 = std::cos(2 * w * t);
+  const double s2 = 2 * s1 * c1, c2 = c1 * c1 - s1 * s1;  // double angle: one sincos per call
   const double w2 = 2 * w;
   r.p = f.centre + Vec3(f.ax * s1, f.ay * s2, 0);
   r.v = Vec3(f.ax * w * c1, f.ay * w2 * c2, 0);
@@ -161,11 +161,16 @@ ArmRefSample evaluate_arm_reference(const ArmMotionParams& arm, const ReferenceP
     case ArmMotionKind::kFixed: s.alpha = arm.fixed; break;
     case ArmMotionKind::kSinusoid:
       for (int i = 0; i < 2; ++i) {
+        s.alpha(i) = arm.offset(i) + arm.rate(i) * t;
+        s.alpha_dot(i) = arm.rate(i);
+        s.alpha_ddot(i) = 0.0;
+        if (arm.amplitude(i) == 0.0) continue;
         const double w = 2.0 * kPi * arm.frequency(i);
         const double x = w * t + arm.phase(i);
-        s.alpha(i) = arm.offset(i) + arm.amplitude(i) * std::sin(x) + arm.rate(i) * t;
-        s.alpha_dot(i) = arm.amplitude(i) * w * std::cos(x) + arm.rate(i);
-        s.alpha_ddot(i) = -arm.amplitude(i) * w * w * std::sin(x);
+        const double sx = std::sin(x), cx = std::cos(x);
+        s.alpha(i) += arm.amplitude(i) * sx;
+        s.alpha_dot(i) += arm.amplitude(i) * w * cx;
+        s.alpha_ddot(i) = -arm.amplitude(i) * w * w * sx;
       }
       break;
     case ArmMotionKind::kPickPlace: {

@@ -132,6 +132,8 @@ class CoupledLoop final : public StageController {
       ev0 = ev;
       state0 = cs;
       u_cmd0 = ev.cmd.u;
+      r0 = r;
+      ar0 = ar;
     }
     return in;
   }
@@ -145,6 +147,8 @@ class CoupledLoop final : public StageController {
   }
 
   PlantInput base_input;  // disturbances
+  RefSample r0;           // references at stage 0
+  ArmRefSample ar0;
   AbcEvaluation ev0;
   AbcState state0;
   double u_cmd0 = 0;
@@ -245,16 +249,18 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       truth = scenario_truth(sc, attached);
       if (exact) ctrl.set_oracle(truth);
     }
-    const RefSample r = evaluate_reference(sc.reference, t);
-    const ArmRefSample ar = evaluate_arm_reference(sc.arm_motion, sc.reference, t);
+    RefSample r;
+    ArmRefSample ar;
     const MeasuredState meas{t, st.p_W, st.v_W, st.R_WB, st.w_B};
     double u_cmd = 0;
     if (coupled) {
       if (i == 0) {
-        initial_abc_state(sc.controller, meas, r).pack(xc);
+        initial_abc_state(sc.controller, meas, evaluate_reference(sc.reference, t)).pack(xc);
         xc[AbcState::kSize] = xc[AbcState::kSize + 1] = 0.0;
       }
       in = loop.prepare(t, st, xc);
+      r = loop.r0;  // the references the law just used
+      ar = loop.ar0;
       if (loop.fault != ControllerFault::kNone) {
         const Outcome o = outcome_of(loop.fault);
         fail(o, t, fault_text(o, t, loop.state0, st.R_WB));
@@ -276,6 +282,8 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       tel.w_d_dot_B = ev.w_d_dot;
       tel.a_hat_at_bound = ev.a_hat_at_bound;
     } else {
+      r = evaluate_reference(sc.reference, t);
+      ar = evaluate_arm_reference(sc.arm_motion, sc.reference, t);
       if (i % ctrl_every == 0) {
         if (i == 0) ctrl.reset(meas, r);
         cs = ctrl.state();
@@ -295,8 +303,8 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
     const bool clamped = in.u != u_cmd;
 
     const double pos_err = (st.p_W - r.p).norm();
-    const Vec3 rpy = euler_zyx(st.R_WB);
-    const double yaw_err = wrap_angle(rpy(2) - r.psi);
+    const double yaw = std::atan2(st.R_WB(1, 0), st.R_WB(0, 0));  // 3-2-1 yaw
+    const double yaw_err = wrap_angle(yaw - r.psi);
     const double tilt = tilt_angle(st.R_WB);
     const double joint_err = sc.vehicle.arm.present ? (st.alpha - ar.alpha).cwiseAbs().maxCoeff() : 0.0;
 
@@ -307,6 +315,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       };
       auto put1 = [&](double v) { *o++ = v; };
       const Quat q(st.R_WB);
+      const Vec3 rpy = euler_zyx(st.R_WB);
       put1(t);
       put(st.p_W);
       put(st.v_W);

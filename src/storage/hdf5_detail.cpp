@@ -296,7 +296,7 @@ Hid create_dataset(hid_t file, const std::string& path, hid_t file_type, hid_t m
     check(H5Pset_chunk(dcpl.get(), rank, layout.chunk.data()), "cannot set chunking", file_name, path);
     if (layout.compress) {
       check(H5Pset_shuffle(dcpl.get()), "cannot set the shuffle filter", file_name, path);
-      check(H5Pset_deflate(dcpl.get(), 4), "cannot set the deflate filter", file_name, path);
+      check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(layout.deflate_level)), "cannot set the deflate filter", file_name, path);
     }
   }
   if (layout.fill != nullptr)

@@ -104,7 +104,8 @@ struct DatasetLayout {
   std::vector<hsize_t> dims;
   std::vector<hsize_t> maxdims;  // empty = dims (fixed size)
   std::vector<hsize_t> chunk;    // empty = contiguous
-  bool compress = false;         // shuffle + deflate(4); needs chunk
+  bool compress = false;         // shuffle + deflate(deflate_level); needs chunk
+  int deflate_level = 4;
   bool alloc_early = false;      // allocate every chunk at creation (fill values written)
   const void* fill = nullptr;    // fill value in `mem_type` (nullptr = library default 0)
   bool no_chunk_cache = false;   // for datasets written in whole chunks, once: no caching

@@ -21,7 +21,7 @@ struct SeriesWriter::Impl {
 };
 
 SeriesWriter::SeriesWriter(H5File& file, const std::string& group, std::vector<SignalSpec> signals,
-                           std::size_t block_rows)
+                           std::size_t block_rows, int deflate_level)
     : impl_(std::make_unique<Impl>()), block_rows_(block_rows) {
   init_thread();
   if (!file.is_open()) throw StorageError("file is closed", file.path());
@@ -52,6 +52,7 @@ SeriesWriter::SeriesWriter(H5File& file, const std::string& group, std::vector<S
       layout.chunk = {block_rows, s.width};
     }
     layout.compress = true;
+    layout.deflate_level = deflate_level;
     // Each chunk is written whole, once: compress and write it at once instead of keeping
     // up to 1 MiB of chunks per signal in HDF5's chunk cache until finish().
     layout.no_chunk_cache = true;

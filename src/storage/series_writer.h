@@ -31,8 +31,9 @@ struct SignalSpec {
 class SeriesWriter {
  public:
   /// Creates `group` (if missing) and one empty dataset per signal in it.
+  /// `deflate_level` 1..9 (1: fastest; traces written on a simulation's hot path use 1).
   SeriesWriter(H5File& file, const std::string& group, std::vector<SignalSpec> signals,
-               std::size_t block_rows = 4096);
+               std::size_t block_rows = 4096, int deflate_level = 4);
   SeriesWriter(SeriesWriter&&) noexcept;
   SeriesWriter& operator=(SeriesWriter&&) noexcept;
   SeriesWriter(const SeriesWriter&) = delete;

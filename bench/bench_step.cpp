@@ -1,0 +1,69 @@
+// Cost of one closed-loop step (plant + controller + joint loop + metrics + logging) against
+// one bare Bullet step of the same multibody, measured side by side in one run:
+//   build/release/bench/uamc_bench --benchmark_filter=Step
+// The ratio ClosedLoop/BareBullet is the figure of merit (the machine is shared and noisy).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "campaign/trace_file.h"
+#include "config/scenario_yaml.h"
+#include "plant/plant.h"
+#include "sim/trial.h"
+
+using namespace uamc;
+
+namespace {
+
+Scenario fig5(double duration) {
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml");
+  sc.run.duration = duration;
+  return sc;
+}
+
+
+// The bare multibody step: RK4 over Bullet's ABA with constant hover inputs.
+void BM_BareBulletStep(benchmark::State& state) {
+  const double kDuration = static_cast<double>(state.range(0));
+  const Scenario sc = fig5(kDuration);
+  auto plant = make_plant(PlantKind::kBullet);
+  PlantInput in;
+  in.u = total_mass(sc.vehicle) * kGravity;
+  const long n = std::lround(kDuration / sc.physics.dt);
+  for (auto _ : state) {
+    plant->reset(sc, Vec2::Zero(), Vec2::Zero());
+    for (long i = 0; i < n; ++i) plant->step(in, sc.physics.dt);
+    benchmark::DoNotOptimize(plant->state());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
+// A whole closed-loop trial without logging: plant + controller + joint loop + metrics.
+void BM_ClosedLoopStep(benchmark::State& state) {
+  const double kDuration = static_cast<double>(state.range(0));
+  const Scenario sc = fig5(kDuration);
+  TrialRunner runner;
+  const long n = std::lround(kDuration / sc.physics.dt);
+  for (auto _ : state) benchmark::DoNotOptimize(runner.run(sc));
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
+// The same with the full trace written to HDF5 at the scenario's log period (100 Hz).
+void BM_ClosedLoopStepWithTrace(benchmark::State& state) {
+  const double kDuration = static_cast<double>(state.range(0));
+  const Scenario sc = fig5(kDuration);
+  const long n = std::lround(kDuration / sc.physics.dt);
+  const std::string path = std::filesystem::temp_directory_path() / "uamc_bench_trace.h5";
+  for (auto _ : state) benchmark::DoNotOptimize(write_trace_file(path, true, sc, ""));
+  std::filesystem::remove(path);
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
+}  // namespace
+
+// Argument: simulated seconds per iteration (the trace variant amortises file creation).
+BENCHMARK(BM_BareBulletStep)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopStep)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopStepWithTrace)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
