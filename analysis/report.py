@@ -127,7 +127,7 @@ def heat_cell(v, p=None) -> str:
     rgb = "214,39,40" if v > 0 else "31,119,180"
     tip = f"{v:.4f}" + (f", p = {fmt_p(p)}" if p is not None else "")
     return (f'<td style="background: rgba({rgb},{0.85 * a:.3f}); color: '
-            f'{"#fff" if a > 0.55 else "#000"}" title="{tip}">{v:+.2f}{stars(p)}</td>')
+            f'{"#fff" if a > 0.65 else "#000"}" title="{tip}">{v:+.2f}{stars(p)}</td>')
 
 
 CSS = """
