@@ -203,6 +203,9 @@ std::vector<Field> build_table() {
         "lower projection bound of â");
   b.add("controller.a_max", UAMC_MEMBER(controller.a_max), positive(), "1/kg",
         "upper projection bound of â");
+  b.add("controller.projection_layer", UAMC_MEMBER(controller.projection_layer), non_negative(), "1/kg",
+        "width of the boundary layer inside each bound over which the outward rate of â is ramped to zero "
+        "(Lipschitz projection; 0 = hard projection)");
   b.add("controller.a_hat0", UAMC_MEMBER(controller.a_hat0), positive(), "1/kg",
         "â(0) = 1/(0.7 m), m = 1.9 kg (Sec. 4.1: 30 % mass error)");
   b.add("controller.j_v_hat0", UAMC_MEMBER(controller.J_v_hat0), finite(), "kg m²",

@@ -144,9 +144,21 @@ AbcEvaluation evaluate_abc(const ControllerParams& k, const AbcState& s, const M
   const double u = s.u;
   const double a_hat_dot_raw = -k.lambda * vc.sigma2.dot(u * R * e3);
   double a_hat_dot = a_hat_dot_raw;
-  if (k.project_a_hat && ((s.a_hat <= k.a_min && a_hat_dot_raw < 0) || (s.a_hat >= k.a_max && a_hat_dot_raw > 0))) {
-    a_hat_dot = 0.0;
-    ev.a_hat_at_bound = true;
+  if (k.project_a_hat) {
+    // Outward rate scaled by 1 − c, c ramping from 0 at (bound ∓ layer) to 1 at the bound.
+    double c = 0.0;
+    if (a_hat_dot_raw < 0) {
+      c = k.projection_layer > 0 ? (k.a_min + k.projection_layer - s.a_hat) / k.projection_layer
+                                 : (s.a_hat <= k.a_min ? 1.0 : 0.0);
+    } else if (a_hat_dot_raw > 0) {
+      c = k.projection_layer > 0 ? (s.a_hat - (k.a_max - k.projection_layer)) / k.projection_layer
+                                 : (s.a_hat >= k.a_max ? 1.0 : 0.0);
+    }
+    c = std::clamp(c, 0.0, 1.0);
+    if (c > 0) {
+      a_hat_dot = a_hat_dot_raw * (1.0 - c);
+      ev.a_hat_at_bound = true;
+    }
   }
   const Vec3 d_f_hat_dot = k.k_df * vc.sigma2;
   // Eq. (18) corrected: (dâ/dt) u + â u̇ = e3ᵀ Rᵀ σ.

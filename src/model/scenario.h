@@ -125,6 +125,12 @@ struct ControllerParams {
   // Projection of â onto [a_min, a_max] (ERRATA.md); the true a must lie inside.
   bool project_a_hat = true;
   double a_min = 0.3, a_max = 2.0;
+  // Lipschitz (smooth) projection: inside a layer of this width next to a bound, the
+  // outward rate of â is scaled down linearly to zero at the bound. A hard projection
+  // (0) makes the vector field discontinuous, and RK4 then loses its order at every bound
+  // event; the layer keeps V̇ ≤ −Σ k‖z‖² whenever the true a lies inside
+  // [a_min + layer, a_max − layer].
+  double projection_layer = 0.02;
 
   // Initial controller state. a_hat = 1/(0.7 m) with m = 1.9 kg; J_v_hat = 0.6 J_v.
   double a_hat0 = 1.0 / (0.7 * 1.9);

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# User-visible guarantees of the command line: bad input exits 2 with file:line:col and
+# writes nothing; an existing output is never overwritten without --overwrite; a missed
+# gate exits 1; a real trace and campaign are written.
+set -u
+UAMC=$1
+SRC=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0
+expect() {  # expect CODE DESCRIPTION -- command...
+  local want=$1 what=$2; shift 3
+  "$@" > "$T/out.txt" 2> "$T/err.txt"
+  local got=$?
+  if [ "$got" != "$want" ]; then
+    echo "FAIL: $what: exit $got, expected $want"; cat "$T/err.txt"; fail=1
+  else
+    echo "ok: $what (exit $got)"
+  fi
+}
+no_file() { if ls "$1"* > /dev/null 2>&1; then echo "FAIL: $2: output file exists"; ls -la "$1"*; fail=1; else echo "ok: $2"; fi; }
+has() { if grep -q -- "$1" "$T/err.txt"; then echo "ok: message has '$1'"; else echo "FAIL: message lacks '$1'"; cat "$T/err.txt"; fail=1; fi; }
+
+printf 'vehicle:\n  mass: -1.6\n' > "$T/neg.yaml"
+expect 2 "negative mass" -- "$UAMC" sim "$T/neg.yaml" -o "$T/neg.h5"
+has "neg.yaml:2:9: error: key 'vehicle.mass': value '-1.6'"
+no_file "$T/neg.h5" "no output for a bad scenario"
+
+printf 'vehicle:\n  mass: 1.6\n  inertia: [0.01, 0.01, 0.05, 0, 0, 0]\n' > "$T/tri.yaml"
+expect 2 "inertia violating the triangle inequality" -- "$UAMC" sim "$T/tri.yaml" -o "$T/tri.h5"
+has "tri.yaml:3"
+has "triangle"
+no_file "$T/tri.h5" "no output for a bad inertia"
+
+printf 'vehicle:\n  mass: 1.6\n  masss: 2\n' > "$T/typo.yaml"
+expect 2 "unknown key" -- "$UAMC" sim "$T/typo.yaml" -o "$T/typo.h5"
+has "did you mean"
+
+printf 'vehicle: {mass: [1.6\n' > "$T/syntax.yaml"
+expect 2 "YAML syntax error" -- "$UAMC" sim "$T/syntax.yaml" -o "$T/syntax.h5"
+has "syntax.yaml:"
+
+expect 2 "bad --set path" -- "$UAMC" sim "$SRC/campaigns/scenarios/nominal_figure8.yaml" -o "$T/x.h5" --set controller.k44=3
+no_file "$T/x.h5" "no output for a bad --set"
+
+expect 0 "sim writes a trace" -- "$UAMC" sim "$SRC/campaigns/scenarios/nominal_figure8.yaml" -o "$T/ok.h5" --set run.duration=1
+[ -s "$T/ok.h5" ] && echo "ok: trace written" || { echo "FAIL: no trace"; fail=1; }
+expect 2 "existing output without --overwrite" -- "$UAMC" sim "$SRC/campaigns/scenarios/nominal_figure8.yaml" -o "$T/ok.h5" --set run.duration=1
+has "--overwrite"
+
+printf 'scenario: %s\ntrials: 4\ndispersions:\n  - {path: vehicle.mass, distribution: uniform, relative: true, lo: -2, hi: 0}\n' \
+  "$SRC/campaigns/scenarios/nominal_figure8.yaml" > "$T/badcamp.yaml"
+sed -i "s|scenario: $SRC/campaigns/scenarios/|scenario: ../$(realpath --relative-to="$T/.." "$SRC/campaigns/scenarios")/|" "$T/badcamp.yaml"
+expect 2 "campaign drawing a negative mass" -- "$UAMC" run "$T/badcamp.yaml" -o "$T/badcamp.h5"
+has "badcamp.yaml:4"
+no_file "$T/badcamp.h5" "no output for a bad campaign"
+
+expect 0 "a small campaign runs" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/ci.h5" --trials 4 -q
+expect 1 "a missed gate exits 1" -- "$UAMC" check "$T/ci.h5" --require 'p95(rms_pos_err) < 0.000001'
+expect 0 "a met gate exits 0" -- "$UAMC" check "$T/ci.h5" --require 'failure_rate == 0' --require 'trials == 4'
+expect 2 "a malformed gate exits 2" -- "$UAMC" check "$T/ci.h5" --require 'p95 rms_pos_err < 1'
+expect 0 "replay is bit-identical" -- "$UAMC" replay "$T/ci.h5" --trial 2 -o "$T/r2.h5"
+grep -q "bit for bit" "$T/out.txt" && echo "ok: replay identical" || { echo "FAIL: replay not identical"; cat "$T/out.txt"; fail=1; }
+
+exit $fail
