@@ -21,6 +21,7 @@ AtomicOutput::AtomicOutput(std::string target, bool overwrite) : target_(std::mo
     throw InputError(InputProblem{{target_, 0, 0}, "", "",
                                   "output file exists; pass --overwrite to replace it (nothing was written)"});
   const fs::path p(target_);
+  if (p.has_parent_path()) fs::create_directories(p.parent_path());  // like `mkdir -p`
   temp_ = (p.parent_path() / ("." + p.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
   std::error_code ec;
   fs::remove(temp_, ec);
