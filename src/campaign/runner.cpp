@@ -90,35 +90,42 @@ class DownsampleSink final : public TraceSink {
 
 }  // namespace
 
+TrialWorker::TrialWorker(const Campaign& c) : c_(c), L_(series_layout(c)), factory_(c) {}
+
+bool TrialWorker::run(std::int64_t index, bool series, const std::function<void(Scenario&)>& modify,
+                      const std::atomic<bool>* cancel, TrialRecord& rec) {
+  rec.index = index;
+  rec.params.clear();
+  rec.series.clear();
+  Scenario sc = factory_.make(rec.index, &rec.params);
+  if (modify) modify(sc);
+  if (series) {
+    sc.run.log_period = c_.timeseries.period;
+    DownsampleSink ds(L_, rec.series);
+    rec.result = runner_.run(sc, &ds, cancel);
+  } else {
+    rec.result = runner_.run(sc, nullptr, cancel);
+  }
+  return !rec.result.cancelled;
+}
+
 void run_trials(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
                 const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
                 const std::atomic<bool>* cancel, const std::function<void(Scenario&)>& modify) {
-  const SeriesLayout L = series_layout(c);
-  const TrialFactory factory(c);
   std::mutex mu;
   std::exception_ptr error;
   const long n = static_cast<long>(indices.size());
   if (threads <= 0) threads = omp_get_max_threads();
 #pragma omp parallel num_threads(threads)
   {
-    TrialRunner runner;
+    TrialWorker worker(c);
 #pragma omp for schedule(dynamic, 1)
     for (long k = 0; k < n; ++k) {
       if ((cancel && cancel->load()) || error) continue;
       try {
         TrialRecord rec;
-        rec.index = indices[k];
-        Scenario sc = factory.make(rec.index, &rec.params);
-        if (modify) modify(sc);
-        const bool series = series_for && series_for(rec.index);
-        if (series) {
-          sc.run.log_period = c.timeseries.period;
-          DownsampleSink ds(L, rec.series);
-          rec.result = runner.run(sc, &ds, cancel);
-        } else {
-          rec.result = runner.run(sc, nullptr, cancel);
-        }
-        if (rec.result.cancelled) continue;
+        const bool series = series_for && series_for(indices[k]);
+        if (!worker.run(indices[k], series, modify, cancel, rec)) continue;
         std::lock_guard<std::mutex> lock(mu);
         sink(std::move(rec));
       } catch (...) {
@@ -152,11 +159,7 @@ storage::TrialRow to_row(const TrialRecord& r) {
   return row;
 }
 
-/// Row of the /timeseries arrays for a trial recorded by every_nth, or -1.
-std::int64_t every_row(const Campaign& c, std::int64_t trial) {
-  const std::int64_t n = c.timeseries.every_nth;
-  return n > 0 && trial % n == 0 ? trial / n : -1;
-}
+std::int64_t every_row(const Campaign& c, std::int64_t trial) { return every_nth_row(c, trial); }
 
 std::int64_t n_every_rows(const Campaign& c) {
   const std::int64_t n = c.timeseries.every_nth;
@@ -180,16 +183,25 @@ struct SeriesArrays {
   }
 };
 
-void create_layout(storage::H5File& f, const Campaign& c, const RunOptions& opt, const SeriesLayout& L) {
-  write_file_header(f, opt.campaign_format, command_line());
+}  // namespace
+
+/// Row of the /timeseries arrays for a trial recorded by every_nth, or -1.
+std::int64_t every_nth_row(const Campaign& c, std::int64_t trial) {
+  const std::int64_t n = c.timeseries.every_nth;
+  return n > 0 && trial % n == 0 ? trial / n : -1;
+}
+
+void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::string& format, const Shard& shard) {
+  const SeriesLayout L = series_layout(c);
+  write_file_header(f, format, command_line());
   f.set_attr("/", "seed", static_cast<std::int64_t>(c.seed));
   f.set_attr("/", "n_trials", static_cast<std::int64_t>(c.n_trials));
   f.set_attr("/", "trials_setting", static_cast<std::int64_t>(c.design == CampaignDesign::kSaltelli ? c.n_base : c.n_trials));
   f.set_attr("/", "design", design_name(c.design));
   f.set_attr("/", "complete", std::int8_t{0});
   f.set_attr("/", "sampling_algorithm_version", static_cast<std::int64_t>(kSamplingAlgorithmVersion));
-  f.set_attr("/", "shard_index", static_cast<std::int64_t>(opt.shard.index));
-  f.set_attr("/", "shard_count", static_cast<std::int64_t>(opt.shard.count));
+  f.set_attr("/", "shard_index", static_cast<std::int64_t>(shard.index));
+  f.set_attr("/", "shard_count", static_cast<std::int64_t>(shard.count));
   f.write_string("/campaign_source", c.source, {"1", "the campaign file as given", "", ""});
   f.write_string("/campaign_resolved", emit_campaign_resolved(c), {"1", "the resolved campaign", "", ""});
   f.write_string("/campaign_file", c.file, {"1", "path of the campaign file as given", "", ""});
@@ -229,6 +241,48 @@ void create_layout(storage::H5File& f, const Campaign& c, const RunOptions& opt,
   f.flush();
 }
 
+bool replay_worst_k(storage::H5File& f, const Campaign& c, int threads, const std::atomic<bool>* cancel,
+                    const TrialExecutor& executor) {
+  if (c.timeseries.worst_k <= 0 || !f.has("/timeseries")) return true;
+  const SeriesLayout L = series_layout(c);
+  const storage::TrialTable table = storage::TrialTable::open(f, "/trials");
+  SeriesArrays series;
+  for (const auto& name : c.timeseries.signals) series.arrays.push_back(storage::RowArray::open(f, "/timeseries/" + name));
+  // The k worst trials by the chosen metric (failed trials and NaN first), replayed.
+  const std::vector<double> m = table.read_metric(c.timeseries.worst_metric);
+  const std::vector<std::int32_t> oc = table.read_outcome();
+  std::vector<std::int64_t> order(c.n_trials);
+  std::iota(order.begin(), order.end(), 0);
+  auto badness = [&](std::int64_t i) { return oc[i] != 0 || std::isnan(m[i]) ? std::numeric_limits<double>::infinity() : m[i]; };
+  std::stable_sort(order.begin(), order.end(), [&](std::int64_t a, std::int64_t b) { return badness(a) > badness(b); });
+  order.resize(std::min<std::int64_t>(c.timeseries.worst_k, c.n_trials));
+  auto idx = f.read_array_int64("/timeseries/trial_index");
+  const std::int64_t base_row = n_every_rows(c);
+  std::vector<std::int64_t> rows_for(c.n_trials, -1);
+  for (std::size_t r = 0; r < order.size(); ++r) rows_for[order[r]] = base_row + static_cast<std::int64_t>(r);
+  std::size_t written = 0;
+  const auto all = [](std::int64_t) { return true; };
+  const RecordSink sink = [&](TrialRecord&& rec) {
+    series.write(L, rows_for[rec.index], rec.series);
+    ++written;
+  };
+  if (executor) executor(c, order, threads, all, sink, cancel);
+  else run_trials(c, order, threads, all, sink, cancel);
+  if (written != order.size()) return false;
+  for (std::size_t r = 0; r < order.size(); ++r) idx.data[base_row + r] = order[r];
+  f.remove("/timeseries/trial_index");
+  f.write_array<std::int64_t>("/timeseries/trial_index", idx.data, {"1", "trial of each row (-1: not yet known)", "", ""});
+  return true;
+}
+
+namespace {
+
+void run_trials_in_process(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
+                           const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
+                           const std::atomic<bool>* cancel) {
+  run_trials(c, indices, threads, series_for, sink, cancel);
+}
+
 class Progress {
  public:
   Progress(std::int64_t total, std::int64_t done, bool enabled)
@@ -265,6 +319,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const auto t0 = Clock::now();
   RunSummary sum;
   const std::string part = in_progress_path(opt.output);
+  if (fs::path(opt.output).has_parent_path()) fs::create_directories(fs::path(opt.output).parent_path());
   const bool final_exists = fs::exists(opt.output), part_exists = fs::exists(part);
   if (opt.resume && opt.overwrite)
     throw InputError(InputProblem{{opt.output, 0, 0}, "", "", "--resume and --overwrite exclude each other"});
@@ -288,7 +343,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   }
 
   storage::H5File f = fresh ? storage::H5File::create(path, true) : storage::H5File::open_rw(path);
-  if (fresh) create_layout(f, c, opt, L);
+  if (fresh) create_campaign_layout(f, c, opt.campaign_format, opt.shard);
   else {
     const std::string stored = f.read_string("/campaign_resolved");
     if (stored != emit_campaign_resolved(c))
@@ -333,7 +388,8 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   // Batches bounded by the thread count keep memory independent of the number of trials.
   const std::size_t max_batch = static_cast<std::size_t>(std::max(8, 4 * threads));
-  run_trials(
+  const TrialExecutor exec = opt.executor ? opt.executor : TrialExecutor(run_trials_in_process);
+  exec(
       c, todo, threads, [&](std::int64_t i) { return !series.arrays.empty() && every_row(c, i) >= 0; },
       [&](TrialRecord&& rec) {
         if (!rec.series.empty()) series.write(L, every_row(c, rec.index), rec.series);
@@ -353,31 +409,17 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   sum.interrupted = stop.load() && sum.done < sum.total;
   sum.complete = sum.done == sum.total;
 
-  if (sum.complete && c.timeseries.worst_k > 0 && opt.shard.count == 1 && f.has("/timeseries")) {
-    // The k worst trials by the chosen metric (failed trials and NaN first), replayed.
-    const std::vector<double> m = table.read_metric(c.timeseries.worst_metric);
-    const std::vector<std::int32_t> oc = table.read_outcome();
-    std::vector<std::int64_t> order(c.n_trials);
-    std::iota(order.begin(), order.end(), 0);
-    auto badness = [&](std::int64_t i) { return oc[i] != 0 || std::isnan(m[i]) ? std::numeric_limits<double>::infinity() : m[i]; };
-    std::stable_sort(order.begin(), order.end(), [&](std::int64_t a, std::int64_t b) { return badness(a) > badness(b); });
-    order.resize(std::min<std::int64_t>(c.timeseries.worst_k, c.n_trials));
-    auto idx = f.read_array_int64("/timeseries/trial_index");
-    const std::int64_t base_row = n_every_rows(c);
-    std::vector<std::int64_t> rows_for(c.n_trials, -1);
-    for (std::size_t r = 0; r < order.size(); ++r) rows_for[order[r]] = base_row + static_cast<std::int64_t>(r);
-    run_trials(
-        c, order, threads, [](std::int64_t) { return true; },
-        [&](TrialRecord&& rec) { series.write(L, rows_for[rec.index], rec.series); }, &stop);
-    for (std::size_t r = 0; r < order.size(); ++r) idx.data[base_row + r] = order[r];
-    f.remove("/timeseries/trial_index");
-    f.write_array<std::int64_t>("/timeseries/trial_index", idx.data, {"1", "trial of each row (-1: not yet known)", "", ""});
+  // Unsharded: replay the worst k now (a merge of shards does it after merging). A replay
+  // interrupted before every row was written leaves the file incomplete; resume redoes it.
+  if (sum.complete && opt.shard.count == 1 && !replay_worst_k(f, c, threads, &stop, exec)) {
+    sum.complete = false;
+    sum.interrupted = true;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const double wall_before = f.has_attr("/", "wall_time_s") ? f.get_attr_double("/", "wall_time_s") : 0.0;
   f.set_attr("/", "wall_time_s", wall_before + wall);
   f.set_attr("/", "threads", static_cast<std::int64_t>(threads));
-  f.set_attr("/", "ranks", std::int64_t{1});
+  f.set_attr("/", "ranks", static_cast<std::int64_t>(opt.ranks));
   f.set_attr("/", "complete", static_cast<std::int8_t>(sum.complete ? 1 : 0));
   f.flush();
   f.close();

@@ -14,6 +14,7 @@
 
 #include "campaign/campaign.h"
 #include "sim/trial.h"
+#include "storage/h5file.h"
 
 namespace uamc {
 
@@ -23,6 +24,22 @@ struct Shard {
   std::int64_t count = 1;
   bool contains(std::int64_t trial) const { return trial % count == index; }
 };
+
+/// One trial's result as the engine hands it on (in completion order).
+struct TrialRecord {
+  std::int64_t index = 0;
+  TrialResult result;
+  std::vector<double> params;
+  std::vector<double> series;  // selected time series (S x width), empty if not selected
+};
+using RecordSink = std::function<void(TrialRecord&&)>;
+
+/// Runs trials [given indices] of a campaign and hands each result to `sink` (called under a
+/// lock, in completion order). `run_trials` below is the single-process one; the MPI engine
+/// (mpi_runner.h) provides a distributed one with the same contract.
+using TrialExecutor = std::function<void(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
+                                         const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
+                                         const std::atomic<bool>* cancel)>;
 
 struct RunOptions {
   std::string output;
@@ -35,6 +52,9 @@ struct RunOptions {
   /// Called after each batch of rows reaches the file, with the number of trials done so
   /// far (tests use it to interrupt or kill a run at a known point).
   std::function<void(std::int64_t done)> on_flush;
+  /// How trials are run (empty: run_trials in this process). The MPI engine passes its own.
+  TrialExecutor executor;
+  int ranks = 1;            // recorded in the file's `ranks` attribute
 };
 
 struct RunSummary {
@@ -57,13 +77,6 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt);
 
 /// Runs trials [given indices] of a campaign in parallel and hands each result to `sink`
 /// (called under a lock, in completion order). Shared by run, tune and replay.
-struct TrialRecord {
-  std::int64_t index = 0;
-  TrialResult result;
-  std::vector<double> params;
-  std::vector<double> series;  // selected time series (S x width), empty if not selected
-};
-using RecordSink = std::function<void(TrialRecord&&)>;
 /// `series_for(i)` tells whether trial i records its selected time series.
 void run_trials(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
                 const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
@@ -76,6 +89,37 @@ struct SeriesLayout {
   int row_width = 0;                 // sum of widths
 };
 SeriesLayout series_layout(const Campaign& c);
+
+/// One thread's trial engine, as run_trials uses it (and the MPI engine's ranks): builds
+/// trial `index`'s scenario, runs it (with the selected series when `series`), fills `rec`.
+/// Returns false when the trial was cancelled (not a result).
+class TrialWorker {
+ public:
+  explicit TrialWorker(const Campaign& c);
+  bool run(std::int64_t index, bool series, const std::function<void(Scenario&)>& modify,
+           const std::atomic<bool>* cancel, TrialRecord& rec);
+
+ private:
+  const Campaign& c_;
+  SeriesLayout L_;
+  TrialFactory factory_;
+  TrialRunner runner_;
+};
+
+/// Row of /timeseries holding trial `trial`'s every_nth series, or -1.
+std::int64_t every_nth_row(const Campaign& c, std::int64_t trial);
+
+/// Creates the whole layout of a campaign result file (root attributes with complete = 0,
+/// stored texts, the empty trial table, /timeseries), docs/FORMAT.md, and flushes.
+void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::string& format, const Shard& shard);
+
+/// Replays the worst_k trials of a complete, unsharded campaign file (the k worst by
+/// worst_metric, failed and NaN first, ties by index) into the /timeseries rows after the
+/// every_nth rows and records their indices in /timeseries/trial_index. Returns false when
+/// cancelled before every row was written (the file is then left for a resume to redo it).
+/// Used by run_campaign and by merge.
+bool replay_worst_k(storage::H5File& f, const Campaign& c, int threads, const std::atomic<bool>* cancel,
+                    const TrialExecutor& executor = {});
 
 /// Install SIGINT/SIGTERM handlers that set the returned flag (idempotent).
 std::atomic<bool>& interrupt_flag();

@@ -1,14 +1,18 @@
 #include "cli/commands.h"
 
+#include <exception>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "campaign/campaign.h"
 #include "campaign/check.h"
+#include "campaign/merge.h"
+#include "campaign/mpi_runner.h"
 #include "campaign/output_file.h"
 #include "campaign/replay.h"
 #include "campaign/runner.h"
@@ -112,15 +116,25 @@ void add_run(CLI::App& app) {
   c->add_flag("--resume", o->resume, "complete an interrupted run: run only the missing trials");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   g_actions[c] = [o]() {
-    const Campaign camp = load_campaign(o->campaign, {o->trials, o->seed});
+    // Under mpirun every rank loads the campaign; one reports a failure (mpi_runner.h).
+    std::optional<Campaign> loaded;
+    std::exception_ptr err;
+    try {
+      loaded.emplace(load_campaign(o->campaign, {o->trials, o->seed}));
+    } catch (...) {
+      err = std::current_exception();
+    }
+    agree_or_throw(err);
+    const Campaign& camp = *loaded;
     RunOptions opt;
     opt.output = o->out;
     opt.overwrite = o->overwrite;
     opt.resume = o->resume;
     opt.threads = o->threads;
-    opt.progress = !o->quiet;
+    opt.progress = !o->quiet && is_root_process();
     if (!o->shard.empty()) opt.shard = parse_shard(o->shard);
-    const RunSummary s = run_campaign(camp, opt);
+    const RunSummary s = run_campaign_distributed(camp, opt);  // run_campaign without MPI
+    if (!is_root_process()) return 0;
     std::cout << s.done << "/" << s.total << " trials done (" << s.ran << " run now, " << s.failures
               << " failed) in " << s.wall_time << " s\n";
     if (s.interrupted || !s.complete) {
@@ -160,6 +174,36 @@ void add_replay(CLI::App& app) {
   };
 }
 
+void add_merge(CLI::App& app) {
+  struct Opts {
+    std::vector<std::string> inputs;
+    std::string out;
+    bool overwrite = false;
+    int threads = 0;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* c = app.add_subcommand("merge", "Merge the shard files of a sharded campaign (run --shard I/N) into one result file");
+  c->add_option("shards", o->inputs, "shard result files (HDF5), e.g. part-*.h5")->required();
+  c->add_option("-o,--output", o->out, "merged result file to write (HDF5)")->required();
+  c->add_option("--threads", o->threads, "OpenMP threads for the worst_k replay (default: all cores)")->check(CLI::NonNegativeNumber);
+  c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
+  g_actions[c] = [o]() {
+    MergeOptions opt;
+    opt.inputs = o->inputs;
+    opt.output = o->out;
+    opt.overwrite = o->overwrite;
+    opt.threads = o->threads;
+    const MergeSummary s = merge_shards(opt);
+    if (s.interrupted) {
+      std::cerr << "uamc: interrupted; nothing written\n";
+      return 130;
+    }
+    std::cout << "merged " << s.shards << " shards: " << s.trials << " trials (" << s.failures << " failed) in "
+              << s.wall_time << " s\nwrote " << o->out << '\n';
+    return 0;
+  };
+}
+
 void add_check(CLI::App& app) {
   struct Opts {
     std::string results;
@@ -184,6 +228,7 @@ void register_commands(CLI::App& app) {
   add_sim(app);
   add_run(app);
   add_replay(app);
+  add_merge(app);
   add_check(app);
 }
 

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "campaign/mpi_runner.h"
 #include "campaign/output_file.h"
 #include "cli/commands.h"
 #include "common/error.h"
@@ -14,6 +15,10 @@
 #include "storage/h5file.h"
 
 int main(int argc, char** argv) {
+#ifdef UAMC_WITH_MPI
+  // The MPI build: every process is an MPI process (a singleton without mpirun).
+  uamc::MpiEnvironment mpi(argc, argv);
+#endif
   uamc::set_command_line(argc, argv);
   CLI::App app{"uamc: how robust is this aerial manipulator controller, and which gains make it better?"};
   app.set_version_flag("--version", std::string(uamc::kVersion) + " (" + uamc::kGitRevision + ")");
@@ -27,6 +32,8 @@ int main(int argc, char** argv) {
   }
   try {
     return uamc::cli::run_selected(app);
+  } catch (const uamc::SilentExit& e) {
+    return e.code;  // another MPI rank reported the error
   } catch (const uamc::InputError& e) {
     std::cerr << e.what() << '\n';
     return 2;

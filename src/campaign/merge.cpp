@@ -1,0 +1,205 @@
+#include "campaign/merge.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <optional>
+
+#include "campaign/output_file.h"
+#include "campaign/replay.h"
+#include "campaign/runner.h"
+#include "storage/row_array.h"
+#include "storage/trial_table.h"
+
+namespace uamc {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct ShardInfo {
+  std::string path;
+  std::string resolved;
+  std::int64_t seed = 0, index = 0, count = 0, n_trials = 0;
+  bool complete_attr = false;
+  std::int64_t own_total = 0, own_done = 0, foreign_done = 0;
+  double wall_time = 0;
+  std::int64_t threads = 0, ranks = 1;
+};
+
+InputProblem problem(const std::string& file, const std::string& what) { return InputProblem{{file, 0, 0}, "", "", what}; }
+
+std::string shard_name(std::int64_t i, std::int64_t n) { return std::to_string(i) + "/" + std::to_string(n); }
+
+/// Reads what merge checks of one input; nullopt (with a problem) when it is no campaign file.
+std::optional<ShardInfo> inspect(const std::string& path, std::vector<InputProblem>& problems) {
+  ShardInfo s;
+  s.path = path;
+  try {
+    storage::H5File f = storage::H5File::open_ro(path);
+    const std::string fmt = f.has_attr("/", "format") ? f.get_attr_string("/", "format") : "";
+    if (fmt != "uamc-campaign" || !f.has("/trials") || !f.has("/campaign_resolved")) {
+      problems.push_back(problem(path, "not a campaign result file (written by uamc run --shard I/N)"));
+      return std::nullopt;
+    }
+    s.resolved = f.read_string("/campaign_resolved");
+    s.seed = f.get_attr_int64("/", "seed");
+    s.index = f.get_attr_int64("/", "shard_index");
+    s.count = f.get_attr_int64("/", "shard_count");
+    s.n_trials = f.get_attr_int64("/", "n_trials");
+    s.complete_attr = f.get_attr_int64("/", "complete") != 0;
+    s.wall_time = f.has_attr("/", "wall_time_s") ? f.get_attr_double("/", "wall_time_s") : 0.0;
+    s.threads = f.has_attr("/", "threads") ? f.get_attr_int64("/", "threads") : 0;
+    s.ranks = f.has_attr("/", "ranks") ? f.get_attr_int64("/", "ranks") : 1;
+    const storage::TrialTable t = storage::TrialTable::open(f, "/trials");
+    const std::vector<std::uint8_t> st = t.status();
+    const Shard sh{s.index, std::max<std::int64_t>(s.count, 1)};
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const bool own = sh.contains(static_cast<std::int64_t>(i));
+      s.own_total += own;
+      s.own_done += own && st[i];
+      s.foreign_done += !own && st[i];
+    }
+  } catch (const storage::StorageError& e) {
+    problems.push_back(problem(path, std::string("cannot read it as a campaign result file: ") + e.what()));
+    return std::nullopt;
+  }
+  return s;
+}
+
+}  // namespace
+
+MergeSummary merge_shards(const MergeOptions& opt) {
+  const auto t0 = Clock::now();
+  MergeSummary sum;
+  if (opt.inputs.empty()) throw InputError(problem("uamc merge", "expected the shard files to merge"));
+
+  // ---- validate every input before writing anything
+  std::vector<InputProblem> problems;
+  std::vector<ShardInfo> shards;
+  for (const auto& p : opt.inputs)
+    if (auto s = inspect(p, problems)) shards.push_back(std::move(*s));
+  if (!problems.empty()) throw InputError(problems);
+
+  const ShardInfo& ref = shards.front();
+  const std::int64_t N = ref.count;
+  for (std::size_t k = 1; k < shards.size(); ++k) {
+    const ShardInfo& s = shards[k];
+    if (s.seed != ref.seed)
+      problems.push_back(problem(s.path, "seed " + std::to_string(s.seed) + " differs from " + ref.path + "'s seed " +
+                                             std::to_string(ref.seed) + ": shards of different seeds cannot be merged"));
+    else if (s.resolved != ref.resolved)
+      problems.push_back(problem(s.path, "written by a different campaign than " + ref.path +
+                                             " (their stored resolved campaigns differ): shards of different campaigns cannot be merged"));
+    else if (s.count != N)
+      problems.push_back(problem(s.path, "is shard " + shard_name(s.index, s.count) + " but " + ref.path + " is shard " +
+                                             shard_name(ref.index, N) + ": shards of different splits cannot be merged"));
+  }
+  if (!problems.empty()) throw InputError(problems);
+
+  std::map<std::int64_t, std::string> by_index;
+  for (const auto& s : shards) {
+    if (s.index < 0 || s.index >= N) {
+      problems.push_back(problem(s.path, "shard index " + shard_name(s.index, s.count) + " is out of range"));
+      continue;
+    }
+    const auto [it, fresh] = by_index.emplace(s.index, s.path);
+    if (!fresh)
+      problems.push_back(problem(s.path, "overlapping shards: shard " + shard_name(s.index, N) + " is also in " + it->second));
+  }
+  std::vector<std::int64_t> missing;
+  for (std::int64_t i = 0; i < N; ++i)
+    if (!by_index.count(i)) missing.push_back(i);
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto i : missing) list += (list.empty() ? "" : ", ") + shard_name(i, N);
+    problems.push_back(problem("uamc merge", "missing shard" + std::string(missing.size() > 1 ? "s " : " ") + list +
+                                                 " of this campaign: no input file holds " +
+                                                 (missing.size() > 1 ? "them" : "it") +
+                                                 " (an interrupted shard is left as OUT.part: complete it with "
+                                                 "`uamc run CAMPAIGN --shard I/N -o OUT --resume`)"));
+  }
+  for (const auto& s : shards) {
+    if (s.own_done != s.own_total || !s.complete_attr)
+      problems.push_back(problem(s.path, "shard " + shard_name(s.index, N) + " is incomplete (" + std::to_string(s.own_done) +
+                                             " of " + std::to_string(s.own_total) +
+                                             " trials done): complete it with `uamc run CAMPAIGN --shard " +
+                                             shard_name(s.index, N) + " -o OUT --resume` first"));
+    if (s.foreign_done > 0)
+      problems.push_back(problem(s.path, "holds " + std::to_string(s.foreign_done) + " trials outside its shard " +
+                                             shard_name(s.index, N) + ": not a file written by uamc run --shard"));
+  }
+  if (!problems.empty()) throw InputError(problems);
+
+  // ---- the campaign, as stored (and as a resumed run checks it)
+  const Campaign c = campaign_from_results(ref.path);
+  if (emit_campaign_resolved(c) != ref.resolved)
+    throw InputError(problem(ref.path, "its stored campaign does not resolve to its stored resolved campaign with this "
+                                       "version of uamc; re-run the shards with one version"));
+
+  AtomicOutput out(opt.output, opt.overwrite);
+  install_interrupt_handlers();
+  std::atomic<bool>& stop = interrupt_flag();
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  double wall_shards = 0;
+  std::int64_t max_threads = 0, ranks = 0;
+  {
+    storage::H5File f = storage::H5File::create(out.temp_path(), true);
+    create_campaign_layout(f, c, "uamc-campaign", Shard{0, 1});
+    storage::TrialTable table = storage::TrialTable::open(f, "/trials");
+    const bool has_series = f.has("/timeseries");
+    std::vector<storage::RowArray> dst;
+    if (has_series)
+      for (const auto& name : c.timeseries.signals) dst.push_back(storage::RowArray::open(f, "/timeseries/" + name));
+    for (std::int64_t i = 0; i < N; ++i) {
+      const ShardInfo& s = *std::find_if(shards.begin(), shards.end(), [&](const ShardInfo& x) { return x.index == i; });
+      wall_shards += s.wall_time;
+      max_threads = std::max(max_threads, s.threads);
+      ranks += s.ranks;
+      storage::H5File src = storage::H5File::open_ro(s.path);
+      const storage::TrialTable st = storage::TrialTable::open(src, "/trials");
+      const storage::MergeReport rep = table.merge_from(st);
+      if (!rep.conflicting.empty() || rep.identical != 0 || rep.copied != s.own_total)
+        throw InputError(problem(s.path, "its trial rows overlap another shard's"));
+      if (has_series && src.has("/timeseries")) {
+        // every_nth rows of the trials this shard ran (the worst_k rows are replayed below).
+        const Shard sh{s.index, N};
+        for (std::size_t a = 0; a < dst.size(); ++a) {
+          storage::RowArray ra = storage::RowArray::open(src, "/timeseries/" + c.timeseries.signals[a]);
+          for (std::int64_t t = 0; t < c.n_trials; ++t) {
+            const std::int64_t row = every_nth_row(c, t);
+            if (row < 0 || !sh.contains(t)) continue;
+            const std::vector<double> v = ra.read_row(static_cast<std::uint64_t>(row));
+            dst[a].write_row(static_cast<std::uint64_t>(row), v.data());
+          }
+        }
+      }
+    }
+    f.flush();
+    const std::vector<std::int32_t> oc = table.read_outcome();
+    sum.trials = c.n_trials;
+    sum.failures = std::count_if(oc.begin(), oc.end(), [](std::int32_t o) { return o != 0; });
+    dst.clear();
+    { storage::TrialTable drop = std::move(table); }
+
+    if (!replay_worst_k(f, c, threads, &stop)) {
+      sum.interrupted = true;
+      return sum;  // AtomicOutput removes the temporary file
+    }
+    sum.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+    f.set_attr("/", "wall_time_s", wall_shards + sum.wall_time);
+    f.set_attr("/", "threads", max_threads);
+    f.set_attr("/", "ranks", ranks);
+    f.set_attr("/", "merged_shards", N);
+    f.set_attr("/", "complete", std::int8_t{1});
+    f.flush();
+    f.close();
+  }
+  out.commit();
+  sum.shards = N;
+  return sum;
+}
+
+}  // namespace uamc

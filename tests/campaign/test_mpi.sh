@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# MPI engine test (ctest label `mpi`; needs -DUAMC_WITH_MPI=ON):
+#   test_mpi.sh MPIRUN UAMC RESULTS_TOOL CAMPAIGN.yaml
+# 1. the single-process file of a small campaign (some trials fail early: unequal lengths);
+# 2. mpirun -np 2 (one thread each) and -np 3 (oversubscribed) give the same trial records
+#    and time series bit for bit;
+# 3. an interrupted single-process file resumed under mpirun -np 2 equals it too;
+# 4. shards run under mpirun, merged, equal it too;
+# 5. bad input under mpirun is reported once, exit code 2, nothing written.
+set -euo pipefail
+MPIRUN=$1 UAMC=$2 TOOL=$3 CAMPAIGN=$4
+D=$(mktemp -d /tmp/uamc_mpi_test_XXXXXX)
+trap 'rm -rf "$D"' EXIT
+cd "$D"
+# As root (CI, containers) OpenMPI needs --allow-run-as-root; --oversubscribe lets 3 ranks
+# share 2 cores. No binding: the ranks' communication threads share cores with the compute.
+MPI=("$MPIRUN" --allow-run-as-root --oversubscribe --bind-to none)
+export OMPI_MCA_rmaps_base_oversubscribe=1
+
+step() { echo "== $*"; }
+
+step "single process"
+"$UAMC" run "$CAMPAIGN" -o single.h5 --threads 2 -q
+
+step "mpirun -np 2, one thread per rank"
+UAMC_MPI_STATS=1 "${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" -o np2.h5 --threads 1 -q
+"$TOOL" compare single.h5 np2.h5
+
+step "mpirun -np 3, two threads per rank"
+"${MPI[@]}" -np 3 "$UAMC" run "$CAMPAIGN" -o np3.h5 --threads 2 -q
+"$TOOL" compare single.h5 np3.h5
+
+step "interrupted single-process run resumed under mpirun -np 2"
+"$TOOL" partial "$CAMPAIGN" resumed.h5
+test -f resumed.h5.part
+"${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" -o resumed.h5 --threads 1 -q --resume
+test ! -e resumed.h5.part
+"$TOOL" compare single.h5 resumed.h5
+
+step "shards under mpirun, merged"
+"${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" --shard 0/2 -o part-0.h5 --threads 1 -q
+"${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" --shard 1/2 -o part-1.h5 --threads 1 -q
+"$UAMC" merge part-*.h5 -o merged.h5 --threads 2
+"$TOOL" compare single.h5 merged.h5
+
+step "bad input under mpirun: one report, exit code 2, no output"
+printf 'name: bad\nscenario: nowhere.yaml\ntrials: 4\n' > bad.yaml
+set +e
+"${MPI[@]}" -np 2 "$UAMC" run bad.yaml -o bad.h5 -q > bad.out 2> bad.err
+code=$?
+set -e
+cat bad.err
+test "$code" -eq 2 || { echo "expected exit code 2, got $code"; exit 1; }
+test ! -e bad.h5 && test ! -e bad.h5.part
+n=$(grep -c "nowhere.yaml" bad.err || true)
+test "$n" -eq 1 || { echo "expected the error once, got it $n times"; exit 1; }
+
+step "an existing output is refused under mpirun"
+set +e
+"${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" -o np2.h5 -q 2> exists.err
+code=$?
+set -e
+test "$code" -eq 2 || { echo "expected exit code 2, got $code"; cat exists.err; exit 1; }
+"$TOOL" compare single.h5 np2.h5
+echo "all MPI checks passed"
