@@ -1,3 +1,3 @@
 add_executable(uamc main.cpp commands.cpp)
-target_link_libraries(uamc PRIVATE uamc_campaign uamc_warnings CLI11::CLI11)
+target_link_libraries(uamc PRIVATE uamc_campaign uamc_tune uamc_warnings CLI11::CLI11)
 set_target_properties(uamc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

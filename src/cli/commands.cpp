@@ -19,6 +19,7 @@
 #include "campaign/trace_file.h"
 #include "config/scenario_yaml.h"
 #include "sim/metrics.h"
+#include "tune/tuner.h"
 
 namespace uamc::cli {
 
@@ -222,6 +223,39 @@ void add_check(CLI::App& app) {
   };
 }
 
+void add_tune(CLI::App& app) {
+  struct Opts {
+    std::string file, out;
+    bool overwrite = false, resume = false, quiet = false;
+    int threads = 0;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* c = app.add_subcommand("tune", "Tune controller gains with NLopt over a campaign's trials, validate on held-out trials");
+  c->add_option("tuning", o->file, "tuning file (YAML, docs/TUNE.md)")->required();
+  c->add_option("-o,--output", o->out, "tuning file to write (HDF5, uamc-tune)")->required();
+  c->add_option("--threads", o->threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
+  c->add_flag("--resume", o->resume, "continue an interrupted tuning from its .part file");
+  c->add_flag("-q,--quiet", o->quiet, "no progress display");
+  g_actions[c] = [o]() {
+    const tune::TuneSpec spec = tune::load_tune_file(o->file);
+    tune::TuneOptions opt;
+    opt.output = o->out;
+    opt.overwrite = o->overwrite;
+    opt.resume = o->resume;
+    opt.threads = o->threads;
+    opt.progress = !o->quiet;
+    const tune::TuneSummary s = tune::run_tune(spec, opt);
+    if (s.interrupted || !s.complete) {
+      std::cerr << "uamc: interrupted after " << s.evaluations.size() << " evaluations; they are in " << s.final_path
+                << ". Resume with:\n  uamc tune " << o->file << " -o " << o->out << " --resume\n";
+      return 130;
+    }
+    std::cout << tune::format_report(spec, s) << "wrote " << s.final_path << " in " << s.wall_time << " s\n";
+    return 0;
+  };
+}
+
 }  // namespace
 
 void register_commands(CLI::App& app) {
@@ -230,6 +264,7 @@ void register_commands(CLI::App& app) {
   add_replay(app);
   add_merge(app);
   add_check(app);
+  add_tune(app);
 }
 
 int run_selected(CLI::App&) {

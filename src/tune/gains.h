@@ -1,0 +1,66 @@
+// The controller gains a tuning may free, and the map between a candidate's normalised
+// coordinates x in [0,1]^n and its gains.
+//
+// Gain paths are scenario paths (config/scenario_yaml.h) of the controller and arm joint
+// gains: controller.k1 ... k4, k_psi, k_df, lambda, k_dtau, filter_tau (scalars),
+// controller.gamma (6 components), joints.kp / kd / ki / kff (2 components each). A vector
+// path is free either as one scalar that sets every component (`scalar: true`) or one free
+// gain per component (path[i]); a single component path[i] may be freed alone.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "model/scenario.h"
+
+namespace uamc::tune {
+
+/// One gain field of the scenario: its path and its number of components.
+struct GainField {
+  const char* path;  // e.g. "controller.gamma"
+  int size;          // 1 (scalar), 2 (Vec2) or 6 (Vec6)
+  double* (*data)(Scenario&);
+  const double* (*cdata)(const Scenario&);
+};
+
+/// Every gain field, in schema order.
+const std::vector<GainField>& gain_fields();
+
+/// Every accepted gain path: scalar fields, vector fields and their components path[i].
+std::vector<std::string> gain_paths();
+
+/// A place in the scenario a free gain writes: a field and one component.
+struct GainTarget {
+  const GainField* field = nullptr;
+  int component = 0;
+  std::string path;  // scalar path of the component: "controller.k4", "controller.gamma[2]"
+};
+
+/// Resolves a path to the places it writes: a scalar field or one component -> one target;
+/// a vector field -> all its components (for `scalar: true`). Empty when not a gain path.
+std::vector<GainTarget> resolve_gain_path(const std::string& path);
+
+/// One free coordinate of the search.
+struct FreeGain {
+  std::string name;                 // column name: the path as written ("controller.gamma" for a scalar Γ)
+  std::vector<GainTarget> targets;  // the scenario places it sets (several for a scalar vector)
+  double lo = 0, hi = 1;
+  bool log = false;
+  double start = 0;                 // physical start value (inside [lo, hi])
+  double x0 = 0;                    // normalised start: to_unit(start)
+
+  /// Physical value of a normalised coordinate (clamped into [0,1]); the normalised start x0
+  /// maps exactly to `start` (bit for bit), so the start candidate is the scenario's gains.
+  double to_physical(double x) const;
+  /// Normalised coordinate of a physical value in [lo, hi].
+  double to_unit(double v) const;
+};
+
+/// Writes the gains of a candidate (one value per free gain) into a scenario.
+void apply_gains(const std::vector<FreeGain>& free, const std::vector<double>& gains, Scenario& s);
+
+/// Reads a target's value from a scenario.
+double read_target(const GainTarget& t, const Scenario& s);
+
+}  // namespace uamc::tune

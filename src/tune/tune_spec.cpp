@@ -1,0 +1,689 @@
+#include "tune/tune_spec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "campaign/output_file.h"
+#include "campaign/statistics.h"
+#include "config/scenario_yaml.h"
+#include "sim/metrics.h"
+
+namespace uamc::tune {
+
+namespace fs = std::filesystem;
+
+std::string algorithm_name(Algorithm a) {
+  switch (a) {
+    case Algorithm::kBobyqa: return "bobyqa";
+    case Algorithm::kSbplx: return "sbplx";
+    case Algorithm::kNelderMead: return "neldermead";
+    case Algorithm::kCobyla: return "cobyla";
+    case Algorithm::kIsres: return "isres";
+    case Algorithm::kCrs2: return "crs2";
+    case Algorithm::kMlsl: return "mlsl";
+    case Algorithm::kAuglag: return "auglag";
+  }
+  return "";
+}
+
+bool handles_constraints(Algorithm a) { return a == Algorithm::kCobyla || a == Algorithm::kIsres || a == Algorithm::kAuglag; }
+bool is_global(Algorithm a) { return a == Algorithm::kIsres || a == Algorithm::kCrs2 || a == Algorithm::kMlsl; }
+
+std::vector<double> TuneSpec::x0() const {
+  std::vector<double> x;
+  for (const auto& g : free) x.push_back(g.x0);
+  return x;
+}
+
+std::vector<double> TuneSpec::start_gains() const {
+  std::vector<double> v;
+  for (const auto& g : free) v.push_back(g.start);
+  return v;
+}
+
+std::vector<double> TuneSpec::gains_of(const std::vector<double>& x) const {
+  std::vector<double> v(free.size());
+  for (std::size_t j = 0; j < free.size(); ++j) v[j] = free[j].to_physical(x[j]);
+  return v;
+}
+
+std::vector<StatRef> TuneSpec::recorded_stats() const {
+  std::vector<StatRef> out;
+  std::set<std::string> seen;
+  auto add = [&](const StatRef& s) {
+    if (seen.insert(s.name()).second) out.push_back(s);
+  };
+  for (const auto& t : objective.terms) add(t.stat);
+  for (const auto& c : constraints) add(c.stat);
+  add({"failure_rate", ""});
+  add({"rms_pos_err", "p95"});
+  add({"rms_pos_err", "mean"});
+  add({"effort_thrust", "mean"});
+  add({"effort_torque", "mean"});
+  add({"rms_yaw_err", "mean"});
+  return out;
+}
+
+namespace {
+
+/// Collects problems while reading the tuning file, with 1-based locations.
+struct Reader {
+  std::string file;
+  std::vector<InputProblem> problems;
+
+  SourceLocation at(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    if (m.line < 0) return {file, 0, 0};
+    return {file, m.line + 1, m.column + 1};
+  }
+  static std::string text(const YAML::Node& n) {
+    if (!n || !n.IsDefined()) return "";
+    if (n.IsScalar()) return n.Scalar();
+    if (n.IsSequence()) return "<list>";
+    if (n.IsMap()) return "<map>";
+    return "";
+  }
+  void problem(const YAML::Node& n, const std::string& key, const std::string& expected) {
+    problems.push_back({at(n), key, text(n), expected});
+  }
+  static std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& a : v) s += (s.empty() ? "" : ", ") + a;
+    return s;
+  }
+  /// "unknown ...; did you mean 'x'?" or the list of accepted words.
+  static std::string suggest(const std::string& what, const std::string& word, const std::vector<std::string>& allowed) {
+    const std::string s = closest_match(word, allowed);
+    if (!s.empty()) return what + "; did you mean '" + s + "'?";
+    return what + "; expected one of " + join(allowed);
+  }
+  void check_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& allowed) {
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        problems.push_back({at(it->first), prefix.empty() ? k : prefix + "." + k, k, suggest("unknown key", k, allowed)});
+    }
+  }
+  std::optional<double> number(const YAML::Node& n, const std::string& key) {
+    if (n.IsScalar()) {
+      std::string t = n.Scalar();
+      for (auto& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (t == ".inf" || t == "inf" || t == "+.inf") return std::numeric_limits<double>::infinity();
+      try {
+        size_t used = 0;
+        const double v = std::stod(n.Scalar(), &used);
+        if (used == n.Scalar().size() && !std::isnan(v)) return v;
+      } catch (const std::exception&) {
+      }
+    }
+    problem(n, key, "expected a number");
+    return std::nullopt;
+  }
+  /// A finite number satisfying `ok`, else a problem with `expected`.
+  std::optional<double> number_where(const YAML::Node& n, const std::string& key, bool (*ok)(double), const std::string& expected) {
+    auto v = number(n, key);
+    if (!v) return std::nullopt;
+    if (!std::isfinite(*v) || !ok(*v)) {
+      problem(n, key, expected);
+      return std::nullopt;
+    }
+    return v;
+  }
+  std::optional<std::int64_t> integer(const YAML::Node& n, const std::string& key, std::int64_t min) {
+    if (n.IsScalar()) {
+      try {
+        size_t used = 0;
+        const long long v = std::stoll(n.Scalar(), &used);
+        if (used == n.Scalar().size() && v >= min) return v;
+      } catch (const std::exception&) {
+      }
+    }
+    problem(n, key, "expected an integer >= " + std::to_string(min));
+    return std::nullopt;
+  }
+  std::optional<std::uint64_t> seed(const YAML::Node& n, const std::string& key) {
+    if (n.IsScalar()) {
+      try {
+        size_t used = 0;
+        const std::string& s = n.Scalar();
+        if (!s.empty() && s[0] != '-') {
+          const unsigned long long v = std::stoull(s, &used);
+          if (used == s.size()) return v;
+        }
+      } catch (const std::exception&) {
+      }
+    }
+    problem(n, key, "expected a non-negative integer seed");
+    return std::nullopt;
+  }
+  std::optional<std::string> string(const YAML::Node& n, const std::string& key) {
+    if (n.IsScalar()) return n.Scalar();
+    problem(n, key, "expected a string");
+    return std::nullopt;
+  }
+  std::optional<bool> boolean(const YAML::Node& n, const std::string& key) {
+    if (n.IsScalar()) {
+      const std::string& s = n.Scalar();
+      if (s == "true" || s == "yes" || s == "on") return true;
+      if (s == "false" || s == "no" || s == "off") return false;
+    }
+    problem(n, key, "expected true or false");
+    return std::nullopt;
+  }
+};
+
+const std::vector<std::string> kTopKeys = {"name", "campaign", "trials", "seed", "free", "objective", "constraints", "algorithm", "heldout"};
+const std::vector<std::string> kFreeKeys = {"path", "lo", "hi", "log", "scalar", "start"};
+const std::vector<std::string> kObjectiveKeys = {"terms", "failure_penalty", "no_success_value"};
+const std::vector<std::string> kTermKeys = {"metric", "statistic", "weight"};
+const std::vector<std::string> kConstraintKeys = {"metric", "statistic", "max", "min", "failure_rate"};
+const std::vector<std::string> kAlgorithmKeys = {"name", "local", "max_evaluations", "max_time_s", "xtol_rel", "xtol_abs", "ftol_rel", "ftol_abs",
+                                                 "initial_step", "multistart", "population", "seed", "constraint_tol"};
+const std::vector<std::string> kHeldoutKeys = {"trials", "seed", "bootstrap", "confidence"};
+const std::vector<std::string> kAlgorithmNames = {"bobyqa", "sbplx", "neldermead", "cobyla", "isres", "crs2", "mlsl",
+                                                  "auglag", "auglag_bobyqa", "auglag_sbplx", "auglag_neldermead", "auglag_cobyla"};
+const std::vector<std::string> kLocalNames = {"bobyqa", "sbplx", "neldermead", "cobyla"};
+
+std::optional<Algorithm> algorithm_from(const std::string& s) {
+  for (Algorithm a : {Algorithm::kBobyqa, Algorithm::kSbplx, Algorithm::kNelderMead, Algorithm::kCobyla, Algorithm::kIsres,
+                      Algorithm::kCrs2, Algorithm::kMlsl, Algorithm::kAuglag})
+    if (algorithm_name(a) == s) return a;
+  return std::nullopt;
+}
+
+std::vector<std::string> metric_names() {
+  std::vector<std::string> v;
+  for (const auto& m : kMetricDefs) v.push_back(m.name);
+  return v;
+}
+
+const std::vector<std::string> kStatExamples = {"mean", "median", "std", "min", "max", "worst", "p50", "p90", "p95", "p99", "cvar90", "cvar95", "cvar99"};
+
+/// Reads metric + statistic of an objective term or a constraint.
+std::optional<StatRef> read_stat(Reader& rd, const YAML::Node& n, const std::string& key, bool allow_failure_rate) {
+  if (!n["metric"]) {
+    rd.problem(n, key + ".metric", "missing; expected a per-trial metric such as rms_pos_err (docs/FORMAT.md)");
+    return std::nullopt;
+  }
+  const auto metric = rd.string(n["metric"], key + ".metric");
+  if (!metric) return std::nullopt;
+  if (*metric == "failure_rate") {
+    if (!allow_failure_rate) {
+      rd.problem(n["metric"], key + ".metric", "the failure rate enters the objective through objective.failure_penalty; expected a per-trial metric");
+      return std::nullopt;
+    }
+    if (n["statistic"]) {
+      rd.problem(n["statistic"], key + ".statistic", "failure_rate is a rate over the trials and takes no statistic");
+      return std::nullopt;
+    }
+    return StatRef{"failure_rate", ""};
+  }
+  if (metric_index(*metric) < 0) {
+    auto names = metric_names();
+    if (allow_failure_rate) names.push_back("failure_rate");
+    rd.problem(n["metric"], key + ".metric", Reader::suggest("unknown metric", *metric, names));
+    return std::nullopt;
+  }
+  if (!n["statistic"]) {
+    rd.problem(n, key + ".statistic", "missing; expected mean, median, std, min, max, worst, pNN (e.g. p95) or cvarNN (e.g. cvar90)");
+    return std::nullopt;
+  }
+  const auto stat = rd.string(n["statistic"], key + ".statistic");
+  if (!stat) return std::nullopt;
+  if (!is_statistic_name(*stat)) {
+    rd.problem(n["statistic"], key + ".statistic",
+               Reader::suggest("unknown statistic", *stat, kStatExamples) + " (mean, median, std, min, max, worst, pNN, cvarNN)");
+    return std::nullopt;
+  }
+  return StatRef{*metric, *stat};
+}
+
+bool non_negative(double v) { return v >= 0; }
+bool any_finite(double) { return true; }
+bool unit_open(double v) { return v > 0 && v < 1; }
+bool step_ok(double v) { return v > 0 && v <= 1; }
+
+/// Whether the base scenario accepts the value at every target (schema constraints).
+std::optional<std::string> scenario_rejects(const Campaign& c, const std::vector<GainTarget>& targets, double v) {
+  YAML::Node tree = YAML::Load(emit_scenario(c.base));
+  for (const auto& t : targets) set_numeric(tree, t.path, v);
+  try {
+    (void)parse_scenario(tree, c.scenario_file);
+  } catch (const InputError& e) {
+    return e.problems().empty() ? std::string("invalid") : e.problems().front().expected;
+  }
+  return std::nullopt;
+}
+
+void read_free(Reader& rd, const YAML::Node& root, const Campaign* camp, TuneSpec& s) {
+  const YAML::Node fr = root["free"];
+  if (!fr) {
+    rd.problem(root, "free", "missing; expected a list of free gains, e.g. - {path: controller.k4, lo: 1, hi: 30, log: true}");
+    return;
+  }
+  if (!fr.IsSequence() || fr.size() == 0) {
+    rd.problem(fr, "free", "expected a non-empty list of free gains (- {path: ..., lo: ..., hi: ...})");
+    return;
+  }
+  std::set<std::string> dispersed, seen_targets;
+  if (camp)
+    for (const auto& d : camp->dispersions) dispersed.insert(d.path);
+  const std::vector<std::string> paths = gain_paths();
+  for (std::size_t i = 0; i < fr.size(); ++i) {
+    const YAML::Node n = fr[i];
+    const std::string key = "free[" + std::to_string(i) + "]";
+    if (!n.IsMap()) {
+      rd.problem(n, key, "expected a map with path, lo, hi and optionally log, scalar, start");
+      continue;
+    }
+    rd.check_keys(n, key, kFreeKeys);
+    if (!n["path"]) {
+      rd.problem(n, key + ".path", "missing; expected a gain path such as controller.k4");
+      continue;
+    }
+    const auto path = rd.string(n["path"], key + ".path");
+    if (!path) continue;
+    std::vector<GainTarget> targets = resolve_gain_path(*path);
+    if (targets.empty()) {
+      if (!check_path(*path))
+        rd.problem(n["path"], key + ".path", "is a scenario value but not a controller or joint gain; gain paths: " + Reader::join(paths));
+      else
+        rd.problem(n["path"], key + ".path", Reader::suggest("unknown gain path", *path, paths));
+      continue;
+    }
+    // Cross-check the table against the schema: the path must be a numeric scenario path.
+    for (const auto& t : targets)
+      if (check_path(t.path)) rd.problem(n["path"], key + ".path", "internal: " + t.path + " is not a scenario path");
+    bool ok = true;
+    bool scalar = false;
+    if (n["scalar"]) {
+      if (auto b = rd.boolean(n["scalar"], key + ".scalar")) scalar = *b;
+      else ok = false;
+      if (scalar && targets.size() == 1 && targets.front().field->size > 1)
+        rd.problem(n["scalar"], key + ".scalar", "applies to a whole vector gain (e.g. controller.gamma), not one component"), ok = false;
+    }
+    FreeGain g;
+    g.name = *path;
+    if (n["log"]) {
+      if (auto b = rd.boolean(n["log"], key + ".log")) g.log = *b;
+      else ok = false;
+    }
+    std::optional<double> lo, hi, start;
+    if (!n["lo"]) rd.problem(n, key + ".lo", "missing; expected the lower bound of the gain"), ok = false;
+    else lo = rd.number_where(n["lo"], key + ".lo", any_finite, "expected a finite lower bound");
+    if (!n["hi"]) rd.problem(n, key + ".hi", "missing; expected the upper bound of the gain"), ok = false;
+    else hi = rd.number_where(n["hi"], key + ".hi", any_finite, "expected a finite upper bound");
+    if (!lo || !hi) ok = false;
+    if (ok && !(*lo < *hi)) rd.problem(n["hi"], key + ".hi", "expected hi > lo (" + format_double(*lo) + ")"), ok = false;
+    if (ok && g.log && !(*lo > 0)) rd.problem(n["lo"], key + ".lo", "expected lo > 0 for a log-scale gain (log: true)"), ok = false;
+    if (n["start"]) {
+      start = rd.number_where(n["start"], key + ".start", any_finite, "expected a finite start value");
+      if (!start) ok = false;
+    }
+    if (!ok || !camp) continue;
+    g.lo = *lo;
+    g.hi = *hi;
+    // One free gain per component unless scalar.
+    std::vector<FreeGain> made;
+    if (targets.size() > 1 && !scalar) {
+      for (const auto& t : targets) {
+        FreeGain c = g;
+        c.name = t.path;
+        c.targets = {t};
+        made.push_back(c);
+      }
+    } else {
+      g.targets = targets;
+      made.push_back(g);
+    }
+    for (auto& m : made) {
+      for (const auto& t : m.targets) {
+        if (!seen_targets.insert(t.path).second) rd.problem(n["path"], key + ".path", t.path + " is free twice"), ok = false;
+        if (dispersed.count(t.path))
+          rd.problem(n["path"], key + ".path", t.path + " is dispersed by the campaign; a free gain must be fixed in the campaign"), ok = false;
+      }
+      if (start) m.start = *start;
+      else {
+        m.start = read_target(m.targets.front(), camp->base);
+        for (const auto& t : m.targets)
+          if (read_target(t, camp->base) != m.start) {
+            rd.problem(n["path"], key + ".path",
+                       "the scenario's components of " + *path + " differ, so there is no scalar start value; give start:");
+            ok = false;
+            break;
+          }
+      }
+      if (!ok) break;
+      if (!(m.start >= m.lo && m.start <= m.hi)) {
+        const YAML::Node at = n["start"] ? n["start"] : n["path"];
+        rd.problem(at, key + (n["start"] ? ".start" : ".path"),
+                   "the start value " + format_double(m.start) + (n["start"] ? "" : " (the scenario's " + m.name + ")") +
+                       " is outside [lo, hi] = [" + format_double(m.lo) + ", " + format_double(m.hi) + "]; widen the bounds or give start:");
+        ok = false;
+        break;
+      }
+      for (const auto& [v, k] : {std::pair{m.lo, "lo"}, std::pair{m.hi, "hi"}})
+        if (auto bad = scenario_rejects(*camp, m.targets, v)) {
+          rd.problem(n[k], key + "." + k, "the scenario rejects " + m.name + " = " + format_double(v) + ": " + *bad);
+          ok = false;
+        }
+      if (!ok) break;
+      m.x0 = m.to_unit(m.start);
+      s.free.push_back(m);
+    }
+  }
+}
+
+void read_objective(Reader& rd, const YAML::Node& root, TuneSpec& s) {
+  const YAML::Node ob = root["objective"];
+  if (!ob) {
+    rd.problem(root, "objective", "missing; expected {terms: [{metric: rms_pos_err, statistic: p95, weight: 1}], failure_penalty: 10}");
+    return;
+  }
+  if (!ob.IsMap()) {
+    rd.problem(ob, "objective", "expected a map with terms, failure_penalty, no_success_value");
+    return;
+  }
+  rd.check_keys(ob, "objective", kObjectiveKeys);
+  const YAML::Node terms = ob["terms"];
+  if (!terms) rd.problem(ob, "objective.terms", "missing; expected a list of {metric, statistic, weight}");
+  else if (!terms.IsSequence() || terms.size() == 0) rd.problem(terms, "objective.terms", "expected a non-empty list of {metric, statistic, weight}");
+  else
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      const YAML::Node t = terms[i];
+      const std::string key = "objective.terms[" + std::to_string(i) + "]";
+      if (!t.IsMap()) {
+        rd.problem(t, key, "expected a map with metric, statistic, weight");
+        continue;
+      }
+      rd.check_keys(t, key, kTermKeys);
+      ObjectiveTerm term;
+      auto st = read_stat(rd, t, key, false);
+      if (t["weight"])
+        if (auto w = rd.number_where(t["weight"], key + ".weight", any_finite, "expected a finite weight")) term.weight = *w;
+      if (st) {
+        term.stat = *st;
+        s.objective.terms.push_back(term);
+      }
+    }
+  if (ob["failure_penalty"])
+    if (auto v = rd.number_where(ob["failure_penalty"], "objective.failure_penalty", non_negative, "expected a finite penalty >= 0 (objective units per unit failure rate)"))
+      s.objective.failure_penalty = *v;
+  if (ob["no_success_value"])
+    if (auto v = rd.number_where(ob["no_success_value"], "objective.no_success_value", any_finite, "expected a finite number"))
+      s.objective.no_success_value = *v;
+}
+
+void read_constraints(Reader& rd, const YAML::Node& root, TuneSpec& s) {
+  const YAML::Node cs = root["constraints"];
+  if (!cs) return;
+  if (!cs.IsSequence()) {
+    rd.problem(cs, "constraints", "expected a list of {metric, statistic, max|min} or {failure_rate: {max: ...}}");
+    return;
+  }
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const YAML::Node c = cs[i];
+    const std::string key = "constraints[" + std::to_string(i) + "]";
+    if (!c.IsMap()) {
+      rd.problem(c, key, "expected a map {metric, statistic, max|min} or {failure_rate: {max: ...}}");
+      continue;
+    }
+    rd.check_keys(c, key, kConstraintKeys);
+    std::optional<StatRef> st;
+    YAML::Node bounds = c;
+    std::string bkey = key;
+    if (c["failure_rate"]) {
+      if (c["metric"] || c["statistic"] || c["max"] || c["min"]) {
+        rd.problem(c, key, "expected either {failure_rate: {max: ...}} or {metric, statistic, max|min}, not both");
+        continue;
+      }
+      bounds = c["failure_rate"];
+      bkey = key + ".failure_rate";
+      if (!bounds.IsMap()) {
+        rd.problem(bounds, bkey, "expected a map with max and/or min, e.g. {max: 0}");
+        continue;
+      }
+      rd.check_keys(bounds, bkey, {"max", "min"});
+      st = StatRef{"failure_rate", ""};
+    } else {
+      st = read_stat(rd, c, key, true);
+    }
+    if (!bounds["max"] && !bounds["min"]) {
+      rd.problem(bounds, bkey + ".max", "missing; expected a bound max: (stat <= max) and/or min: (stat >= min)");
+      continue;
+    }
+    for (const char* k : {"max", "min"}) {
+      if (!bounds[k]) continue;
+      const auto v = rd.number_where(bounds[k], bkey + "." + k, any_finite, "expected a finite bound");
+      if (!v || !st) continue;
+      if (st->is_failure_rate() && (*v < 0 || *v > 1)) {
+        rd.problem(bounds[k], bkey + "." + k, "expected a failure rate in [0, 1]");
+        continue;
+      }
+      s.constraints.push_back({*st, std::string(k) == "max", *v});
+    }
+  }
+  std::set<std::string> names;
+  for (const auto& c : s.constraints)
+    if (!names.insert(c.name()).second) rd.problem(cs, "constraints", "constraint " + c.name() + " is given twice");
+}
+
+void read_algorithm(Reader& rd, const YAML::Node& root, TuneSpec& s) {
+  const YAML::Node al = root["algorithm"];
+  if (!al) return;
+  if (!al.IsMap()) {
+    rd.problem(al, "algorithm", "expected a map with name, max_evaluations, ...");
+    return;
+  }
+  rd.check_keys(al, "algorithm", kAlgorithmKeys);
+  AlgorithmSpec& a = s.algorithm;
+  bool local_from_name = false;
+  if (al["name"])
+    if (auto n = rd.string(al["name"], "algorithm.name")) {
+      std::string name = *n;
+      if (name.rfind("auglag_", 0) == 0 && algorithm_from(name.substr(7)) &&
+          std::find(kLocalNames.begin(), kLocalNames.end(), name.substr(7)) != kLocalNames.end()) {
+        a.local = *algorithm_from(name.substr(7));
+        local_from_name = true;
+        name = "auglag";
+      }
+      if (auto k = algorithm_from(name)) a.name = *k;
+      else rd.problem(al["name"], "algorithm.name", Reader::suggest("unknown algorithm", *n, kAlgorithmNames));
+    }
+  if (al["local"]) {
+    if (a.name != Algorithm::kAuglag && a.name != Algorithm::kMlsl)
+      rd.problem(al["local"], "algorithm.local", "only auglag and mlsl take a local (subsidiary) algorithm");
+    else if (local_from_name)
+      rd.problem(al["local"], "algorithm.local", "the algorithm name already names the local algorithm");
+    else if (auto n = rd.string(al["local"], "algorithm.local")) {
+      if (std::find(kLocalNames.begin(), kLocalNames.end(), *n) == kLocalNames.end())
+        rd.problem(al["local"], "algorithm.local", Reader::suggest("unknown local algorithm", *n, kLocalNames));
+      else a.local = *algorithm_from(*n);
+    }
+  }
+  if (a.name == Algorithm::kMlsl && a.local == Algorithm::kCobyla && al["local"])
+    rd.problem(al["local"], "algorithm.local", "mlsl takes no constraints; expected bobyqa, sbplx or neldermead");
+  if (al["max_evaluations"])
+    if (auto v = rd.integer(al["max_evaluations"], "algorithm.max_evaluations", 1)) a.max_evaluations = *v;
+  if (al["max_time_s"])
+    if (auto v = rd.number_where(al["max_time_s"], "algorithm.max_time_s", non_negative, "expected a time in s >= 0 (0 = no limit)")) a.max_time_s = *v;
+  for (auto [k, out] : {std::pair{"xtol_rel", &a.xtol_rel}, std::pair{"xtol_abs", &a.xtol_abs}, std::pair{"ftol_rel", &a.ftol_rel}, std::pair{"ftol_abs", &a.ftol_abs},
+                        std::pair{"constraint_tol", &a.constraint_tol}})
+    if (al[k])
+      if (auto v = rd.number_where(al[k], std::string("algorithm.") + k, non_negative, "expected a tolerance >= 0 (0 = not used)")) *out = *v;
+  if (al["initial_step"])
+    if (auto v = rd.number_where(al["initial_step"], "algorithm.initial_step", step_ok, "expected a step in (0, 1] of the normalised box")) a.initial_step = *v;
+  if (al["multistart"])
+    if (auto v = rd.integer(al["multistart"], "algorithm.multistart", 1)) a.multistart = *v;
+  if (al["population"])
+    if (auto v = rd.integer(al["population"], "algorithm.population", 0)) a.population = *v;
+  if (al["seed"])
+    if (auto v = rd.seed(al["seed"], "algorithm.seed")) a.seed = *v;
+  if (a.multistart > a.max_evaluations)
+    rd.problem(al["multistart"], "algorithm.multistart", "expected at most max_evaluations (" + std::to_string(a.max_evaluations) + ") starts");
+}
+
+void read_heldout(Reader& rd, const YAML::Node& root, TuneSpec& s, bool have_eval_campaign) {
+  HeldoutSpec& h = s.heldout;
+  h.trials = 4 * s.campaign.n_trials;
+  h.seed = s.campaign.seed + 1;
+  const YAML::Node ho = root["heldout"];
+  if (ho) {
+    if (!ho.IsMap()) {
+      rd.problem(ho, "heldout", "expected a map with seed, trials, bootstrap, confidence");
+      return;
+    }
+    rd.check_keys(ho, "heldout", kHeldoutKeys);
+    if (ho["trials"])
+      if (auto v = rd.integer(ho["trials"], "heldout.trials", 0)) h.trials = *v;
+    if (ho["seed"])
+      if (auto v = rd.seed(ho["seed"], "heldout.seed")) h.seed = *v;
+    if (ho["bootstrap"])
+      if (auto v = rd.integer(ho["bootstrap"], "heldout.bootstrap", 0)) h.bootstrap = *v;
+    if (ho["confidence"])
+      if (auto v = rd.number_where(ho["confidence"], "heldout.confidence", unit_open, "expected a level in (0, 1), e.g. 0.95")) h.confidence = *v;
+  }
+  if (have_eval_campaign && h.trials > 0 && h.seed == s.campaign.seed) {
+    const YAML::Node at = ho && ho["seed"] ? ho["seed"] : (ho ? ho : root);
+    rd.problem(at, "heldout.seed", "expected a seed different from the evaluation seed " + std::to_string(s.campaign.seed) +
+                                       " (held-out trials must be trials the search never saw)");
+  }
+}
+
+}  // namespace
+
+TuneSpec load_tune_from_text(const std::string& text, const std::string& file, const std::string& base_dir) {
+  TuneSpec s;
+  s.file = file;
+  s.source = text;
+  Reader rd{file, {}};
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(InputProblem{{file, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax error: " + e.msg});
+  }
+  if (!root.IsMap())
+    throw InputError(InputProblem{rd.at(root), "", "", "expected a tuning file (a YAML map with keys campaign, free, objective, algorithm, ...)"});
+  rd.check_keys(root, "", kTopKeys);
+  s.name = fs::path(file).stem().string();
+  if (root["name"])
+    if (auto n = rd.string(root["name"], "name")) s.name = *n;
+
+  // The evaluation campaign (relative to the tuning file), with the trials/seed overrides.
+  CampaignOverrides ov;
+  if (root["trials"])
+    if (auto v = rd.integer(root["trials"], "trials", 1)) ov.trials = *v;
+  if (root["seed"])
+    if (auto v = rd.seed(root["seed"], "seed")) ov.seed = *v;
+  bool have_campaign = false;
+  if (!root["campaign"] || !root["campaign"].IsScalar()) {
+    rd.problem(root["campaign"] ? root["campaign"] : root, "campaign", "missing; expected the path of the campaign file (relative to the tuning file)");
+  } else {
+    const fs::path cp = fs::path(base_dir) / root["campaign"].Scalar();
+    s.campaign_file = cp.lexically_normal().string();
+    if (!fs::is_regular_file(cp)) {
+      std::vector<std::string> near;
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(cp.parent_path().empty() ? "." : cp.parent_path(), ec))
+        if (e.path().extension() == ".yaml") near.push_back(e.path().filename().string());
+      const std::string sug = closest_match(cp.filename().string(), near);
+      rd.problem(root["campaign"], "campaign",
+                 "cannot read the campaign file " + s.campaign_file + (sug.empty() ? std::string() : "; did you mean '" + sug + "'?"));
+    } else {
+      try {
+        s.campaign = load_campaign(s.campaign_file, ov);
+        have_campaign = true;
+      } catch (const InputError& e) {
+        for (const auto& p : e.problems()) rd.problems.push_back(p);
+      }
+    }
+  }
+
+  read_free(rd, root, have_campaign ? &s.campaign : nullptr, s);
+  read_objective(rd, root, s);
+  read_constraints(rd, root, s);
+  read_algorithm(rd, root, s);
+  read_heldout(rd, root, s, have_campaign);
+  if (!rd.problems.empty()) throw InputError(rd.problems);
+  if (s.heldout.trials > 0) {
+    try {
+      s.heldout_campaign = load_campaign(s.campaign_file, {s.heldout.trials, s.heldout.seed});
+    } catch (const InputError& e) {
+      const YAML::Node at = root["heldout"] ? root["heldout"] : root;
+      std::vector<InputProblem> ps;
+      for (auto p : e.problems()) {
+        p.expected += " (held-out trials: seed " + std::to_string(s.heldout.seed) + ", " + std::to_string(s.heldout.trials) + " trials)";
+        ps.push_back(p);
+      }
+      throw InputError(ps);
+    }
+  }
+  return s;
+}
+
+TuneSpec load_tune_file(const std::string& path) {
+  const std::string text = read_text_file(path);
+  return load_tune_from_text(text, path, fs::path(path).parent_path().string());
+}
+
+std::string emit_tune_resolved(const TuneSpec& s) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  e << YAML::Key << "campaign" << YAML::Value << s.campaign_file;
+  e << YAML::Key << "trials" << YAML::Value << s.campaign.n_trials;
+  e << YAML::Key << "seed" << YAML::Value << s.campaign.seed;
+  e << YAML::Key << "free" << YAML::Value << YAML::BeginSeq;
+  for (const auto& g : s.free) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << g.name;
+    e << YAML::Key << "targets" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& t : g.targets) e << t.path;
+    e << YAML::EndSeq;
+    e << YAML::Key << "lo" << YAML::Value << format_double(g.lo) << YAML::Key << "hi" << YAML::Value << format_double(g.hi);
+    e << YAML::Key << "log" << YAML::Value << g.log << YAML::Key << "start" << YAML::Value << format_double(g.start);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "objective" << YAML::Value << YAML::BeginMap << YAML::Key << "terms" << YAML::Value << YAML::BeginSeq;
+  for (const auto& t : s.objective.terms)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "metric" << YAML::Value << t.stat.metric << YAML::Key << "statistic" << YAML::Value
+      << t.stat.statistic << YAML::Key << "weight" << YAML::Value << format_double(t.weight) << YAML::EndMap;
+  e << YAML::EndSeq;
+  e << YAML::Key << "failure_penalty" << YAML::Value << format_double(s.objective.failure_penalty);
+  e << YAML::Key << "no_success_value" << YAML::Value << format_double(s.objective.no_success_value) << YAML::EndMap;
+  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginSeq;
+  for (const auto& c : s.constraints)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "metric" << YAML::Value << c.stat.metric << YAML::Key << "statistic" << YAML::Value
+      << c.stat.statistic << YAML::Key << (c.upper ? "max" : "min") << YAML::Value << format_double(c.bound) << YAML::EndMap;
+  e << YAML::EndSeq;
+  const AlgorithmSpec& a = s.algorithm;
+  e << YAML::Key << "algorithm" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << algorithm_name(a.name);
+  e << YAML::Key << "local" << YAML::Value << algorithm_name(a.local);
+  e << YAML::Key << "max_evaluations" << YAML::Value << a.max_evaluations;
+  e << YAML::Key << "max_time_s" << YAML::Value << format_double(a.max_time_s);
+  e << YAML::Key << "xtol_rel" << YAML::Value << format_double(a.xtol_rel);
+  e << YAML::Key << "xtol_abs" << YAML::Value << format_double(a.xtol_abs);
+  e << YAML::Key << "ftol_rel" << YAML::Value << format_double(a.ftol_rel);
+  e << YAML::Key << "ftol_abs" << YAML::Value << format_double(a.ftol_abs);
+  e << YAML::Key << "initial_step" << YAML::Value << format_double(a.initial_step);
+  e << YAML::Key << "multistart" << YAML::Value << a.multistart;
+  e << YAML::Key << "population" << YAML::Value << a.population;
+  e << YAML::Key << "seed" << YAML::Value << a.seed;
+  e << YAML::Key << "constraint_tol" << YAML::Value << format_double(a.constraint_tol);
+  e << YAML::EndMap;
+  e << YAML::Key << "heldout" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "trials" << YAML::Value << s.heldout.trials << YAML::Key << "seed" << YAML::Value << s.heldout.seed;
+  e << YAML::Key << "bootstrap" << YAML::Value << s.heldout.bootstrap << YAML::Key << "confidence" << YAML::Value
+    << format_double(s.heldout.confidence);
+  e << YAML::EndMap;
+  e << YAML::Key << "evaluation_campaign" << YAML::Value << YAML::Literal << emit_campaign_resolved(s.campaign);
+  if (s.heldout_campaign) e << YAML::Key << "heldout_campaign" << YAML::Value << YAML::Literal << emit_campaign_resolved(*s.heldout_campaign);
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace uamc::tune

@@ -1,0 +1,113 @@
+// Tuning files: which gains are free (bounds, log scale, start), the campaign whose trials
+// evaluate a candidate, the objective (weighted risk measures of per-trial metrics plus a
+// failure penalty), constraints, the NLopt algorithm with its stopping rules and multi-start,
+// and the held-out validation. Format and example: docs/TUNE.md.
+//
+// Validation is complete before anything runs and reports every problem as the campaign
+// files do: file:line:col, the key, the value and what was expected, with "did you mean"
+// suggestions (InputError: exit code 2, no output file).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "campaign/campaign.h"
+#include "tune/gains.h"
+
+namespace uamc::tune {
+
+/// A statistic of a per-trial metric over the successful evaluation trials, or the failure
+/// rate (metric "failure_rate", no statistic).
+struct StatRef {
+  std::string metric;     // a metric of sim/metrics.h, or "failure_rate"
+  std::string statistic;  // mean, median, std, min, max, worst, pNN, cvarNN ("" for failure_rate)
+  bool is_failure_rate() const { return metric == "failure_rate"; }
+  /// Column name in /evaluations/stats: "p95_rms_pos_err", "failure_rate".
+  std::string name() const { return is_failure_rate() ? metric : statistic + "_" + metric; }
+};
+
+struct ObjectiveTerm {
+  StatRef stat;
+  double weight = 1.0;
+};
+
+struct Objective {
+  std::vector<ObjectiveTerm> terms;
+  double failure_penalty = 10.0;   // added per unit of failure rate
+  double no_success_value = 1e3;   // value of every statistic when no trial succeeded
+};
+
+/// stat <= max  (value = stat - max)  or  stat >= min  (value = min - stat): <= 0 satisfied.
+struct Constraint {
+  StatRef stat;
+  bool upper = true;      // true: a max bound; false: a min bound
+  double bound = 0;
+  /// Column name in /evaluations/constraints: "p95_max_tilt_max", "failure_rate_max".
+  std::string name() const { return stat.name() + (upper ? "_max" : "_min"); }
+};
+
+enum class Algorithm { kBobyqa, kSbplx, kNelderMead, kCobyla, kIsres, kCrs2, kMlsl, kAuglag };
+std::string algorithm_name(Algorithm a);
+/// COBYLA, ISRES and AUGLAG take the constraints; the others report their violations.
+bool handles_constraints(Algorithm a);
+/// ISRES, CRS2 and MLSL search the whole box (global); the others are local.
+bool is_global(Algorithm a);
+
+struct AlgorithmSpec {
+  Algorithm name = Algorithm::kBobyqa;
+  Algorithm local = Algorithm::kBobyqa;  // subsidiary optimiser of auglag and mlsl
+  std::int64_t max_evaluations = 60;     // distinct candidates simulated, over all starts
+  double max_time_s = 0;                 // 0 = no limit; summed evaluation wall times
+  double xtol_rel = 1e-4;                // on the normalised coordinates (relative)
+  double xtol_abs = 1e-4;                // on the normalised coordinates (absolute)
+  double ftol_rel = 1e-6;
+  double ftol_abs = 0;
+  double initial_step = 0.1;             // normalised; local algorithms
+  std::int64_t multistart = 1;           // starts: the start point, then seeded random points
+  std::int64_t population = 0;           // crs2/isres/mlsl population (0 = NLopt's default)
+  std::uint64_t seed = 1;                // nlopt_srand and the multi-start points
+  double constraint_tol = 0;             // a candidate is feasible when every constraint <= tol
+};
+
+struct HeldoutSpec {
+  std::int64_t trials = 0;   // 0 = no held-out validation
+  std::uint64_t seed = 0;
+  std::int64_t bootstrap = 2000;  // paired bootstrap resamples
+  double confidence = 0.95;
+};
+
+struct TuneSpec {
+  std::string file;     // tuning file path as given ("" when from text)
+  std::string source;   // the tuning file text
+  std::string name;
+  std::string campaign_file;  // resolved path of the campaign file
+  Campaign campaign;          // evaluation trials (trials/seed overrides applied)
+  std::optional<Campaign> heldout_campaign;  // held-out trials
+  std::vector<FreeGain> free;
+  Objective objective;
+  std::vector<Constraint> constraints;
+  AlgorithmSpec algorithm;
+  HeldoutSpec heldout;
+
+  std::vector<double> x0() const;           // normalised start
+  std::vector<double> start_gains() const;  // physical start
+  std::vector<double> gains_of(const std::vector<double>& x) const;
+  /// Every statistic a tuning evaluation records: the objective's and the constraints', then
+  /// the report's (failure_rate, p95_rms_pos_err, mean_rms_pos_err, mean_effort_thrust,
+  /// mean_effort_torque, mean_rms_yaw_err), each once, in that order.
+  std::vector<StatRef> recorded_stats() const;
+};
+
+/// Loads and validates a tuning file (and its campaign, relative to the tuning file).
+TuneSpec load_tune_file(const std::string& path);
+/// The same from text; relative campaign paths are resolved against `base_dir`.
+TuneSpec load_tune_from_text(const std::string& text, const std::string& file, const std::string& base_dir);
+
+/// The resolved tuning (every default spelled out, the evaluation and held-out campaigns
+/// resolved) as YAML text; a resumed tuning must match it exactly.
+std::string emit_tune_resolved(const TuneSpec& s);
+
+}  // namespace uamc::tune

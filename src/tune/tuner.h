@@ -1,0 +1,84 @@
+// `uamc tune`: NLopt searches the free gains of a tuning file (tune_spec.h) on the trials of
+// its campaign, every candidate on the same trials (common random numbers), each
+// evaluation's trials in parallel with the campaign engine (run_trials). Every evaluation is
+// appended to the output as it completes; an interrupted tuning resumes from its `.part`
+// file by re-running the optimiser from the start and taking each evaluation whose
+// normalised coordinates match (bit for bit) the stored evaluation of the same sequence
+// number from the file instead of simulating it, which reproduces the uninterrupted
+// sequence exactly. After the search the start and the best gains are both run on the
+// held-out trials and compared pairwise. File layout `uamc-tune`: docs/FORMAT.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tune/compare.h"
+#include "tune/evaluation.h"
+#include "tune/tune_spec.h"
+
+namespace uamc::tune {
+
+struct TuneOptions {
+  std::string output;
+  bool overwrite = false;
+  bool resume = false;
+  int threads = 0;        // 0 = OpenMP default
+  bool progress = true;   // progress lines on stderr
+  /// Called after each evaluation is stored or reused (its sequence number). Tests use it to
+  /// interrupt (set interrupt_flag()).
+  std::function<void(std::int64_t)> on_evaluation;
+};
+
+/// One candidate evaluated on the evaluation trials.
+struct Evaluation {
+  std::int64_t index = 0;      // sequence number
+  std::int64_t start = 0;      // multi-start number
+  std::vector<double> x;       // normalised coordinates
+  std::vector<double> gains;   // physical gains (spec.free order)
+  EvalStats value;
+  double wall_time = 0;        // s
+  bool feasible = true;
+  bool reused = false;         // taken from the file on resume
+};
+
+/// Values of one candidate on one trial set, by recorded statistic name.
+struct CandidateReport {
+  EvalStats value;
+  std::int64_t n_trials = 0;
+};
+
+struct HeldoutComparison {
+  CandidateReport start, best;
+  PairedT rms_pos_err;            // paired t of per-trial rms_pos_err differences (both succeeded)
+  PairedT effort_torque, effort_thrust;
+  BootstrapCI p95_rms_pos_err;    // paired bootstrap of p95(rms_pos_err) start - best
+  BootstrapCI objective;          // paired bootstrap of the objective start - best
+  double confidence = 0.95;
+};
+
+struct TuneSummary {
+  std::vector<Evaluation> evaluations;
+  std::int64_t best = -1;          // index into evaluations
+  std::int64_t ran = 0, reused = 0;
+  std::vector<std::string> start_results;  // NLopt result of each start ("xtol_reached", ...)
+  std::string stop_reason;
+  bool interrupted = false, complete = false;
+  std::optional<HeldoutComparison> heldout;
+  double wall_time = 0;
+  std::string final_path;
+};
+
+/// Runs (or resumes) a tuning. InputError for refused outputs (an existing file without
+/// --overwrite/--resume, a partial file of another tuning).
+TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt);
+
+/// The report table (in-sample and held-out values of start and best, improvement and CIs).
+std::string format_report(const TuneSpec& spec, const TuneSummary& s);
+
+/// Value of a recorded statistic of an evaluation by name (NaN when not recorded).
+double recorded(const TuneSpec& spec, const EvalStats& v, const std::string& name);
+
+}  // namespace uamc::tune
