@@ -144,21 +144,7 @@ struct BulletPlant::Impl {
   }
 
   void step_rk4(const PlantInput& in, double h) {
-    const State y0 = y;
-    const Deriv k1 = eval(y0, in);
-    const Deriv k2 = eval(add(y0, 0.5 * h, k1), in);
-    const Deriv k3 = eval(add(y0, 0.5 * h, k2), in);
-    const Deriv k4 = eval(add(y0, h, k3), in);
-    const double c = h / 6.0;
-    y.p = y0.p + c * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
-    y.q = y0.q + c * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
-    y.v = y0.v + c * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
-    y.w = y0.w + c * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
-    y.a = y0.a + c * (k1.da + 2.0 * k2.da + 2.0 * k3.da + k4.da);
-    y.ad = y0.ad + c * (k1.dad + 2.0 * k2.dad + 2.0 * k3.dad + k4.dad);
-    y.q.normalize();
-    load(y);
-    mb->clearForcesAndTorques();
+    rk4([&](int, double, const State&, const Mat3&, const double*, double*) { return in; }, nullptr, 0, h);
   }
 
   // The PlantState (project frames) of a stage state.
@@ -178,15 +164,25 @@ struct BulletPlant::Impl {
   }
 
   void step_coupled_rk4(StageController& c, double* xc, double h) {
+    rk4(
+        [&](int i, double off, const State& s, const Mat3& R_WP, const double* x, double* kx) {
+          return c.evaluate(i, t + off, stage_state(s, t + off, R_WP), x, kx);
+        },
+        xc, c.num_states(), h);
+  }
+
+  // Classical RK4 of the multibody together with n extra (controller) states xc. `input`
+  // gives the stage inputs and writes the extra states' derivative:
+  // input(stage, time offset, stage state, its R_WP, xc at the stage, xc_dot).
+  template <class InputFn>
+  void rk4(InputFn&& input, double* xc, int n, double h) {
     using Xc = std::array<double, StageController::kMaxStates>;
-    const int n = c.num_states();
     const State y0 = y;
     Xc x0{}, xs{}, k1x{}, k2x{}, k3x{}, k4x{};
-    std::copy(xc, xc + n, x0.begin());
-    auto stage = [&](int i, const State& s, double dt_off, const Xc& x, Xc& kx) {
+    if (n > 0) std::copy(xc, xc + n, x0.begin());
+    auto stage = [&](int i, const State& s, double off, const Xc& x, Xc& kx) {
       const Mat3 R_WP = load(s);
-      const PlantInput in = c.evaluate(i, t + dt_off, stage_state(s, t + dt_off, R_WP), x.data(), kx.data());
-      return eval_loaded(s, R_WP, in);
+      return eval_loaded(s, R_WP, input(i, off, s, R_WP, x.data(), kx.data()));
     };
     auto xadd = [&](const Xc& k, double a) {
       for (int j = 0; j < n; ++j) xs[j] = x0[j] + a * k[j];
@@ -196,15 +192,15 @@ struct BulletPlant::Impl {
     const Deriv k2 = stage(1, add(y0, 0.5 * h, k1), 0.5 * h, xadd(k1x, 0.5 * h), k2x);
     const Deriv k3 = stage(2, add(y0, 0.5 * h, k2), 0.5 * h, xadd(k2x, 0.5 * h), k3x);
     const Deriv k4 = stage(3, add(y0, h, k3), h, xadd(k3x, h), k4x);
-    const double cc = h / 6.0;
-    y.p = y0.p + cc * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
-    y.q = y0.q + cc * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
-    y.v = y0.v + cc * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
-    y.w = y0.w + cc * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
-    y.a = y0.a + cc * (k1.da + 2.0 * k2.da + 2.0 * k3.da + k4.da);
-    y.ad = y0.ad + cc * (k1.dad + 2.0 * k2.dad + 2.0 * k3.dad + k4.dad);
+    const double c = h / 6.0;
+    y.p = y0.p + c * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
+    y.q = y0.q + c * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
+    y.v = y0.v + c * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+    y.w = y0.w + c * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
+    y.a = y0.a + c * (k1.da + 2.0 * k2.da + 2.0 * k3.da + k4.da);
+    y.ad = y0.ad + c * (k1.dad + 2.0 * k2.dad + 2.0 * k3.dad + k4.dad);
     y.q.normalize();
-    for (int j = 0; j < n; ++j) xc[j] = x0[j] + cc * (k1x[j] + 2.0 * k2x[j] + 2.0 * k3x[j] + k4x[j]);
+    for (int j = 0; j < n; ++j) xc[j] = x0[j] + c * (k1x[j] + 2.0 * k2x[j] + 2.0 * k3x[j] + k4x[j]);
     load(y);
     mb->clearForcesAndTorques();
   }

@@ -52,30 +52,30 @@ NominalPlant::State NominalPlant::deriv(const State& s, const PlantInput& in) co
 }
 
 void NominalPlant::step(const PlantInput& in, double h) {
-  auto add = [](const State& y, double c, const State& k) {
-    State r;
-    r.p = y.p + c * k.p;
-    r.v = y.v + c * k.v;
-    r.R = y.R + c * k.R;
-    r.w = y.w + c * k.w;
-    return r;
-  };
-  const State x0 = x_;
-  const State k1 = deriv(x0, in);
-  const State k2 = deriv(add(x0, 0.5 * h, k1), in);
-  const State k3 = deriv(add(x0, 0.5 * h, k2), in);
-  const State k4 = deriv(add(x0, h, k3), in);
-  const double c = h / 6.0;
-  x_.p = x0.p + c * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
-  x_.v = x0.v + c * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
-  x_.R = orthonormalize(x0.R + c * (k1.R + 2.0 * k2.R + 2.0 * k3.R + k4.R));
-  x_.w = x0.w + c * (k1.w + 2.0 * k2.w + 2.0 * k3.w + k4.w);
-  t_ += h;
+  rk4([&](int, double, const State&, const double*, double*) { return in; }, nullptr, 0, h);
 }
 
 void NominalPlant::step_coupled(StageController& c, double* xc, double h) {
+  rk4(
+      [&](int i, double off, const State& s, const double* x, double* kx) {
+        PlantState ps;
+        ps.t = t_ + off;
+        ps.p_W = s.p;
+        ps.v_W = s.v;
+        ps.R_WB = s.R;
+        ps.w_B = s.w;
+        ps.alpha = alpha0_;
+        return c.evaluate(i, t_ + off, ps, x, kx);
+      },
+      xc, c.num_states(), h);
+}
+
+// Classical RK4 of model (4) together with n extra (controller) states xc; `input` gives the
+// stage inputs and the extra states' derivative: input(stage, time offset, stage state,
+// xc at the stage, xc_dot).
+template <class InputFn>
+void NominalPlant::rk4(InputFn&& input, double* xc, int n, double h) {
   using Xc = std::array<double, StageController::kMaxStates>;
-  const int n = c.num_states();
   auto add = [](const State& y, double a, const State& k) {
     State r;
     r.p = y.p + a * k.p;
@@ -86,17 +86,9 @@ void NominalPlant::step_coupled(StageController& c, double* xc, double h) {
   };
   const State x0 = x_;
   Xc c0{}, cs{}, k1x{}, k2x{}, k3x{}, k4x{};
-  std::copy(xc, xc + n, c0.begin());
+  if (n > 0) std::copy(xc, xc + n, c0.begin());
   auto stage = [&](int i, const State& s, double off, const Xc& x, Xc& kx) {
-    PlantState ps;
-    ps.t = t_ + off;
-    ps.p_W = s.p;
-    ps.v_W = s.v;
-    ps.R_WB = s.R;
-    ps.w_B = s.w;
-    ps.alpha = alpha0_;
-    const PlantInput in = c.evaluate(i, t_ + off, ps, x.data(), kx.data());
-    return deriv(s, in);
+    return deriv(s, input(i, off, s, x.data(), kx.data()));
   };
   auto xadd = [&](const Xc& k, double a) {
     for (int j = 0; j < n; ++j) cs[j] = c0[j] + a * k[j];

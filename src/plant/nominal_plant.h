@@ -63,6 +63,8 @@ class NominalPlant final : public Plant {
     Vec3 w = Vec3::Zero();
   };
   State deriv(const State& s, const PlantInput& in) const;
+  template <class InputFn>
+  void rk4(InputFn&& input, double* xc, int n, double h);
 
   TrueModelConstants constants_;
   double a_detached_ = 1.0;  // a without payload
