@@ -22,7 +22,12 @@ AtomicOutput::AtomicOutput(std::string target, bool overwrite) : target_(std::mo
                                   "output file exists; pass --overwrite to replace it (nothing was written)"});
   const fs::path p(target_);
   if (p.has_parent_path()) fs::create_directories(p.parent_path());  // like `mkdir -p`
-  temp_ = (p.parent_path() / ("." + p.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
+  // Appended piece by piece: g++ 12 -O3 reports a false -Wrestrict for "." + std::string.
+  std::string name = ".";
+  name += p.filename().string();
+  name += ".partial-";
+  name += std::to_string(::getpid());
+  temp_ = (p.parent_path() / name).string();
   std::error_code ec;
   fs::remove(temp_, ec);
 }
