@@ -484,6 +484,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
 
 void write_comparison(storage::H5File& f, const TuneSpec& spec, const TuneSummary& sum, const HeldoutComparison& h,
                       const TrialSet& ts_start, const TrialSet& ts_best) {
+  // Attributes are named STAT.FIELD (analysis/report.py groups them by STAT).
   const std::string g = "/heldout/comparison";
   if (f.has(g)) f.remove(g);
   f.create_group(g);
@@ -493,10 +494,10 @@ void write_comparison(storage::H5File& f, const TuneSpec& spec, const TuneSummar
   const Evaluation& e0 = sum.evaluations.front();
   const Evaluation& eb = sum.evaluations[sum.best];
   auto four = [&](const std::string& name, double a, double b, double c, double d) {
-    f.set_attr(g, "in_sample_start_" + name, a);
-    f.set_attr(g, "in_sample_best_" + name, b);
-    f.set_attr(g, "heldout_start_" + name, c);
-    f.set_attr(g, "heldout_best_" + name, d);
+    f.set_attr(g, name + ".in_sample_start", a);
+    f.set_attr(g, name + ".in_sample_best", b);
+    f.set_attr(g, name + ".heldout_start", c);
+    f.set_attr(g, name + ".heldout_best", d);
   };
   four("objective", e0.value.objective, eb.value.objective, h.start.value.objective, h.best.value.objective);
   const auto rs = spec.recorded_stats();
@@ -504,24 +505,24 @@ void write_comparison(storage::H5File& f, const TuneSpec& spec, const TuneSummar
   for (std::size_t i = 0; i < spec.constraints.size(); ++i)
     four("constraint_" + spec.constraints[i].name(), e0.value.constraints[i], eb.value.constraints[i], h.start.value.constraints[i],
          h.best.value.constraints[i]);
-  auto paired = [&](const std::string& name, const PairedT& p) {
-    f.set_attr(g, "paired_" + name + "_n", p.n);
-    f.set_attr(g, "paired_" + name + "_mean_improvement", p.mean);
-    f.set_attr(g, "paired_" + name + "_sd", p.sd);
-    f.set_attr(g, "paired_" + name + "_ci_lo", p.lo);
-    f.set_attr(g, "paired_" + name + "_ci_hi", p.hi);
+  auto boot = [&](const std::string& name, const BootstrapCI& b) {
+    f.set_attr(g, name + ".improvement", b.estimate);
+    f.set_attr(g, name + ".improvement_ci", std::vector<double>{b.lo, b.hi});
+    f.set_attr(g, name + ".ci_method", "paired bootstrap, " + std::to_string(b.resamples) + " resamples, percentile interval");
+  };
+  boot("objective", h.objective);
+  boot("p95_rms_pos_err", h.p95_rms_pos_err);
+  auto paired = [&](const std::string& metric, const PairedT& p) {
+    const std::string n = "paired_" + metric;
+    f.set_attr(g, n + ".n", p.n);
+    f.set_attr(g, n + ".mean_improvement", p.mean);
+    f.set_attr(g, n + ".sd", p.sd);
+    f.set_attr(g, n + ".improvement_ci", std::vector<double>{p.lo, p.hi});
+    f.set_attr(g, n + ".ci_method", std::string("Student t on per-trial differences, trials where both succeeded"));
   };
   paired("rms_pos_err", h.rms_pos_err);
   paired("effort_torque", h.effort_torque);
   paired("effort_thrust", h.effort_thrust);
-  auto boot = [&](const std::string& name, const BootstrapCI& b) {
-    f.set_attr(g, "bootstrap_" + name + "_improvement", b.estimate);
-    f.set_attr(g, "bootstrap_" + name + "_ci_lo", b.lo);
-    f.set_attr(g, "bootstrap_" + name + "_ci_hi", b.hi);
-    f.set_attr(g, "bootstrap_" + name + "_resamples", b.resamples);
-  };
-  boot("p95_rms_pos_err", h.p95_rms_pos_err);
-  boot("objective", h.objective);
   const int m = metric_index("rms_pos_err");
   std::vector<double> d(ts_start.size(), kNaN);
   for (std::size_t i = 0; i < d.size(); ++i)
@@ -588,6 +589,16 @@ void create_layout(storage::H5File& f, const TuneSpec& spec, const std::string& 
   f.write_array<double>("/free/start", st, {"", "start value of each free gain", "", ""});
   f.write_array<double>("/free/x0", x0, {"1", "normalised start", "", ""});
   storage::AppendTable::create(f, "/evaluations", eval_layout(spec).columns);
+  for (const auto& g : spec.free) {
+    const std::string ds = "/evaluations/gains/" + g.name;
+    f.set_attr(ds, "lower", g.lo);
+    f.set_attr(ds, "upper", g.hi);
+    f.set_attr(ds, "start", g.start);
+    f.set_attr(ds, "log", static_cast<std::int8_t>(g.log ? 1 : 0));
+    std::vector<std::string> targets;
+    for (const auto& t : g.targets) targets.push_back(t.path);
+    f.set_attr(ds, "targets", targets);
+  }
   f.flush();
 }
 

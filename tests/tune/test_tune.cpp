@@ -417,7 +417,10 @@ TEST_CASE("the tuner improves a deliberately poor start by a clear margin", "[tu
   CHECK(f.get_attr_int64("/", "complete") == 1);
   CHECK(f.get_attr_int64("/", "best_evaluation") == r.best);
   CHECK(f.get_attr_int64("/", "n_evaluations") == static_cast<std::int64_t>(r.evaluations.size()));
-  CHECK(f.get_attr_double("/heldout/comparison", "heldout_best_p95_rms_pos_err") == recorded(s, r.heldout->best.value, "p95_rms_pos_err"));
+  CHECK(f.get_attr_double("/heldout/comparison", "p95_rms_pos_err.heldout_best") == recorded(s, r.heldout->best.value, "p95_rms_pos_err"));
+  CHECK(f.get_attr_doubles("/heldout/comparison", "paired_rms_pos_err.improvement_ci") ==
+        std::vector<double>{r.heldout->rms_pos_err.lo, r.heldout->rms_pos_err.hi});
+  CHECK(f.get_attr_double("/evaluations/gains/controller.k4", "start") == 1.5);
   CHECK(f.dims("/heldout/comparison/rms_pos_err_improvement") == storage::Dims{6});
   CHECK(storage::TrialTable::open(f, "/heldout/best/trials").n_done() == 6);
   // Refuses to overwrite without --overwrite.

@@ -1,0 +1,40 @@
+// `mpirun -np N uamc tune`: rank 0 runs the tuner (NLopt, the tuning file, progress); each
+// candidate's trials, and the held-out trials, are distributed over all ranks with
+// run_trials_distributed (campaign/mpi_runner.h). The other ranks serve: they rebuild each
+// job from its payload (which campaign of the tuning, the candidate's gains, bit-exact) and
+// run the trials rank 0 hands them. In the non-MPI build this is the single-process path.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "campaign/mpi_runner.h"
+#include "tune/gains.h"
+#include "tune/tune_spec.h"
+
+namespace uamc::tune {
+
+/// The payload of a job running `gains` on campaign `c` of the tuning (its evaluation or its
+/// held-out campaign): pass it as the last argument of run_trials_distributed.
+inline std::string trial_job(const TuneSpec& spec, const Campaign& c, const std::vector<double>& gains) {
+  return encode_job(&c == &spec.campaign ? 0 : 1, gains);
+}
+
+/// Ranks other than 0: runs the tuning's trial jobs until rank 0 calls end_distributed().
+inline void serve_tune(const TuneSpec& spec, int threads) {
+  install_interrupt_handlers();
+  std::vector<double> gains;
+  serve_distributed(
+      [&spec, &gains](const std::string& payload) {
+        std::int32_t kind = -1;
+        decode_job(payload, kind, gains);
+        const Campaign* c = kind == 0 ? &spec.campaign : kind == 1 && spec.heldout_campaign ? &*spec.heldout_campaign : nullptr;
+        if (!c || gains.size() != spec.free.size()) throw std::runtime_error("unknown tuning job");
+        return DistributedJob{c, [&spec, g = gains](Scenario& s) { apply_gains(spec.free, g, s); }};
+      },
+      threads, &interrupt_flag());
+}
+
+}  // namespace uamc::tune
