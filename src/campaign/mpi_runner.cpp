@@ -157,7 +157,7 @@ void print_stats(const DistributedStats& s, int size) {
                static_cast<double>(s.work_bytes) / std::max(1.0, 2.0 * static_cast<double>(s.work_requests)),
                1e6 * s.worker_wait_s / std::max(1.0, static_cast<double>(s.work_requests)), 1e6 * s.root_recv_s / nrec,
                1e6 * s.root_sink_s / nrec, 1e3 * s.worker_comm_cpu_s / nrec, 1e3 * s.root_comm_cpu_s / nrec,
-               1e3 * s.worker_compute_s / nrec, 100.0 * s.worker_comm_cpu_s / std::max(1e-12, s.worker_compute_s));
+               1e3 * s.worker_compute_s / nrec, s.worker_compute_s > 0 ? 100.0 * s.worker_comm_cpu_s / s.worker_compute_s : 0.0);
 }
 
 // ---------------------------------------------------------------------------------------

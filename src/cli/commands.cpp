@@ -19,6 +19,7 @@
 #include "campaign/trace_file.h"
 #include "config/scenario_yaml.h"
 #include "sim/metrics.h"
+#include "tune/mpi_tune.h"
 #include "tune/tuner.h"
 
 namespace uamc::cli {
@@ -238,7 +239,29 @@ void add_tune(CLI::App& app) {
   c->add_flag("--resume", o->resume, "continue an interrupted tuning from its .part file");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   g_actions[c] = [o]() {
-    const tune::TuneSpec spec = tune::load_tune_file(o->file);
+    // Under mpirun every rank loads the tuning; rank 0 tunes and the others run the trials
+    // it distributes (tune/mpi_tune.h) until it is done.
+    std::optional<tune::TuneSpec> loaded;
+    std::exception_ptr err;
+    try {
+      loaded.emplace(tune::load_tune_file(o->file));
+    } catch (...) {
+      err = std::current_exception();
+    }
+    agree_or_throw(err);
+    const tune::TuneSpec& spec = *loaded;
+    if (!is_root_process()) {
+      tune::serve_tune(spec, o->threads);
+      return 0;
+    }
+    struct End {  // releases the serving ranks however rank 0 leaves
+      ~End() {
+        try {
+          end_distributed();
+        } catch (...) {
+        }
+      }
+    } end;
     tune::TuneOptions opt;
     opt.output = o->out;
     opt.overwrite = o->overwrite;

@@ -19,7 +19,9 @@ namespace uamc::tune {
 /// The payload of a job running `gains` on campaign `c` of the tuning (its evaluation or its
 /// held-out campaign): pass it as the last argument of run_trials_distributed.
 inline std::string trial_job(const TuneSpec& spec, const Campaign& c, const std::vector<double>& gains) {
-  return encode_job(&c == &spec.campaign ? 0 : 1, gains);
+  const int kind = &c == &spec.campaign ? 0 : spec.heldout_campaign && &c == &*spec.heldout_campaign ? 1 : -1;
+  if (kind < 0) throw std::logic_error("trial_job: the campaign is neither the tuning's evaluation nor its held-out campaign");
+  return encode_job(kind, gains);
 }
 
 /// Ranks other than 0: runs the tuning's trial jobs until rank 0 calls end_distributed().

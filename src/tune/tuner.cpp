@@ -21,6 +21,7 @@
 #include "sim/outcome.h"
 #include "storage/append_table.h"
 #include "storage/trial_table.h"
+#include "tune/mpi_tune.h"
 
 namespace uamc::tune {
 
@@ -167,14 +168,14 @@ std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const s
   std::size_t got = 0;
   std::atomic<bool>& stop = interrupt_flag();
   if (stop.load()) return std::nullopt;
-  run_trials(
+  run_trials_distributed(  // over every MPI rank (mpi_tune.h); run_trials without MPI
       c, idx, threads, {},
       [&](TrialRecord&& r) {
         ts.outcome[r.index] = static_cast<std::int32_t>(r.result.outcome.code);
         ts.metrics[r.index] = r.result.metrics.values;
         ++got;
       },
-      &stop, [&](Scenario& s) { apply_gains(spec.free, gains, s); });
+      &stop, [&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains));
   if (got != n) return std::nullopt;
   return ts;
 }
@@ -457,7 +458,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
   if (!todo.empty() && !stop.load()) {
     if (opt.progress) std::fprintf(stderr, "tune: held-out %s gains: %zu trials to run\n", label.c_str(), todo.size());
     auto last_print = Clock::now();
-    run_trials(
+    run_trials_distributed(  // over every MPI rank (mpi_tune.h); run_trials without MPI
         c, todo, threads, {},
         [&](TrialRecord&& r) {
           storage::TrialRow row;
@@ -475,7 +476,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
             last_print = Clock::now();
           }
         },
-        &stop, [&](Scenario& s) { apply_gains(spec.free, gains, s); });
+        &stop, [&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains));
     flush();
   }
   if (t.n_done() != c.n_trials) return std::nullopt;

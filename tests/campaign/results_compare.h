@@ -3,6 +3,7 @@
 // t and every signal). Used by test_merge and by the MPI test's results tool.
 #pragma once
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -53,6 +54,28 @@ inline std::vector<std::string> compare_results(const std::string& a_path, const
     }
   }
   return d;
+}
+
+/// Differences between every dataset below `group` of two files, recursively (numbers bit
+/// for bit, strings exactly), except datasets named in `skip` (e.g. wall times).
+inline void compare_tree(const storage::H5File& fa, const storage::H5File& fb, const std::string& group,
+                         const std::vector<std::string>& skip, std::vector<std::string>& d) {
+  const auto na = fa.list(group), nb = fb.list(group);
+  if (na != nb) d.push_back(group + " members");
+  for (const auto& n : na) {
+    const std::string p = (group == "/" ? "" : group) + "/" + n;
+    if (!fb.has(p) || std::find(skip.begin(), skip.end(), n) != skip.end()) continue;
+    if (fa.is_group(p)) {
+      compare_tree(fa, fb, p, skip, d);
+      continue;
+    }
+    try {
+      const auto xa = fa.read_array_double(p), xb = fb.read_array_double(p);
+      if (xa.dims != xb.dims || !same_bits(xa.data, xb.data)) d.push_back(p);
+    } catch (const storage::StorageError&) {
+      if (fa.read_string(p) != fb.read_string(p)) d.push_back(p);
+    }
+  }
 }
 
 }  // namespace uamc::testing

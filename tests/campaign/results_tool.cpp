@@ -2,6 +2,9 @@
 //   uamc_results_tool compare A.h5 B.h5
 //       exit 0 when every trial record and the time series are bit-identical, else lists
 //       the differing datasets and exits 1;
+//   uamc_results_tool compare-tune A.h5 B.h5
+//       the same for two tuning files (every dataset of /evaluations and /heldout but the
+//       wall times, and the best evaluation);
 //   uamc_results_tool partial CAMPAIGN.yaml OUT.h5
 //       runs the campaign single-process with one thread and interrupts it after its first
 //       flushed batch, leaving OUT.h5.part for a resumed run (exit 0 when it did).
@@ -19,6 +22,20 @@ int main(int argc, char** argv) {
       const auto d = uamc::testing::compare_results(argv[2], argv[3]);
       for (const auto& x : d) std::printf("differs: %s\n", x.c_str());
       if (d.empty()) std::printf("identical trial records and time series: %s %s\n", argv[2], argv[3]);
+      return d.empty() ? 0 : 1;
+    }
+    if (cmd == "compare-tune" && argc == 4) {
+      // Tuning files: every evaluation and held-out dataset, but not the wall times.
+      std::vector<std::string> d;
+      const uamc::storage::H5File fa = uamc::storage::H5File::open_ro(argv[2]), fb = uamc::storage::H5File::open_ro(argv[3]);
+      for (const char* g : {"/evaluations", "/heldout"})
+        if (fa.has(g) || fb.has(g)) {
+          if (!fa.has(g) || !fb.has(g)) d.push_back(g);
+          else uamc::testing::compare_tree(fa, fb, g, {"wall_time_s"}, d);
+        }
+      if (fa.get_attr_int64("/", "best_evaluation") != fb.get_attr_int64("/", "best_evaluation")) d.push_back("best_evaluation");
+      for (const auto& x : d) std::printf("differs: %s\n", x.c_str());
+      if (d.empty()) std::printf("identical evaluations and held-out records: %s %s\n", argv[2], argv[3]);
       return d.empty() ? 0 : 1;
     }
     if (cmd == "partial" && argc == 4) {

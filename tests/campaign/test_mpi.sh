@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # MPI engine test (ctest label `mpi`; needs -DUAMC_WITH_MPI=ON):
-#   test_mpi.sh MPIRUN UAMC RESULTS_TOOL CAMPAIGN.yaml
+#   test_mpi.sh MPIRUN UAMC RESULTS_TOOL CAMPAIGN.yaml [TUNING.yaml]
 # 1. the single-process file of a small campaign (some trials fail early: unequal lengths);
 # 2. mpirun -np 2 (one thread each) and -np 3 (oversubscribed) give the same trial records
 #    and time series bit for bit;
 # 3. an interrupted single-process file resumed under mpirun -np 2 equals it too;
 # 4. shards run under mpirun, merged, equal it too;
-# 5. bad input under mpirun is reported once, exit code 2, nothing written.
+# 5. uamc tune under mpirun -np 2 gives the single-process tuning's evaluations (when a
+#    tuning file is given);
+# 6. bad input under mpirun is reported once, exit code 2, nothing written.
 set -euo pipefail
-MPIRUN=$1 UAMC=$2 TOOL=$3 CAMPAIGN=$4
+MPIRUN=$1 UAMC=$2 TOOL=$3 CAMPAIGN=$4 TUNE=${5:-}
 D=$(mktemp -d /tmp/uamc_mpi_test_XXXXXX)
 trap 'rm -rf "$D"' EXIT
 cd "$D"
@@ -42,6 +44,13 @@ step "shards under mpirun, merged"
 "${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" --shard 1/2 -o part-1.h5 --threads 1 -q
 "$UAMC" merge part-*.h5 -o merged.h5 --threads 2
 "$TOOL" compare single.h5 merged.h5
+
+if [ -n "$TUNE" ]; then
+  step "uamc tune under mpirun -np 2: the same evaluations and held-out records"
+  "$UAMC" tune "$TUNE" -o tune1.h5 --threads 2 -q > tune1.out
+  "${MPI[@]}" -np 2 "$UAMC" tune "$TUNE" -o tune2.h5 --threads 1 -q > tune2.out
+  "$TOOL" compare-tune tune1.h5 tune2.h5
+fi
 
 step "bad input under mpirun: one report, exit code 2, no output"
 printf 'name: bad\nscenario: nowhere.yaml\ntrials: 4\n' > bad.yaml
