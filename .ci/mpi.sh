@@ -10,4 +10,4 @@ cd "$(dirname "$0")/.."
 cmake --preset mpi -DUAMC_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS=-Werror
 cmake --build --preset mpi -j "$(nproc)" --target uamc uamc_results_tool test_campaign test_merge
 ctest --preset mpi -L mpi
-ctest --preset mpi -R '^test_(campaign|merge): '
+ctest --preset mpi -R '^test_(campaign|merge):'

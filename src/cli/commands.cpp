@@ -141,8 +141,10 @@ void add_run(CLI::App& app) {
               << " failed) in " << s.wall_time << " s\n";
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted; the " << s.done << " completed trials are in " << s.final_path
-                << ". Resume with:\n  uamc run " << o->campaign << " -o " << o->out
-                << (o->shard.empty() ? "" : " --shard " + o->shard) << " --resume\n";
+                << ". Resume with:\n  " << (mpi_size() > 1 ? "mpirun -np " + std::to_string(mpi_size()) + " " : "")
+                << "uamc run " << o->campaign << " -o " << o->out << (o->shard.empty() ? "" : " --shard " + o->shard)
+                << (o->trials ? " --trials " + std::to_string(*o->trials) : "")
+                << (o->seed ? " --seed " + std::to_string(*o->seed) : "") << " --resume\n";
       return 130;
     }
     std::cout << "wrote " << s.final_path << '\n';

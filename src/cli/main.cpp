@@ -30,6 +30,12 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+#ifdef UAMC_WITH_MPI
+  // Under mpirun only `run` and `tune` are distributed; any other command runs on rank 0
+  // alone (the other ranks must not write files or print).
+  if (uamc::mpi_size() > 1 && uamc::mpi_rank() != 0 && !app.got_subcommand("run") && !app.got_subcommand("tune"))
+    return 0;
+#endif
   try {
     return uamc::cli::run_selected(app);
   } catch (const uamc::SilentExit& e) {

@@ -5,7 +5,9 @@
 # 2. mpirun -np 2 (one thread each) and -np 3 (oversubscribed) give the same trial records
 #    and time series bit for bit;
 # 3. an interrupted single-process file resumed under mpirun -np 2 equals it too;
-# 4. shards run under mpirun, merged, equal it too;
+# 4. SIGINT to mpirun mid-run leaves a consistent .part file that a resumed MPI run
+#    completes to the single-process file;
+#    shards run under mpirun, merged, equal it too;
 # 5. uamc tune under mpirun -np 2 gives the single-process tuning's evaluations (when a
 #    tuning file is given);
 # 6. bad input under mpirun is reported once, exit code 2, nothing written.
@@ -38,6 +40,27 @@ test -f resumed.h5.part
 "${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" -o resumed.h5 --threads 1 -q --resume
 test ! -e resumed.h5.part
 "$TOOL" compare single.h5 resumed.h5
+
+step "SIGINT to mpirun: rank 0 stops handing out trials and closes the file; resume completes it"
+"$UAMC" run "$CAMPAIGN" --trials 160 -o long1.h5 --threads 2 -q
+"${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" --trials 160 -o long2.h5 --threads 1 -q > int.out 2> int.err &
+pid=$!
+for _ in $(seq 1 200); do [ -e long2.h5.part ] && break; sleep 0.05; done
+sleep 1
+kill -INT "$pid" 2> /dev/null || true
+set +e
+wait "$pid"
+code=$?
+set -e
+cat int.out
+if [ -e long2.h5.part ]; then
+  test "$code" -ne 0 || { echo "an interrupted run exited with 0"; exit 1; }
+  grep -q "Resume with" int.err || { echo "no resume hint after SIGINT"; cat int.err; exit 1; }
+  "${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" --trials 160 -o long2.h5 --threads 1 -q --resume
+else
+  echo "(the run finished before the signal arrived)"
+fi
+"$TOOL" compare long1.h5 long2.h5
 
 step "shards under mpirun, merged"
 "${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" --shard 0/2 -o part-0.h5 --threads 1 -q
