@@ -719,22 +719,22 @@ std::string format_report(const TuneSpec& spec, const TuneSummary& s) {
   os << s.evaluations.size() << " evaluations (" << s.ran << " run now, " << s.reused << " taken from the file), stopped by "
      << s.stop_reason << "; best: evaluation " << eb.index << (eb.feasible ? "" : " (NO feasible evaluation: least violation)") << "\n\n";
   char line[512];
-  std::snprintf(line, sizeof line, "%-24s %14s %14s\n", "gain", "start", "tuned");
+  std::snprintf(line, sizeof line, "%-36s %13s %13s\n", "gain", "start", "tuned");
   os << line;
   for (std::size_t j = 0; j < spec.free.size(); ++j) {
-    std::snprintf(line, sizeof line, "%-24s %14.6g %14.6g\n", spec.free[j].name.c_str(), e0.gains[j], eb.gains[j]);
+    std::snprintf(line, sizeof line, "%-36s %13.6g %13.6g\n", spec.free[j].name.c_str(), e0.gains[j], eb.gains[j]);
     os << line;
   }
   os << '\n';
   const bool ho = s.heldout.has_value();
   const std::string ho_head = ho ? "held-out (" + std::to_string(s.heldout->start.n_trials) + " trials, seed " + std::to_string(spec.heldout.seed) + ")" : "";
-  std::snprintf(line, sizeof line, "%-26s %-27s %s\n", "", ("in-sample (" + std::to_string(spec.campaign.n_trials) + " trials)").c_str(), ho_head.c_str());
+  std::snprintf(line, sizeof line, "%-36s %-27s %s\n", "", ("in-sample (" + std::to_string(spec.campaign.n_trials) + " trials)").c_str(), ho_head.c_str());
   os << line;
-  std::snprintf(line, sizeof line, "%-26s %13s %13s %13s %13s  %s\n", "", "start", "tuned", "start", "tuned",
+  std::snprintf(line, sizeof line, "%-36s %13s %13s %13s %13s  %s\n", "", "start", "tuned", "start", "tuned",
                 ho ? ("improvement start-tuned [" + fmt("%.0f", 100 * spec.heldout.confidence) + "% CI]").c_str() : "");
   os << line;
   auto row = [&](const std::string& label, double a, double b, double c, double d, const std::string& imp) {
-    std::snprintf(line, sizeof line, "%-26s %13s %13s %13s %13s  %s\n", label.c_str(), fmt("%.6g", a).c_str(), fmt("%.6g", b).c_str(),
+    std::snprintf(line, sizeof line, "%-36s %13s %13s %13s %13s  %s\n", label.c_str(), fmt("%.6g", a).c_str(), fmt("%.6g", b).c_str(),
                   fmt("%.6g", c).c_str(), fmt("%.6g", d).c_str(), imp.c_str());
     os << line;
   };
