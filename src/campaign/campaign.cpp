@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "campaign/output_file.h"
+#include "campaign/yaml_reader.h"
 #include "config/scenario_yaml.h"
 #include "sim/metrics.h"
 #include "sim/trace_sink.h"
@@ -17,90 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Collects problems while reading a YAML map, with 1-based locations.
-struct Reader {
-  std::string file;
-  std::vector<InputProblem> problems;
-
-  SourceLocation at(const YAML::Node& n) const {
-    const YAML::Mark m = n.Mark();
-    if (m.line < 0) return {file, 0, 0};
-    return {file, m.line + 1, m.column + 1};
-  }
-  static std::string text(const YAML::Node& n) {
-    if (n.IsScalar()) return n.Scalar();
-    if (n.IsSequence()) return "<list>";
-    if (n.IsMap()) return "<map>";
-    return "";
-  }
-  void problem(const YAML::Node& n, const std::string& key, const std::string& expected) {
-    problems.push_back({at(n), key, text(n), expected});
-  }
-  /// Unknown keys of a map, with a suggestion.
-  void check_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& allowed) {
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string k = it->first.as<std::string>();
-      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-        std::string exp = "unknown key";
-        const std::string s = closest_match(k, allowed);
-        if (!s.empty()) exp += "; did you mean '" + s + "'?";
-        else {
-          exp += "; allowed keys:";
-          for (const auto& a : allowed) exp += " " + a;
-        }
-        problems.push_back({at(it->first), prefix.empty() ? k : prefix + "." + k, k, exp});
-      }
-    }
-  }
-  std::optional<double> number(const YAML::Node& n, const std::string& key, const char* unit_hint = "") {
-    if (!n.IsScalar()) {
-      problem(n, key, std::string("expected a number") + unit_hint);
-      return std::nullopt;
-    }
-    const std::string& s = n.Scalar();
-    const std::string t = [&] {
-      std::string x = s;
-      for (auto& c : x) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      return x;
-    }();
-    if (t == ".inf" || t == "inf" || t == "+.inf") return std::numeric_limits<double>::infinity();
-    if (t == "-.inf" || t == "-inf") return -std::numeric_limits<double>::infinity();
-    try {
-      size_t used = 0;
-      const double v = std::stod(s, &used);
-      if (used == s.size() && !std::isnan(v)) return v;
-    } catch (const std::exception&) {
-    }
-    problem(n, key, std::string("expected a number") + unit_hint);
-    return std::nullopt;
-  }
-  std::optional<std::int64_t> integer(const YAML::Node& n, const std::string& key, std::int64_t min) {
-    if (n.IsScalar()) {
-      try {
-        size_t used = 0;
-        const long long v = std::stoll(n.Scalar(), &used);
-        if (used == n.Scalar().size() && v >= min) return v;
-      } catch (const std::exception&) {
-      }
-    }
-    problem(n, key, "expected an integer >= " + std::to_string(min));
-    return std::nullopt;
-  }
-  std::optional<std::string> string(const YAML::Node& n, const std::string& key) {
-    if (n.IsScalar()) return n.Scalar();
-    problem(n, key, "expected a string");
-    return std::nullopt;
-  }
-  std::optional<bool> boolean(const YAML::Node& n, const std::string& key) {
-    if (n.IsScalar()) {
-      const std::string& s = n.Scalar();
-      if (s == "true" || s == "yes" || s == "on") return true;
-      if (s == "false" || s == "no" || s == "off") return false;
-    }
-    problem(n, key, "expected true or false");
-    return std::nullopt;
-  }
-};
 
 const std::vector<std::string> kTopKeys = {"name", "scenario", "trials", "seed", "design", "set", "dispersions", "timeseries"};
 const std::vector<std::string> kDistKeys = {"path", "distribution", "relative", "value", "lo", "hi", "mean", "sd",
