@@ -137,9 +137,7 @@ void run_trials(const Campaign& c, const std::vector<std::int64_t>& indices, int
   if (error) std::rethrow_exception(error);
 }
 
-namespace {
-
-storage::TrialTableSpec table_spec(const Campaign& c) {
+storage::TrialTableSpec trial_table_spec(const Campaign& c) {
   storage::TrialTableSpec spec;
   spec.n_rows = c.n_trials;
   for (const auto& p : c.param_names()) spec.params.push_back({p, {"", "dispersed scenario parameter " + p, "", ""}});
@@ -148,6 +146,8 @@ storage::TrialTableSpec table_spec(const Campaign& c) {
   spec.not_run_outcome = static_cast<std::int32_t>(Outcome::kNotRun);
   return spec;
 }
+
+namespace {
 
 storage::TrialRow to_row(const TrialRecord& r) {
   storage::TrialRow row;
@@ -208,7 +208,7 @@ void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::st
   f.write_string("/scenario_source", c.scenario_source, {"1", "the base scenario file as given", "", ""});
   f.write_string("/scenario_file", c.scenario_file, {"1", "path of the base scenario file", "", ""});
   f.write_string("/base_scenario", emit_scenario(c.base), {"1", "the resolved base scenario", "", ""});
-  storage::TrialTable::create(f, "/trials", table_spec(c));
+  storage::TrialTable::create(f, "/trials", trial_table_spec(c));
   const std::vector<std::string> dims = c.design_dim_names();
   f.set_attr("/trials", "design_dims", dims);
   if (c.design == CampaignDesign::kSaltelli) {

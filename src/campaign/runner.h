@@ -14,6 +14,7 @@
 
 #include "campaign/campaign.h"
 #include "sim/trial.h"
+#include "storage/trial_table.h"
 #include "storage/h5file.h"
 
 namespace uamc {
@@ -81,6 +82,10 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt);
 void run_trials(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
                 const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
                 const std::atomic<bool>* cancel, const std::function<void(Scenario&)>& modify = {});
+
+/// The per-trial table of a campaign's trials (`/trials` in docs/FORMAT.md; also the
+/// held-out tables of a tuning file).
+storage::TrialTableSpec trial_table_spec(const Campaign& c);
 
 /// Time grid and row width of the selected series of a campaign.
 struct SeriesLayout {

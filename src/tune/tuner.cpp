@@ -400,15 +400,6 @@ void Search::run() {
 // ---------------------------------------------------------------------------------------
 // Held-out trials
 
-storage::TrialTableSpec table_spec(const Campaign& c) {
-  storage::TrialTableSpec spec;
-  spec.n_rows = c.n_trials;
-  for (const auto& p : c.param_names()) spec.params.push_back({p, {"", "dispersed scenario parameter " + p, "", ""}});
-  for (const auto& m : kMetricDefs) spec.metrics.push_back({m.name, {m.unit, m.description, "", ""}});
-  spec.outcome_names.assign(kOutcomeNames.begin(), kOutcomeNames.end());
-  spec.not_run_outcome = static_cast<std::int32_t>(Outcome::kNotRun);
-  return spec;
-}
 
 TrialSet read_set(const storage::TrialTable& t) {
   TrialSet s;
@@ -437,7 +428,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
     f.set_attr(group, "gain_names", names);
     f.set_attr(group, "gains", gains);
     f.set_attr(group, "evaluation", evaluation);
-    storage::TrialTable::create(f, tpath, table_spec(c));
+    storage::TrialTable::create(f, tpath, trial_table_spec(c));
   }
   storage::TrialTable t = storage::TrialTable::open(f, tpath);
   const auto status = t.status();
