@@ -1,0 +1,86 @@
+"""End to end: a small real campaign run by the uamc binary, then its report and a
+comparison, and a real trace through plot_trace.py. ctest sets UAMC_BINARY_DIR; run by
+hand with UAMC_BINARY_DIR=build/release."""
+import json
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+UAMC = os.path.join(os.environ.get("UAMC_BINARY_DIR", os.path.join(ROOT, "build", "release")), "uamc")
+PY = "/usr/bin/python3"
+
+
+def run(*args):
+    r = subprocess.run(list(args), capture_output=True, text=True)
+    assert r.returncode == 0, f"{args} exited {r.returncode}:\n{r.stdout}\n{r.stderr}"
+    return r
+
+
+@pytest.fixture(scope="module")
+def campaign(tmp_path_factory):
+    assert os.access(UAMC, os.X_OK), f"the uamc binary is needed at {UAMC} (set UAMC_BINARY_DIR)"
+    d = tmp_path_factory.mktemp("e2e")
+    camp = d / "small.yaml"
+    camp.write_text(
+        f"scenario: {os.path.join(ROOT, 'campaigns', 'scenarios', 'nominal_figure8.yaml')}\n"
+        "trials: 24\nseed: 5\ndesign: latin_hypercube\n"
+        "set: {run.duration: 4, physics.dt: 0.001, controller.dt: 0.001}\n"
+        "dispersions:\n"
+        "  - {path: vehicle.mass, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}\n"
+        "  - {path: disturbance.force_w, distribution: uniform, lo: -0.5, hi: 0.5}\n"
+        "timeseries: {every_nth: 4, worst_k: 2, period: 0.05}\n")
+    a, b = d / "a.h5", d / "b.h5"
+    run(UAMC, "run", str(camp), "-o", str(a), "-q")
+    # The same trials with another gain: a second file for the comparison.
+    camp_b = d / "small_k4.yaml"
+    camp_b.write_text(camp.read_text().replace("controller.dt: 0.001}", "controller.dt: 0.001, controller.k4: 12}"))
+    run(UAMC, "run", str(camp_b), "-o", str(b), "-q")
+    return d, a, b
+
+
+def test_report_of_a_real_campaign_holds_the_numbers_of_the_file(campaign):
+    d, a, _ = campaign
+    out = d / "report"
+    run(PY, os.path.join(ROOT, "analysis", "report.py"), str(a), "-o", str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    assert (out / "index.html").stat().st_size > 10000
+    with h5py.File(a) as f:
+        ok = f["trials/status"][:] == 1
+        rms = f["trials/metrics/rms_pos_err"][:][ok]
+        n = int(ok.sum())
+    assert n == 24
+    assert summary["kind"] == "campaign"
+    text = json.dumps(summary)
+    # The mean RMS error of the file appears in the summary (to printing precision).
+    m = summary["metrics"]["rms_pos_err"]
+    assert np.isclose(m["mean"], rms.mean(), rtol=1e-9), (m, rms.mean())
+    assert "rms_pos_err" in text
+
+
+def test_uamc_report_command_and_comparison_of_two_real_files(campaign):
+    d, a, b = campaign
+    out = d / "compare"
+    run(UAMC, "report", str(a), "-o", str(out), "--compare", str(b))
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary.get("comparison"), "the comparison section is missing"
+    with h5py.File(a) as fa, h5py.File(b) as fb:
+        da = fa["trials/metrics/rms_pos_err"][:]
+        db = fb["trials/metrics/rms_pos_err"][:]
+    assert not np.array_equal(da, db)  # k4 changed the results, on the same trials
+
+
+def test_plot_trace_on_a_real_replayed_trial(campaign):
+    d, a, _ = campaign
+    trace = d / "t3.h5"
+    run(UAMC, "replay", str(a), "--trial", "3", "-o", str(trace))
+    out = d / "plots"
+    run(PY, os.path.join(ROOT, "analysis", "plot_trace.py"), str(trace), "-o", str(out))
+    pngs = sorted(p.name for p in out.glob("*.png"))
+    assert "b_position_error.png" in pngs and "c_df_a.png" in pngs
+    for p in out.glob("*.png"):
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
