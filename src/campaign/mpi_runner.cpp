@@ -42,19 +42,27 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// Polling without spinning: the communication threads sleep 20 us .. 500 us when idle (a
-/// blocking MPI receive would busy-wait a core in OpenMPI).
+/// Polling without spinning: the communication threads sleep from 20 us up to a maximum
+/// when idle (a blocking MPI receive would busy-wait a core in OpenMPI). Each wake-up costs
+/// some microseconds of CPU in MPI's progress engine, so the maximum follows the trials'
+/// length (1/100 of a mean trial, 0.2 to 5 ms): prefetching hides that latency, and the
+/// communication threads stay well below 1% of a core.
 class Backoff {
  public:
+  explicit Backoff(long max_us = 500) : max_us_(max_us) {}
   void reset() { us_ = 20; }
   void wait() {
     timespec ts{0, us_ * 1000L};
     nanosleep(&ts, nullptr);
-    us_ = std::min(us_ * 2, 500L);
+    us_ = std::min(us_ * 2, max_us_);
+  }
+  /// Sets the maximum from the mean trial time so far (s).
+  void follow_trials(double total_s, std::int64_t n) {
+    if (n > 0) max_us_ = std::clamp(static_cast<long>(1e6 * total_s / static_cast<double>(n) / 100.0), 200L, 5000L);
   }
 
  private:
-  long us_ = 20;
+  long us_ = 20, max_us_;
 };
 
 void send_bytes(const void* data, std::size_t n, int dest, int tag) {
@@ -143,7 +151,7 @@ void print_stats(const DistributedStats& s, int size) {
   const double nplain = std::max<double>(1.0, static_cast<double>(s.record_messages - s.series_records));
   std::fprintf(stderr,
                "mpi: %d ranks: %lld trials (%lld on rank 0, %lld on the others) in %.3f s\n"
-               "mpi:   record messages %lld: %.0f B each without series, %.0f B with (%lld); MPI_Send %.1f us/record\n"
+               "mpi:   record messages %lld: %.0f B each without series, %.0f B with (%lld); MPI_Isend %.1f us/record\n"
                "mpi:   work requests %lld (%.2f per distributed trial, %.0f B each way on average), round trip %.1f us\n"
                "mpi:   rank 0 per received record: receive+decode %.1f us, sink %.1f us\n"
                "mpi:   CPU of the communication threads: %.2f ms per distributed trial on the workers, %.2f ms on rank 0;"
@@ -180,6 +188,8 @@ void root_job(const Campaign& c, const std::vector<std::int64_t>& indices, int t
   bool stopping = false, workers_done = false;
   std::exception_ptr error;
   std::atomic<bool> stop_all{false};
+  double root_trial_s = 0;  // guarded by qmu: rank 0's trial times, for the polling interval
+  std::int64_t root_trials_timed = 0;
   std::vector<std::map<std::int64_t, bool>> outstanding(static_cast<std::size_t>(size));
   std::vector<int> worker_threads(static_cast<std::size_t>(size), 0);
 
@@ -212,6 +222,7 @@ void root_job(const Campaign& c, const std::vector<std::int64_t>& indices, int t
               cv.notify_all();
             }
             stop_now = stopping;
+            bo.follow_trials(root_trial_s, root_trials_timed);
           }
           if (stop_now)
             for (int w = 1; w < size; ++w)
@@ -345,7 +356,14 @@ void root_job(const Campaign& c, const std::vector<std::int64_t>& indices, int t
         }
         try {
           TrialRecord rec;
-          if (!worker.run(it.index, it.series, modify, &stop_all, rec)) continue;
+          const double t0 = now_s();
+          const bool ok = worker.run(it.index, it.series, modify, &stop_all, rec);
+          {
+            std::lock_guard<std::mutex> l(qmu);
+            root_trial_s += now_s() - t0;
+            ++root_trials_timed;
+          }
+          if (!ok) continue;
           std::lock_guard<std::mutex> l(smu);
           sink(std::move(rec));
           ++st.trials_root;
@@ -375,7 +393,7 @@ void root_job(const Campaign& c, const std::vector<std::int64_t>& indices, int t
 
 void worker_job(const DistributedJob& job, int threads, const std::atomic<bool>* cancel, const std::string& decode_error) {
   std::mutex mu;
-  std::condition_variable cv;
+  std::condition_variable cv, comm_cv;  // to the compute threads, to the communication thread
   std::deque<Item> queue;
   int busy = 0;
   std::deque<std::vector<char>> outbox;
@@ -384,6 +402,7 @@ void worker_job(const DistributedJob& job, int threads, const std::atomic<bool>*
   bool exit_threads = false;
   std::atomic<bool> local_stop{false};
   double compute_s = 0;
+  std::int64_t computed = 0;
   const int n_threads = job.campaign ? threads + 1 : 1;
 
 #pragma omp parallel num_threads(n_threads)
@@ -396,6 +415,7 @@ void worker_job(const DistributedJob& job, int threads, const std::atomic<bool>*
       double t_req = 0;
       std::vector<char> buf;
       std::deque<std::vector<char>> to_send;
+      std::deque<std::pair<MPI_Request, std::vector<char>>> inflight;  // records being sent
       std::vector<std::string> errs;
       Backoff bo;
       auto stop_local = [&] {
@@ -443,6 +463,7 @@ void worker_job(const DistributedJob& job, int threads, const std::atomic<bool>*
           std::lock_guard<std::mutex> l(mu);
           to_send.swap(outbox);
           errs.swap(errors);
+          bo.follow_trials(compute_s, computed);
         }
         for (const auto& e : errs) {
           send_bytes(e.data(), e.size(), 0, kErr);
@@ -450,15 +471,25 @@ void worker_job(const DistributedJob& job, int threads, const std::atomic<bool>*
           if (!stopped) stop_local();
         }
         errs.clear();
-        for (const auto& r : to_send) {
+        // Records go out non-blocking: a large one (time series, beyond the eager limit) must
+        // not make this thread spin in MPI_Send until rank 0 gets to it. MPI keeps the order.
+        for (auto& r : to_send) {
           const double t0 = now_s();
-          send_bytes(r.data(), r.size(), 0, kRec);
-          ws.send_s += now_s() - t0;
           ws.records += 1;
           ws.record_bytes += static_cast<double>(r.size());
+          inflight.emplace_back(MPI_REQUEST_NULL, std::move(r));
+          MPI_Isend(inflight.back().second.data(), static_cast<int>(inflight.back().second.size()), MPI_BYTE, 0, kRec, comm(),
+                    &inflight.back().first);
+          ws.send_s += now_s() - t0;
           did = true;
         }
         to_send.clear();
+        while (!inflight.empty()) {
+          int sent = 0;
+          MPI_Test(&inflight.front().first, &sent, MPI_STATUS_IGNORE);
+          if (!sent) break;
+          inflight.pop_front();
+        }
         if (!pending && !no_more && !stopped && !done_sent && T > 0) {
           int q, b;
           {
@@ -497,9 +528,26 @@ void worker_job(const DistributedJob& job, int threads, const std::atomic<bool>*
             did = true;
           }
         }
-        if (did) bo.reset();
-        else bo.wait();
+        if (did) {
+          bo.reset();
+        } else if (!pending && !done_sent && inflight.empty()) {
+          // Nothing in flight with rank 0: sleep until a compute thread has news (a record, a
+          // free slot, the end of its work), at most 10 ms (how late STOP or this rank's own
+          // signal may be seen). Keeps the communication thread's CPU near zero.
+          std::unique_lock<std::mutex> l(mu);
+          comm_cv.wait_for(l, std::chrono::milliseconds(10), [&] {
+            const int q = static_cast<int>(queue.size());
+            const int idle = std::max(0, T - busy - q);
+            const bool want = !no_more && !stopped && T > 0 && (deferred ? idle > 0 : q < T);
+            const bool finish = (no_more || stopped || T <= 0) && busy == 0;
+            return !outbox.empty() || !errors.empty() || want || finish;
+          });
+        } else {
+          bo.wait();
+        }
       }
+      // Rank 0 has received every record before it sent FIN: these complete at once.
+      for (auto& r : inflight) MPI_Wait(&r.first, MPI_STATUS_IGNORE);
     } else {
       TrialWorker worker(*job.campaign);
       while (true) {
@@ -513,6 +561,7 @@ void worker_job(const DistributedJob& job, int threads, const std::atomic<bool>*
           queue.pop_front();
           ++busy;
         }
+        comm_cv.notify_one();  // a free slot in the queue: the communication thread may ask for more
         std::vector<char> bytes;
         std::string err;
         const double t0 = now_s();
@@ -526,9 +575,11 @@ void worker_job(const DistributedJob& job, int threads, const std::atomic<bool>*
         }
         std::lock_guard<std::mutex> l(mu);
         compute_s += now_s() - t0;
+        ++computed;
         --busy;
         if (!bytes.empty()) outbox.push_back(std::move(bytes));
         if (!err.empty()) errors.push_back(err);
+        comm_cv.notify_one();
       }
     }
   }
@@ -592,7 +643,7 @@ void run_trials_distributed(const Campaign& c, const std::vector<std::int64_t>& 
 void serve_distributed(const JobDecoder& decode, int threads, const std::atomic<bool>* cancel) {
   if (mpi_size() <= 1 || mpi_rank() == 0) return;
   if (threads <= 0) threads = omp_get_max_threads();
-  Backoff bo;
+  Backoff bo(1000);
   std::vector<char> buf;
   while (true) {
     int flag = 0;

@@ -14,7 +14,7 @@
 //                            flag), 1 = no more work in this job, 2 = none now, ask again
 //                            when a thread is idle (the tail of the job: no prefetching)
 //   worker -> rank 0   REC   one serialized TrialRecord (index, outcome, failure time,
-//                            reason, params, metrics, optional series), MPI_Send
+//                            reason, params, metrics, optional series), MPI_Isend
 //   worker -> rank 0   ERR   an error text (the job stops; rank 0 rethrows it)
 //   rank 0 -> worker   STOP  stop now (SIGINT/SIGTERM on rank 0, or an error): trials in
 //                            flight are abandoned, as in a single-process run
@@ -58,7 +58,7 @@ struct DistributedStats {
   std::int64_t record_messages = 0, record_bytes = 0;
   std::int64_t series_records = 0, series_bytes = 0;  // those of them carrying time series
   std::int64_t work_requests = 0, work_bytes = 0;    // REQ + WORK messages and their bytes
-  double worker_send_s = 0;       // summed over workers: time in MPI_Send of records
+  double worker_send_s = 0;       // summed over workers: time in MPI_Isend of records
   double worker_wait_s = 0;       // summed over workers: request round trips (REQ -> WORK)
   double worker_compute_s = 0;    // summed over worker threads: time running trials
   double root_recv_s = 0;         // rank 0: receiving and decoding records
