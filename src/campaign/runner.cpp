@@ -378,9 +378,12 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   std::vector<storage::TrialRow> batch;
   auto last_flush = Clock::now();
   std::int64_t failures = failures_before;
+  double write_time = 0;  // wall time spent writing results (HDF5 and its flushes)
   auto flush = [&] {
     if (batch.empty()) return;
+    const auto w0 = Clock::now();
     table.write_rows(batch);  // data, flush, status, flush
+    write_time += std::chrono::duration<double>(Clock::now() - w0).count();
     batch.clear();
     last_flush = Clock::now();
     if (opt.on_flush) opt.on_flush(done_before + sum.ran);
@@ -392,7 +395,11 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   exec(
       c, todo, threads, [&](std::int64_t i) { return !series.arrays.empty() && every_row(c, i) >= 0; },
       [&](TrialRecord&& rec) {
-        if (!rec.series.empty()) series.write(L, every_row(c, rec.index), rec.series);
+        if (!rec.series.empty()) {
+          const auto w0 = Clock::now();
+          series.write(L, every_row(c, rec.index), rec.series);
+          write_time += std::chrono::duration<double>(Clock::now() - w0).count();
+        }
         const bool failed = rec.result.outcome.code != Outcome::kSuccess;
         failures += failed;
         batch.push_back(to_row(rec));
@@ -418,6 +425,9 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const double wall_before = f.has_attr("/", "wall_time_s") ? f.get_attr_double("/", "wall_time_s") : 0.0;
   f.set_attr("/", "wall_time_s", wall_before + wall);
+  const double write_before = f.has_attr("/", "write_time_s") ? f.get_attr_double("/", "write_time_s") : 0.0;
+  f.set_attr("/", "write_time_s", write_before + write_time);
+  sum.write_time = write_time;
   f.set_attr("/", "threads", static_cast<std::int64_t>(threads));
   f.set_attr("/", "ranks", static_cast<std::int64_t>(opt.ranks));
   f.set_attr("/", "complete", static_cast<std::int8_t>(sum.complete ? 1 : 0));

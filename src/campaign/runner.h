@@ -64,6 +64,7 @@ struct RunSummary {
   std::int64_t ran = 0;        // run by this invocation
   std::int64_t failures = 0;   // failed outcomes among done
   double wall_time = 0;        // s, this invocation
+  double write_time = 0;       // s of it spent writing results to the file
   bool interrupted = false;
   bool complete = false;
   std::string final_path;      // where the file is now

@@ -138,7 +138,7 @@ void add_run(CLI::App& app) {
     const RunSummary s = run_campaign_distributed(camp, opt);  // run_campaign without MPI
     if (!is_root_process()) return 0;
     std::cout << s.done << "/" << s.total << " trials done (" << s.ran << " run now, " << s.failures
-              << " failed) in " << s.wall_time << " s\n";
+              << " failed) in " << s.wall_time << " s (writing the file: " << s.write_time << " s)\n";
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted; the " << s.done << " completed trials are in " << s.final_path
                 << ". Resume with:\n  " << (mpi_size() > 1 ? "mpirun -np " + std::to_string(mpi_size()) + " " : "")
@@ -290,6 +290,7 @@ void register_commands(CLI::App& app) {
   add_merge(app);
   add_check(app);
   add_tune(app);
+  add_report(app, g_actions);
 }
 
 int run_selected(CLI::App&) {
