@@ -36,10 +36,13 @@ run_cfg() {  # name ranks threads
   rm -f "$out" "$out.part"
   local cmd=("$UAMC" run "$CAMPAIGN" --trials "$TRIALS" --threads "$threads" -o "$out" -q)
   [ "$ranks" -gt 1 ] && cmd=("${MPIRUN[@]}" -np "$ranks" "${cmd[@]}")
+  # Each run in a session of its own: Linux's autogroup scheduler shares the CPU between
+  # sessions, and mpirun starts its ranks in a new one; this treats the three alike.
+  command -v setsid > /dev/null && cmd=(setsid -w "${cmd[@]}")
   t0=$(date +%s.%N)
   UAMC_MPI_STATS=1 "${cmd[@]}" > "$log" 2> "$D/$name.err"
   t1=$(date +%s.%N)
-  s=$(sed -n 's/.* in \([0-9.e+-]*\) s$/\1/p' "$log" | head -1)
+  s=$(sed -n 's/.*failed) in \([0-9.e+-]*\) s.*/\1/p' "$log" | head -1)
   total=$(calc "$t1 - $t0")
   printf '  %s: campaign %.3f s (%.2f trials/s), process start-up and exit %.3f s\n' "$name" "$s" \
     "$(calc "$TRIALS / $s")" "$(calc "$total - $s")"
