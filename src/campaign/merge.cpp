@@ -25,7 +25,7 @@ struct ShardInfo {
   std::int64_t seed = 0, index = 0, count = 0, n_trials = 0;
   bool complete_attr = false;
   std::int64_t own_total = 0, own_done = 0, foreign_done = 0;
-  double wall_time = 0;
+  double wall_time = 0, write_time = 0;
   std::int64_t threads = 0, ranks = 1;
 };
 
@@ -51,6 +51,7 @@ std::optional<ShardInfo> inspect(const std::string& path, std::vector<InputProbl
     s.n_trials = f.get_attr_int64("/", "n_trials");
     s.complete_attr = f.get_attr_int64("/", "complete") != 0;
     s.wall_time = f.has_attr("/", "wall_time_s") ? f.get_attr_double("/", "wall_time_s") : 0.0;
+    s.write_time = f.has_attr("/", "write_time_s") ? f.get_attr_double("/", "write_time_s") : 0.0;
     s.threads = f.has_attr("/", "threads") ? f.get_attr_int64("/", "threads") : 0;
     s.ranks = f.has_attr("/", "ranks") ? f.get_attr_int64("/", "ranks") : 1;
     const storage::TrialTable t = storage::TrialTable::open(f, "/trials");
@@ -143,9 +144,10 @@ MergeSummary merge_shards(const MergeOptions& opt) {
   install_interrupt_handlers();
   std::atomic<bool>& stop = interrupt_flag();
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-  double wall_shards = 0;
+  double wall_shards = 0, write_shards = 0;
   std::int64_t max_threads = 0, ranks = 0;
   {
+    const auto t_copy = Clock::now();
     storage::H5File f = storage::H5File::create(out.temp_path(), true);
     create_campaign_layout(f, c, "uamc-campaign", Shard{0, 1});
     storage::TrialTable table = storage::TrialTable::open(f, "/trials");
@@ -156,6 +158,7 @@ MergeSummary merge_shards(const MergeOptions& opt) {
     for (std::int64_t i = 0; i < N; ++i) {
       const ShardInfo& s = *std::find_if(shards.begin(), shards.end(), [&](const ShardInfo& x) { return x.index == i; });
       wall_shards += s.wall_time;
+      write_shards += s.write_time;
       max_threads = std::max(max_threads, s.threads);
       ranks += s.ranks;
       storage::H5File src = storage::H5File::open_ro(s.path);
@@ -178,6 +181,7 @@ MergeSummary merge_shards(const MergeOptions& opt) {
       }
     }
     f.flush();
+    const double copy_time = std::chrono::duration<double>(Clock::now() - t_copy).count();
     const std::vector<std::int32_t> oc = table.read_outcome();
     sum.trials = c.n_trials;
     sum.failures = std::count_if(oc.begin(), oc.end(), [](std::int32_t o) { return o != 0; });
@@ -190,6 +194,7 @@ MergeSummary merge_shards(const MergeOptions& opt) {
     }
     sum.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
     f.set_attr("/", "wall_time_s", wall_shards + sum.wall_time);
+    f.set_attr("/", "write_time_s", write_shards + copy_time);
     f.set_attr("/", "threads", max_threads);
     f.set_attr("/", "ranks", ranks);
     f.set_attr("/", "merged_shards", N);

@@ -82,6 +82,8 @@ TEST_CASE("three shards merged equal the unsharded run bit for bit", "[merge]") 
   CHECK(f.get_attr_int64("/", "shard_index") == 0);
   CHECK(f.get_attr_int64("/", "shard_count") == 1);
   CHECK(f.get_attr_int64("/", "merged_shards") == 3);
+  CHECK(f.get_attr_double("/", "wall_time_s") > 0);
+  CHECK(f.get_attr_double("/", "write_time_s") > 0);
   // The worst_k rows were replayed after merging, as the unsharded run does.
   const auto idx = f.read_array_int64("/timeseries/trial_index").data;
   REQUIRE(idx.size() == 5 + 2);
