@@ -30,8 +30,10 @@
 // 1), so callers need no #ifdef; no MPI code is compiled.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <functional>
@@ -132,6 +134,21 @@ inline void agree_or_throw(std::exception_ptr local_error) {
 }
 
 #endif
+
+/// Refuses (InputError) a launch of several processes by mpirun/mpiexec that do not form one
+/// MPI world of that size: a build without MPI, or an MPI library other than the launcher's.
+/// Each process would otherwise run the whole campaign into the same output file.
+inline void refuse_unconnected_launch() {
+  long launched = 1;
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* e = std::getenv(v)) launched = std::max(launched, std::strtol(e, nullptr, 10));
+  if (launched > 1 && mpi_size() != launched)
+    throw InputError(InputProblem{{"mpirun", 0, 0}, "", std::to_string(launched) + " processes",
+                                  mpi_size() == 1 ? "this uamc runs without MPI (it would run the whole campaign in each "
+                                                    "process): build it with -DUAMC_WITH_MPI=ON (cmake --preset mpi) to run "
+                                                    "under mpirun"
+                                                  : "one MPI world of that size (is uamc built with the launcher's MPI?)"});
+}
 
 /// Payload helpers for jobs: a kind and a vector of doubles (e.g. which campaign of a
 /// tuning and the candidate's gains), bit-exact.

@@ -118,6 +118,7 @@ void add_run(CLI::App& app) {
   c->add_flag("--resume", o->resume, "complete an interrupted run: run only the missing trials");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   g_actions[c] = [o]() {
+    refuse_unconnected_launch();
     // Under mpirun every rank loads the campaign; one reports a failure (mpi_runner.h).
     std::optional<Campaign> loaded;
     std::exception_ptr err;
@@ -241,6 +242,7 @@ void add_tune(CLI::App& app) {
   c->add_flag("--resume", o->resume, "continue an interrupted tuning from its .part file");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   g_actions[c] = [o]() {
+    refuse_unconnected_launch();
     // Under mpirun every rank loads the tuning; rank 0 tunes and the others run the trials
     // it distributes (tune/mpi_tune.h) until it is done.
     std::optional<tune::TuneSpec> loaded;
