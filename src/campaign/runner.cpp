@@ -315,32 +315,32 @@ class Progress {
 
 }  // namespace
 
+OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what) {
+  const std::string part = in_progress_path(output);
+  if (fs::path(output).has_parent_path()) fs::create_directories(fs::path(output).parent_path());
+  const bool final_exists = fs::exists(output), part_exists = fs::exists(part);
+  if (resume && overwrite)
+    throw InputError(InputProblem{{output, 0, 0}, "", "", "--resume and --overwrite exclude each other"});
+  if (!resume && !overwrite && final_exists)
+    throw InputError(InputProblem{{output, 0, 0}, "", "", "output file exists; pass --overwrite to replace it or --resume to complete it"});
+  if (!resume && !overwrite && part_exists)
+    throw InputError(InputProblem{{part, 0, 0}, "", "",
+                                  "an interrupted " + what + " of this output exists; pass --resume to complete it or --overwrite to start over"});
+  if (resume && (part_exists || final_exists)) return {part_exists ? part : output, false};
+  if (overwrite) {
+    std::error_code ec;
+    fs::remove(part, ec);
+  }
+  return {part, true};
+}
+
 RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const auto t0 = Clock::now();
   RunSummary sum;
-  const std::string part = in_progress_path(opt.output);
-  if (fs::path(opt.output).has_parent_path()) fs::create_directories(fs::path(opt.output).parent_path());
-  const bool final_exists = fs::exists(opt.output), part_exists = fs::exists(part);
-  if (opt.resume && opt.overwrite)
-    throw InputError(InputProblem{{opt.output, 0, 0}, "", "", "--resume and --overwrite exclude each other"});
-  if (!opt.resume && !opt.overwrite && final_exists)
-    throw InputError(InputProblem{{opt.output, 0, 0}, "", "", "output file exists; pass --overwrite to replace it or --resume to complete it"});
-  if (!opt.resume && !opt.overwrite && part_exists)
-    throw InputError(InputProblem{{part, 0, 0}, "", "",
-                                  "an interrupted run of this output exists; pass --resume to complete it or --overwrite to start over"});
+  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run");
+  const std::string& path = out.path;
+  const bool fresh = out.fresh;
   const SeriesLayout L = series_layout(c);
-  std::string path;
-  bool fresh = true;
-  if (opt.resume && (part_exists || final_exists)) {
-    path = part_exists ? part : opt.output;
-    fresh = false;
-  } else {
-    path = part;
-    if (opt.overwrite) {
-      std::error_code ec;
-      fs::remove(part, ec);
-    }
-  }
 
   storage::H5File f = fresh ? storage::H5File::create(path, true) : storage::H5File::open_rw(path);
   if (fresh) create_campaign_layout(f, c, opt.campaign_format, opt.shard);

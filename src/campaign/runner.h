@@ -73,6 +73,16 @@ struct RunSummary {
 /// Path of the in-progress file of an output (renamed to the output when complete).
 std::string in_progress_path(const std::string& output);
 
+/// The file a resumable command (`run`, `tune`) writes, by the output policy: an existing
+/// output or in-progress file is refused unless --overwrite (start over) or --resume
+/// (continue it; `fresh` is then false). Creates the output's folder. `what` names the
+/// command in messages ("run", "tuning").
+struct OutputFile {
+  std::string path;
+  bool fresh = true;
+};
+OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what);
+
 /// Runs (or resumes) a campaign. Returns a summary; throws InputError for refused
 /// outputs (existing file without --overwrite/--resume, a partial file of another campaign).
 RunSummary run_campaign(const Campaign& c, const RunOptions& opt);

@@ -599,25 +599,10 @@ void create_layout(storage::H5File& f, const TuneSpec& spec, const std::string& 
 TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   const auto t0 = Clock::now();
   TuneSummary sum;
-  const std::string part = in_progress_path(opt.output);
-  const bool final_exists = fs::exists(opt.output), part_exists = fs::exists(part);
-  if (opt.resume && opt.overwrite)
-    throw InputError(InputProblem{{opt.output, 0, 0}, "", "", "--resume and --overwrite exclude each other"});
-  if (!opt.resume && !opt.overwrite && final_exists)
-    throw InputError(InputProblem{{opt.output, 0, 0}, "", "", "output file exists; pass --overwrite to replace it or --resume to continue it"});
-  if (!opt.resume && !opt.overwrite && part_exists)
-    throw InputError(InputProblem{{part, 0, 0}, "", "",
-                                  "an interrupted tuning of this output exists; pass --resume to continue it or --overwrite to start over"});
+  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "tuning");
   const std::string resolved = emit_tune_resolved(spec);
-  std::string path = part;
-  bool fresh = true;
-  if (opt.resume && (part_exists || final_exists)) {
-    path = part_exists ? part : opt.output;
-    fresh = false;
-  } else if (opt.overwrite) {
-    std::error_code ec;
-    fs::remove(part, ec);
-  }
+  std::string path = out.path;
+  const bool fresh = out.fresh;
 
   storage::H5File f = fresh ? storage::H5File::create(path, true) : storage::H5File::open_rw(path);
   if (fresh) create_layout(f, spec, resolved);
