@@ -9,7 +9,7 @@
 
 #include "campaign/output_file.h"
 #include "campaign/replay.h"
-#include "campaign/runner.h"
+#include "campaign/result_file.h"
 #include "storage/row_array.h"
 #include "storage/trial_table.h"
 
@@ -21,7 +21,7 @@ using Clock = std::chrono::steady_clock;
 
 struct ShardInfo {
   std::string path;
-  std::string resolved;
+  std::string fingerprint;
   std::int64_t seed = 0, index = 0, count = 0, n_trials = 0;
   bool complete_attr = false;
   std::int64_t own_total = 0, own_done = 0, foreign_done = 0;
@@ -44,7 +44,11 @@ std::optional<ShardInfo> inspect(const std::string& path, std::vector<InputProbl
       problems.push_back(problem(path, "not a campaign result file (written by uamc run --shard I/N)"));
       return std::nullopt;
     }
-    s.resolved = f.read_string("/campaign_resolved");
+    if (!f.has("/record_fingerprint")) {
+      problems.push_back(problem(path, "has no record fingerprint (written by an older uamc): re-run the shard"));
+      return std::nullopt;
+    }
+    s.fingerprint = f.read_string("/record_fingerprint");
     s.seed = f.get_attr_int64("/", "seed");
     s.index = f.get_attr_int64("/", "shard_index");
     s.count = f.get_attr_int64("/", "shard_count");
@@ -98,9 +102,13 @@ MergeSummary merge_shards(const MergeOptions& opt) {
     if (s.seed != ref.seed)
       problems.push_back(problem(s.path, "seed " + std::to_string(s.seed) + " differs from " + ref.path + "'s seed " +
                                              std::to_string(ref.seed) + ": shards of different seeds cannot be merged"));
-    else if (s.resolved != ref.resolved)
-      problems.push_back(problem(s.path, "written by a different campaign than " + ref.path +
-                                             " (their stored resolved campaigns differ): shards of different campaigns cannot be merged"));
+    else if (const auto d = fingerprint_differences(ref.fingerprint, ref.path, s.fingerprint, s.path); !d.empty()) {
+      std::string list;
+      for (std::size_t i = 0; i < std::min<std::size_t>(d.size(), 10); ++i) list += "\n  " + d[i];
+      if (d.size() > 10) list += "\n  ... and " + std::to_string(d.size() - 10) + " more";
+      problems.push_back(problem(s.path, "its records were computed with other settings than " + ref.path + "'s (" +
+                                             std::to_string(d.size()) + " differ): shards of different campaigns cannot be merged:" + list));
+    }
     else if (s.count != N)
       problems.push_back(problem(s.path, "is shard " + shard_name(s.index, s.count) + " but " + ref.path + " is shard " +
                                              shard_name(ref.index, N) + ": shards of different splits cannot be merged"));
@@ -143,13 +151,11 @@ MergeSummary merge_shards(const MergeOptions& opt) {
 
   // ---- the campaign, as stored (and as a resumed run checks it)
   const Campaign c = campaign_from_results(ref.path);
-  if (emit_campaign_resolved(c) != ref.resolved)
-    throw InputError(problem(ref.path, "its stored campaign does not resolve to its stored resolved campaign with this "
+  if (record_fingerprint(c) != ref.fingerprint)
+    throw InputError(problem(ref.path, "its stored campaign does not resolve to its stored record fingerprint with this "
                                        "version of uamc; re-run the shards with one version"));
 
   AtomicOutput out(opt.output, opt.overwrite);
-  install_interrupt_handlers();
-  std::atomic<bool>& stop = interrupt_flag();
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   double wall_shards = 0, write_shards = 0;
   std::int64_t max_threads = 0, ranks = 0;
@@ -199,7 +205,7 @@ MergeSummary merge_shards(const MergeOptions& opt) {
       sum.failures += std::count_if(oc.begin(), oc.end(), [](std::int32_t o) { return o != 0; });
     }
 
-    if (!replay_worst_k(f, c, threads, &stop)) {
+    if (!replay_worst_k(f, c, threads, opt.cancel)) {
       sum.interrupted = true;
       return sum;  // AtomicOutput removes the temporary file
     }

@@ -4,7 +4,8 @@
 //
 // Refuses (InputError, naming the files, nothing written):
 //   * inputs that are not campaign result files;
-//   * shards of different campaigns (stored resolved campaign texts differ) or seeds;
+//   * shards of different campaigns or seeds (their record fingerprints differ, result_file.h:
+//     the differing keys are named, e.g. scenario.run.duration);
 //   * shards of different splits (shard_count differs);
 //   * overlapping shards (the same shard index twice);
 //   * missing shards (names the missing indices);
@@ -13,9 +14,10 @@
 // The merged file is a complete, unsharded campaign file (shard 0/1, complete = 1): trial
 // rows copied from the shards, every_nth time series rows copied from the shard that ran
 // each trial, the worst_k rows replayed after merging exactly as an unsharded run does
-// (replay_worst_k, runner.h). Written under a temporary name and renamed when complete.
+// (replay_worst_k, result_file.h). Written under a temporary name and renamed when complete.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,6 +29,8 @@ struct MergeOptions {
   std::string output;
   bool overwrite = false;
   int threads = 0;  // for the worst_k replay; 0 = OpenMP default
+  /// When it becomes true during the worst_k replay, nothing is written (nullptr: never).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct MergeSummary {

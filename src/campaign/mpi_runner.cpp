@@ -684,8 +684,7 @@ void run_distributed(const Campaign& c, const RunOptions& opt, const std::functi
     return;
   }
   if (mpi_rank() != 0) {
-    install_interrupt_handlers();
-    serve_distributed([&](const std::string&) { return DistributedJob{&c, {}}; }, opt.threads, &interrupt_flag());
+    serve_distributed([&](const std::string&) { return DistributedJob{&c, {}}; }, opt.threads, opt.cancel);
     return;
   }
   struct End {

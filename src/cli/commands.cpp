@@ -148,6 +148,8 @@ void add_run(CLI::App& app) {
     opt.threads = o->threads.empty() ? 0 : static_cast<int>(option_integer("--threads", o->threads, 0, kMaxThreads));
     opt.progress = !o->quiet && is_root_process();
     if (!o->shard.empty()) opt.shard = parse_shard(o->shard);
+    install_interrupt_handlers();
+    opt.cancel = &interrupt_flag();
     RunSummary s;
     SequentialSummary seq;
     if (rule.until.empty()) {
@@ -164,6 +166,10 @@ void add_run(CLI::App& app) {
       s = seq.run;
     }
     if (!is_root_process()) return 0;
+    if (s.already_complete) {
+      std::cout << s.final_path << " is complete (" << s.done << " trials, " << s.failures << " failed): nothing to do\n";
+      return 0;
+    }
     if (!rule.until.empty() && s.complete) {
       std::cout << (seq.met ? "stopped at " : "reached the maximum, ") << seq.stopped_at << " trials"
                 << (seq.met ? " (every --until requirement met)" : " without meeting every --until requirement") << '\n';
@@ -236,6 +242,8 @@ void add_merge(CLI::App& app) {
     opt.output = o->out;
     opt.overwrite = o->overwrite;
     opt.threads = o->threads;
+    install_interrupt_handlers();
+    opt.cancel = &interrupt_flag();
     const MergeSummary s = merge_shards(opt);
     if (s.interrupted) {
       std::cerr << "uamc: interrupted; nothing written\n";

@@ -1,9 +1,11 @@
 // uamc: robustness campaigns and gain tuning for an aerial manipulator's adaptive
 // backstepping controller. Subcommands are implemented in cmd_*.cpp.
 //
-// Exit codes: 0 success; 1 a requirement missed (`check`) or a runtime failure;
-// 2 bad input (file, line, column, key, value and expectation printed; no output written);
-// 130 interrupted by SIGINT/SIGTERM (the message says how to resume).
+// Exit codes: 0 success; 1 a requirement missed (`check`) or a runtime failure (a full
+// disk, an unreadable or damaged file, an output another process is writing); 2 bad input
+// only (file, line, column, key, value and expectation printed; no output written); 130
+// interrupted by SIGINT/SIGTERM (the message says how to resume). Errors are one line;
+// --verbose adds HDF5's whole error stack.
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -23,6 +25,9 @@ int main(int argc, char** argv) {
   CLI::App app{"uamc: how robust is this aerial manipulator controller, and which gains make it better?"};
   app.set_version_flag("--version", std::string(uamc::kVersion) + " (" + uamc::kGitRevision + ")");
   app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "on errors, print the whole HDF5 error stack");
+  app.fallthrough();  // --verbose after the subcommand too
   uamc::cli::register_commands(app);
   try {
     app.parse(argc, argv);
@@ -44,8 +49,9 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << '\n';
     return 2;
   } catch (const uamc::storage::StorageError& e) {
-    std::cerr << "uamc: " << e.what() << '\n';
-    return 2;
+    std::cerr << "uamc: error: " << e.what() << '\n';
+    if (verbose && !e.chain().empty()) std::cerr << "HDF5 error stack:\n" << e.chain();
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "uamc: error: " << e.what() << '\n';
     return 1;

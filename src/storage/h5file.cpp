@@ -10,11 +10,12 @@ namespace uamc::storage {
 
 using namespace detail;
 
-StorageError::StorageError(const std::string& message, std::string file, std::string object)
+StorageError::StorageError(const std::string& message, std::string file, std::string object, std::string chain)
     : std::runtime_error((file.empty() ? std::string() : file + ": ") +
                          (object.empty() ? std::string() : "'" + object + "': ") + message),
       file_(std::move(file)),
-      object_(std::move(object)) {}
+      object_(std::move(object)),
+      chain_(std::move(chain)) {}
 
 namespace {
 
@@ -73,7 +74,22 @@ void set_numeric_attr(hid_t file, const std::string& file_name, const std::strin
   Hid obj = open_object(file, p, file_name);
   const htri_t e = H5Aexists(obj.get(), name.c_str());
   if (e < 0) fail("cannot look up attribute '" + name + "'", file_name, p);
-  if (e > 0) check(H5Adelete(obj.get(), name.c_str()), "cannot replace attribute", file_name, p);
+  if (e > 0) {
+    // Same type and shape: overwrite the value in place. The object header keeps its size,
+    // so nothing is allocated in the file (a full disk cannot fail the next flush).
+    Hid old = checked(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose, ("cannot open attribute '" + name + "'").c_str(),
+                      file_name, p);
+    Hid type = checked(H5Aget_type(old.get()), H5Tclose, "cannot read attribute type", file_name, p);
+    Hid space = checked(H5Aget_space(old.get()), H5Sclose, "cannot read attribute shape", file_name, p);
+    const bool old_scalar = H5Sget_simple_extent_type(space.get()) == H5S_SCALAR;
+    if (H5Tequal(type.get(), file_type<T>()) > 0 && old_scalar == scalar &&
+        H5Sget_simple_extent_npoints(space.get()) == static_cast<hssize_t>(n) && n > 0) {
+      check(H5Awrite(old.get(), mem_type<T>(), values), "cannot write attribute", file_name, p);
+      return;
+    }
+    old.reset();
+    check(H5Adelete(obj.get(), name.c_str()), "cannot replace attribute", file_name, p);
+  }
   const hsize_t dim = n;
   Hid space = scalar ? checked(H5Screate(H5S_SCALAR), H5Sclose, "cannot create dataspace", file_name, p)
                      : checked(H5Screate_simple(1, &dim, nullptr), H5Sclose, "cannot create dataspace", file_name, p);
@@ -405,6 +421,17 @@ UAMC_STORAGE_INSTANTIATE(std::int64_t)
 UAMC_STORAGE_INSTANTIATE(std::int32_t)
 UAMC_STORAGE_INSTANTIATE(std::int8_t)
 #undef UAMC_STORAGE_INSTANTIATE
+
+void H5File::overwrite_array(const std::string& dataset_path, const std::vector<std::int64_t>& data) {
+  const std::string p = normalize(dataset_path, path_);
+  Hid dset = open_dataset(id_, p, path_);
+  std::size_t n = 1;
+  for (auto d : extent(dset.get(), path_, p)) n *= d;
+  if (n != data.size())
+    throw StorageError("has " + std::to_string(n) + " elements, not " + std::to_string(data.size()), path_, p);
+  if (n > 0)
+    check(H5Dwrite(dset.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "cannot write dataset", path_, p);
+}
 
 Dims H5File::dims(const std::string& dataset_path) const {
   const std::string p = normalize(dataset_path, path_);

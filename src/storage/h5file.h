@@ -10,8 +10,8 @@
 // creates tracks link creation order, so `list()` returns children in the order they were
 // written; no object carries modification times, so the same content gives the same bytes.
 //
-// Errors: every failure throws StorageError with the file path, the object path and the
-// HDF5 error-stack text. HDF5's own printing to stderr is switched off (per thread).
+// Errors: every failure throws StorageError with the file path, the object path, the
+// operation and its cause on one line, and the HDF5 error stack apart (StorageError::chain). HDF5's own printing to stderr is switched off (per thread).
 //
 // Threads: the HDF5 build is thread-safe (one global lock), but these objects are not:
 // use one object from one thread at a time.
@@ -26,15 +26,20 @@
 
 namespace uamc::storage {
 
+/// what(): one line, "FILE: 'OBJECT': OPERATION: CAUSE" (the cause: the operating system's
+/// message such as "No space left on device" when HDF5 quotes one, else the innermost HDF5
+/// frame). chain(): HDF5's whole error stack, one frame per line (`uamc --verbose`).
 class StorageError : public std::runtime_error {
  public:
-  StorageError(const std::string& message, std::string file, std::string object = {});
+  StorageError(const std::string& message, std::string file, std::string object = {}, std::string chain = {});
   const std::string& file() const { return file_; }      // file path ("" if unknown)
   const std::string& object() const { return object_; }  // object path in the file ("" if none)
+  const std::string& chain() const { return chain_; }    // HDF5 error stack ("" if none)
 
  private:
   std::string file_;
   std::string object_;
+  std::string chain_;
 };
 
 /// Shape of a dataset; empty = scalar.
@@ -106,6 +111,9 @@ class H5File {
   void remove(const std::string& obj_path);
 
   // ---- attributes (on groups, datasets or the root "/"); set_* replaces an existing one.
+  // A numeric attribute of the same type and shape is overwritten in place (nothing is
+  // allocated in the file: create such attributes early when a full disk must not fail
+  // later updates).
   // Integer attributes are written with the width of the argument type: pass int8_t{1}
   // for an int8 flag, std::int64_t for int64.
   void set_attr(const std::string& obj_path, const std::string& name, const std::string& value);
@@ -155,6 +163,10 @@ class H5File {
   Array<std::int64_t> read_array_int64(const std::string& p) const { return read_array<std::int64_t>(p); }
   Array<std::int32_t> read_array_int32(const std::string& p) const { return read_array<std::int32_t>(p); }
   Array<std::int8_t> read_array_int8(const std::string& p) const { return read_array<std::int8_t>(p); }
+
+  /// Overwrites every element of an existing numeric dataset of the same element count (in
+  /// place: no allocation in the file).
+  void overwrite_array(const std::string& dataset_path, const std::vector<std::int64_t>& data);
 
   Dims dims(const std::string& dataset_path) const;
   /// unit/description/frame/components of a dataset ("" for those absent).

@@ -19,29 +19,37 @@ void init_thread() {
 
 namespace {
 
-herr_t collect_error(unsigned n, const H5E_error2_t* err, void* client) {
-  auto* out = static_cast<std::string*>(client);
-  if (n >= 8) return 0;  // the first frames say enough
-  if (!out->empty()) out->append("; ");
-  out->append(err->func_name ? err->func_name : "?");
-  out->append(": ");
-  out->append(err->desc ? err->desc : "");
+struct Chain {
+  std::string text;      // every frame, one per line (for --verbose)
+  std::string os_error;  // the operating system's message, when a frame quotes one
+  std::string innermost; // the description of the innermost frame
+};
+
+herr_t collect_error(unsigned, const H5E_error2_t* err, void* client) {
+  auto* out = static_cast<Chain*>(client);
+  const std::string desc = err->desc ? err->desc : "";
   char minor[128] = {0};
-  if (H5Eget_msg(err->min_num, nullptr, minor, sizeof minor) > 0) {
-    out->append(" (");
-    out->append(minor);
-    out->append(")");
+  const bool has_minor = H5Eget_msg(err->min_num, nullptr, minor, sizeof minor) > 0;
+  out->text += std::string("  ") + (err->func_name ? err->func_name : "?") + "(): " + desc +
+               (has_minor ? std::string(" (") + minor + ")" : std::string()) + "\n";
+  // HDF5's file drivers quote strerror: "..., errno = 28, error message = 'No space left on device', ...".
+  const std::size_t m = desc.find("error message = '");
+  if (m != std::string::npos && out->os_error.empty()) {
+    const std::size_t b = m + 17, e = desc.find('\'', b);
+    out->os_error = desc.substr(b, e == std::string::npos ? std::string::npos : e - b);
   }
+  out->innermost = desc.empty() && has_minor ? std::string(minor) : desc;
   return 0;
 }
 
 }  // namespace
 
 void fail(const std::string& what, const std::string& file, const std::string& object) {
-  std::string stack;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &stack);
+  Chain chain;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &chain);
   H5Eclear2(H5E_DEFAULT);
-  throw StorageError(stack.empty() ? what : what + ": " + stack, file, object);
+  const std::string& cause = chain.os_error.empty() ? chain.innermost : chain.os_error;
+  throw StorageError(cause.empty() ? what : what + ": " + cause, file, object, chain.text);
 }
 
 Hid checked(hid_t id, Hid::Closer closer, const char* what, const std::string& file,

@@ -9,6 +9,8 @@ uamc_add_test(test_subset_simulation SOURCES test_subset_simulation.cpp LIBS uam
 
 uamc_add_test(test_merge SOURCES test_merge.cpp LIBS uamc_campaign)
 
+uamc_add_test(test_integrity SOURCES test_integrity.cpp LIBS uamc_campaign)
+
 # Bit-identity of the adaptive law's records (data/adaptive_records.txt, written by this test).
 uamc_add_test(test_adaptive_records SOURCES test_adaptive_records.cpp LIBS uamc_campaign)
 

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
       o.output = argv[3];
       o.threads = 1;
       o.progress = false;
+      o.cancel = &uamc::interrupt_flag();
       o.on_flush = [](std::int64_t) { uamc::interrupt_flag().store(true); };
       const uamc::RunSummary s = uamc::run_campaign(c, o);
       std::printf("partial: %lld of %lld trials in %s\n", static_cast<long long>(s.done), static_cast<long long>(s.total),

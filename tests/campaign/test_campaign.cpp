@@ -22,6 +22,7 @@ RunSummary run_to(const Campaign& c, const std::string& out, int threads, bool r
                   std::function<void(std::int64_t)> hook = {}) {
   RunOptions o;
   o.output = out;
+  o.cancel = &interrupt_flag();  // the tests interrupt through the process flag, as the CLI does
   o.threads = threads;
   o.resume = resume;
   o.progress = false;

@@ -33,6 +33,7 @@ RunSummary run_to(const Campaign& c, const std::string& out, int threads, Shard 
                   std::function<void(std::int64_t)> hook = {}) {
   RunOptions o;
   o.output = out;
+  o.cancel = &interrupt_flag();  // the tests interrupt through the process flag, as the CLI does
   o.threads = threads;
   o.shard = shard;
   o.resume = resume;

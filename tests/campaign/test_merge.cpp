@@ -20,6 +20,7 @@ RunSummary run_shard(const Campaign& c, const std::string& out, Shard shard, int
                      std::function<void(std::int64_t)> hook = {}) {
   RunOptions o;
   o.output = out;
+  o.cancel = &interrupt_flag();  // the tests interrupt through the process flag, as the CLI does
   o.threads = threads;
   o.shard = shard;
   o.resume = resume;

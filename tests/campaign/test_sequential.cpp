@@ -104,6 +104,7 @@ namespace {
 RunOptions options(const std::string& out, int threads) {
   RunOptions o;
   o.output = out;
+  o.cancel = &interrupt_flag();  // the tests interrupt through the process flag, as the CLI does
   o.threads = threads;
   o.progress = false;
   return o;

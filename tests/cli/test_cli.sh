@@ -83,4 +83,26 @@ expect 2 "worst refuses an unknown metric" -- "$UAMC" worst "$T/wc.yaml" -o "$T/
 has "did you mean"
 no_file "$T/w2.yaml" "no output for a bad metric"
 
+# Exit codes of runtime failures (1, never the bad-input 2) and one-line HDF5 errors.
+printf 'not an HDF5 file\n' > "$T/junk.h5"
+expect 1 "an unreadable result file exits 1" -- "$UAMC" check "$T/junk.h5" --require 'trials == 4'
+has "junk.h5"
+[ "$(wc -l < "$T/err.txt")" = 1 ] && echo "ok: one-line error" || { echo "FAIL: error is not one line"; cat "$T/err.txt"; fail=1; }
+expect 1 "--verbose adds the HDF5 error stack" -- "$UAMC" check "$T/junk.h5" --require 'trials == 4' --verbose
+has "HDF5 error stack"
+if command -v flock > /dev/null; then
+  flock "$T/busy.h5.lock" sleep 30 &
+  holder=$!
+  sleep 0.5
+  expect 1 "an output another process is writing is refused, even with --overwrite" -- \
+    "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/busy.h5" --trials 2 -q --overwrite
+  has "another uamc process"
+  no_file "$T/busy.h5.part" "no in-progress file for a refused writer"
+  kill $holder 2> /dev/null; wait $holder 2> /dev/null
+else
+  echo "skipped: lock conflict (no flock(1) on this machine)"
+fi
+expect 0 "--resume of a complete file" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/ci.h5" --trials 4 -q --resume
+grep -q "nothing to do" "$T/out.txt" && echo "ok: nothing to do" || { echo "FAIL: resume of a complete file"; cat "$T/out.txt"; fail=1; }
+
 exit $fail

@@ -1,0 +1,75 @@
+// The trial engine: runs jobs of a campaign in parallel (OpenMP, dynamic schedule, one
+// TrialWorker per thread) and hands each result on in completion order. It knows nothing of
+// files, signals or progress: callers give it a sink for the records and a cancel flag
+// (runner.h writes records to a result file; the tuner scores them; mpi_runner.h
+// distributes the same contract over MPI ranks).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "campaign/campaign.h"
+#include "sim/trial.h"
+
+namespace uamc {
+
+/// Which trials a process runs: index % count == index_of_shard.
+struct Shard {
+  std::int64_t index = 0;
+  std::int64_t count = 1;
+  bool contains(std::int64_t trial) const { return trial % count == index; }
+};
+
+/// One job's result as the engine hands it on (in completion order). The engine's unit is
+/// the job (Campaign::n_jobs): trial `c.job_trial(index)` flown by controller
+/// `c.job_controller(index)`; for a single-controller campaign the job is the trial.
+struct TrialRecord {
+  std::int64_t index = 0;  // job index
+  TrialResult result;
+  std::vector<double> params;
+  std::vector<double> series;  // selected time series (S x width), empty if not selected
+};
+using RecordSink = std::function<void(TrialRecord&&)>;
+
+/// Runs jobs [given indices] of a campaign and hands each result to `sink` (called under a
+/// lock, in completion order). `run_trials` below is the single-process one; the MPI engine
+/// (mpi_runner.h) provides a distributed one with the same contract.
+using TrialExecutor = std::function<void(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
+                                         const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
+                                         const std::atomic<bool>* cancel)>;
+
+/// Time grid and row width of the selected series of a campaign.
+struct SeriesLayout {
+  std::vector<double> t;
+  std::vector<int> offsets, widths;  // per selected signal: column in a full trace row, width
+  int row_width = 0;                 // sum of widths
+};
+SeriesLayout series_layout(const Campaign& c);
+
+/// Runs jobs [given indices] of a campaign in parallel and hands each result to `sink`
+/// (called under a lock, in completion order). Shared by run, tune and replay.
+/// `series_for(j)` tells whether job j records its selected time series. A job in flight
+/// when `cancel` becomes true is abandoned (no record).
+void run_trials(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
+                const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
+                const std::atomic<bool>* cancel, const std::function<void(Scenario&)>& modify = {});
+
+/// One thread's trial engine, as run_trials uses it (and the MPI engine's ranks): builds
+/// job `index`'s scenario (its trial, its controller), runs it (with the selected series
+/// when `series`), fills `rec`. Returns false when the trial was cancelled (not a result).
+class TrialWorker {
+ public:
+  explicit TrialWorker(const Campaign& c);
+  bool run(std::int64_t index, bool series, const std::function<void(Scenario&)>& modify,
+           const std::atomic<bool>* cancel, TrialRecord& rec);
+
+ private:
+  const Campaign& c_;
+  SeriesLayout L_;
+  TrialFactory factory_;
+  TrialRunner runner_;
+};
+
+}  // namespace uamc

@@ -1,0 +1,272 @@
+#include "campaign/result_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+
+#include "campaign/output_file.h"
+#include "common/error.h"
+#include "config/scenario_yaml.h"
+
+namespace uamc {
+
+namespace {
+
+/// Flattens a YAML tree into "prefix.key: value" lines (sequences of scalars stay one value).
+void flatten(const YAML::Node& n, const std::string& prefix, std::map<std::string, std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) flatten(kv.second, prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar(), out);
+    return;
+  }
+  if (n.IsSequence()) {
+    bool scalars = true;
+    for (const auto& e : n) scalars = scalars && e.IsScalar();
+    if (scalars) {
+      YAML::Emitter e;
+      e << YAML::Flow << n;
+      out[prefix] = e.c_str();
+      return;
+    }
+    for (std::size_t i = 0; i < n.size(); ++i) flatten(n[i], prefix + "[" + std::to_string(i) + "]", out);
+    return;
+  }
+  out[prefix] = n.IsNull() ? std::string("null") : n.Scalar();
+}
+
+std::map<std::string, std::string> parse_fingerprint(const std::string& text) {
+  std::map<std::string, std::string> m;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const std::size_t j = std::min(text.find('\n', i), text.size());
+    const std::string line = text.substr(i, j - i);
+    const std::size_t colon = line.find(": ");
+    if (colon != std::string::npos) m[line.substr(0, colon)] = line.substr(colon + 2);
+    i = j + 1;
+  }
+  return m;
+}
+
+}  // namespace
+
+std::string record_fingerprint(const Campaign& c) {
+  std::map<std::string, std::string> m;
+  flatten(YAML::Load(emit_campaign_resolved(c)), "", m);
+  m.erase("name");
+  m.erase("scenario");  // the path; its content is below
+  flatten(YAML::Load(emit_scenario(c.base)), "scenario", m);
+  m.erase("scenario.name");
+  m["record_version"] = std::to_string(kRecordVersion);
+  m["sampling_algorithm_version"] = std::to_string(kSamplingAlgorithmVersion);
+  std::string out;
+  for (const auto& [k, v] : m) out += k + ": " + v + "\n";
+  return out;
+}
+
+std::vector<std::string> fingerprint_differences(const std::string& a, const std::string& a_name, const std::string& b,
+                                                 const std::string& b_name) {
+  const auto ma = parse_fingerprint(a), mb = parse_fingerprint(b);
+  std::map<std::string, std::pair<std::string, std::string>> diff;
+  for (const auto& [k, v] : ma)
+    if (const auto it = mb.find(k); it == mb.end() || it->second != v) diff[k] = {v, it == mb.end() ? "(absent)" : it->second};
+  for (const auto& [k, v] : mb)
+    if (!ma.count(k)) diff[k] = {"(absent)", v};
+  std::vector<std::string> out;
+  for (const auto& [k, ab] : diff) out.push_back(k + ": " + ab.first + " in " + a_name + ", " + ab.second + " in " + b_name);
+  return out;
+}
+
+void require_same_records(const storage::H5File& f, const Campaign& c, const std::string& action) {
+  if (!f.has("/record_fingerprint"))
+    throw InputError(InputProblem{{f.path(), 0, 0}, "", "",
+                                  action + ": the file has no record fingerprint (written by an older uamc); start over with --overwrite"});
+  const auto d = fingerprint_differences(f.read_string("/record_fingerprint"), "the file", record_fingerprint(c), "this campaign");
+  if (d.empty()) return;
+  std::string list;
+  const std::size_t shown = std::min<std::size_t>(d.size(), 10);
+  for (std::size_t i = 0; i < shown; ++i) list += "\n  " + d[i];
+  if (d.size() > shown) list += "\n  ... and " + std::to_string(d.size() - shown) + " more";
+  throw InputError(InputProblem{{f.path(), 0, 0}, "", "",
+                                action + ": the file's records were computed with other settings (" + std::to_string(d.size()) +
+                                    " differ):" + list});
+}
+
+storage::TrialTableSpec trial_table_spec(const Campaign& c) {
+  storage::TrialTableSpec spec;
+  spec.n_rows = c.n_trials;
+  for (const auto& p : c.param_names())
+    spec.params.push_back({p, {unit_of_path(p).value_or("1"), "dispersed scenario parameter " + p, "", ""}});
+  for (const auto& m : kMetricDefs) spec.metrics.push_back({m.name, {m.unit, m.description, "", ""}});
+  spec.outcome_names.assign(kOutcomeNames.begin(), kOutcomeNames.end());
+  spec.not_run_outcome = static_cast<std::int32_t>(Outcome::kNotRun);
+  return spec;
+}
+
+storage::TrialRow to_row(const Campaign& c, const TrialRecord& r) {
+  storage::TrialRow row;
+  row.index = c.job_trial(r.index);
+  row.outcome = static_cast<std::int32_t>(r.result.outcome.code);
+  row.failure_time = r.result.outcome.time;
+  row.params = r.params;
+  row.metrics.assign(r.result.metrics.values.begin(), r.result.metrics.values.end());
+  return row;
+}
+
+std::int64_t n_every_nth_rows(const Campaign& c) {
+  const std::int64_t n = c.timeseries.every_nth;
+  return n > 0 ? (c.n_trials + n - 1) / n : 0;
+}
+
+SeriesRows::SeriesRows(storage::H5File& f, const Campaign& c, std::int64_t controller) : L_(series_layout(c)) {
+  const std::string sg = c.timeseries_group(controller);
+  if (f.has(sg))
+    for (const auto& name : c.timeseries.signals) arrays_.push_back(storage::RowArray::open(f, sg + "/" + name));
+}
+
+void SeriesRows::write(std::int64_t row, const std::vector<double>& series) {
+  const std::size_t S = L_.t.size();
+  std::size_t col = 0;
+  for (std::size_t s = 0; s < arrays_.size(); ++s) {
+    const int w = L_.widths[s];
+    tmp_.resize(S * w);
+    for (std::size_t k = 0; k < S; ++k)
+      for (int j = 0; j < w; ++j) tmp_[k * w + j] = series[k * L_.row_width + col + j];
+    arrays_[s].write_row(static_cast<std::uint64_t>(row), tmp_.data());
+    col += w;
+  }
+}
+
+std::int64_t every_nth_row(const Campaign& c, std::int64_t trial) {
+  const std::int64_t n = c.timeseries.every_nth;
+  return n > 0 && trial % n == 0 ? trial / n : -1;
+}
+
+namespace {
+
+/// One controller's trial table and series arrays (the whole layout of a single-controller
+/// campaign's /trials and /timeseries).
+void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_t k, const SeriesLayout& L) {
+  const std::string tg = c.trials_group(k), sg = c.timeseries_group(k);
+  storage::TrialTable::create(f, tg, trial_table_spec(c));
+  const std::vector<std::string> dims = c.design_dim_names();
+  f.set_attr(tg, "design_dims", dims);
+  const std::int64_t K = n_every_nth_rows(c) + c.timeseries.worst_k;
+  if (K <= 0) return;
+  f.create_group(sg);
+  std::string sel;
+  if (c.timeseries.every_nth > 0) sel += "every_nth=" + std::to_string(c.timeseries.every_nth);
+  if (c.timeseries.worst_k > 0)
+    sel += (sel.empty() ? "" : "; ") + std::string("worst_k=") + std::to_string(c.timeseries.worst_k) + " by " + c.timeseries.worst_metric;
+  f.set_attr(sg, "selection", sel);
+  std::vector<std::int64_t> idx(K, -1);
+  for (std::int64_t r = 0; r < n_every_nth_rows(c); ++r) idx[r] = r * c.timeseries.every_nth;
+  f.write_array<std::int64_t>(sg + "/trial_index", idx, {"1", "trial of each row (-1: not yet known)", "", ""});
+  f.write_array<double>(sg + "/t", L.t, {"s", "time grid", "", ""});
+  const ControllerParams& cp = c.controllers.empty() ? c.base.controller : c.controllers[static_cast<std::size_t>(k)].base.controller;
+  const auto sigs = trace_signals(cp);
+  for (const auto& name : c.timeseries.signals)
+    for (const auto& s : sigs)
+      if (s.name == name) {
+        storage::Dims shape{static_cast<std::uint64_t>(L.t.size())};
+        if (s.width > 1) shape.push_back(static_cast<std::uint64_t>(s.width));
+        storage::RowArray::create(f, sg + "/" + name, static_cast<std::uint64_t>(K), shape,
+                                  {s.unit, s.description + " (NaN after a failure)", s.frame, s.components});
+      }
+}
+
+}  // namespace
+
+void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::string& format, const Shard& shard) {
+  const SeriesLayout L = series_layout(c);
+  write_file_header(f, format, command_line());
+  f.set_attr("/", "seed", static_cast<std::int64_t>(c.seed));
+  f.set_attr("/", "n_trials", static_cast<std::int64_t>(c.n_trials));
+  f.set_attr("/", "trials_setting", static_cast<std::int64_t>(c.design == CampaignDesign::kSaltelli ? c.n_base : c.n_trials));
+  f.set_attr("/", "design", design_name(c.design));
+  f.set_attr("/", "complete", std::int8_t{0});
+  f.set_attr("/", "sampling_algorithm_version", static_cast<std::int64_t>(kSamplingAlgorithmVersion));
+  f.set_attr("/", "shard_index", static_cast<std::int64_t>(shard.index));
+  f.set_attr("/", "shard_count", static_cast<std::int64_t>(shard.count));
+  // Updated when a run ends; created now so that those updates allocate nothing (a full
+  // disk cannot fail them).
+  f.set_attr("/", "wall_time_s", 0.0);
+  f.set_attr("/", "write_time_s", 0.0);
+  f.set_attr("/", "threads", std::int64_t{0});
+  f.set_attr("/", "ranks", std::int64_t{1});
+  f.write_string("/campaign_source", c.source, {"1", "the campaign file as given", "", ""});
+  f.write_string("/campaign_resolved", emit_campaign_resolved(c), {"1", "the resolved campaign", "", ""});
+  f.write_string("/campaign_file", c.file, {"1", "path of the campaign file as given", "", ""});
+  f.write_string("/scenario_source", c.scenario_source, {"1", "the base scenario file as given", "", ""});
+  f.write_string("/scenario_file", c.scenario_file, {"1", "path of the base scenario file", "", ""});
+  f.write_string("/base_scenario", emit_scenario(c.base), {"1", "the resolved base scenario", "", ""});
+  f.write_string("/record_fingerprint", record_fingerprint(c),
+                 {"1", "everything that determines the trial records, one key: value per line (resume and merge compare it)", "", ""});
+  if (c.design == CampaignDesign::kSaltelli) {
+    f.set_attr("/", "saltelli_n_base", static_cast<std::int64_t>(c.n_base));
+    f.set_attr("/", "saltelli_k", static_cast<std::int64_t>(c.n_dims));
+    f.set_attr("/", "saltelli_layout", std::string("sample-major: row s*(k+2) is A, s*(k+2)+1+j is AB_j, s*(k+2)+k+1 is B"));
+  }
+  if (c.controllers.empty()) {
+    create_controller_tables(f, c, 0, L);
+  } else {
+    std::vector<std::string> names;
+    for (const auto& e : c.controllers) names.push_back(e.name);
+    f.set_attr("/", "controllers", names);
+    f.create_group("/controllers");
+    for (std::int64_t k = 0; k < c.n_controllers(); ++k) {
+      const ControllerEntry& e = c.controllers[static_cast<std::size_t>(k)];
+      f.create_group("/controllers/" + e.name);
+      std::string set;
+      for (const auto& [path, value] : e.set) set += path + ": " + value + "\n";
+      f.write_string("/controllers/" + e.name + "/set", set, {"1", "the controller's scenario overrides (path: value)", "", ""});
+      f.write_string("/controllers/" + e.name + "/base_scenario", emit_scenario(e.base),
+                     {"1", "the resolved base scenario with the controller's overrides", "", ""});
+      create_controller_tables(f, c, k, L);
+    }
+  }
+  f.flush();
+}
+
+bool replay_worst_k(storage::H5File& f, const Campaign& c, int threads, const std::atomic<bool>* cancel,
+                    const TrialExecutor& executor) {
+  for (std::int64_t k = 0; k < c.n_controllers(); ++k)
+    if (!replay_worst_k_of(f, c, k, threads, cancel, executor)) return false;
+  return true;
+}
+
+bool replay_worst_k_of(storage::H5File& f, const Campaign& c, std::int64_t controller, int threads,
+                       const std::atomic<bool>* cancel, const TrialExecutor& executor) {
+  const std::string sg = c.timeseries_group(controller);
+  if (c.timeseries.worst_k <= 0 || !f.has(sg)) return true;
+  const storage::TrialTable table = storage::TrialTable::open(f, c.trials_group(controller));
+  SeriesRows series(f, c, controller);
+  // The k worst trials by the chosen metric (failed trials and NaN first), replayed.
+  const std::vector<double> m = table.read_metric(c.timeseries.worst_metric);
+  const std::vector<std::int32_t> oc = table.read_outcome();
+  std::vector<std::int64_t> order(c.n_trials);
+  std::iota(order.begin(), order.end(), 0);
+  auto badness = [&](std::int64_t i) { return oc[i] != 0 || std::isnan(m[i]) ? std::numeric_limits<double>::infinity() : m[i]; };
+  std::stable_sort(order.begin(), order.end(), [&](std::int64_t a, std::int64_t b) { return badness(a) > badness(b); });
+  order.resize(std::min<std::int64_t>(c.timeseries.worst_k, c.n_trials));
+  auto idx = f.read_array_int64(sg + "/trial_index");
+  const std::int64_t base_row = n_every_nth_rows(c);
+  std::vector<std::int64_t> rows_for(c.n_trials, -1);
+  for (std::size_t r = 0; r < order.size(); ++r) rows_for[order[r]] = base_row + static_cast<std::int64_t>(r);
+  std::vector<std::int64_t> jobs;
+  for (const std::int64_t t : order) jobs.push_back(c.job_of(t, controller));
+  std::size_t written = 0;
+  const auto all = [](std::int64_t) { return true; };
+  const RecordSink sink = [&](TrialRecord&& rec) {
+    series.write(rows_for[c.job_trial(rec.index)], rec.series);
+    ++written;
+  };
+  if (executor) executor(c, jobs, threads, all, sink, cancel);
+  else run_trials(c, jobs, threads, all, sink, cancel);
+  if (written != order.size()) return false;
+  for (std::size_t r = 0; r < order.size(); ++r) idx.data[base_row + r] = order[r];
+  f.overwrite_array(sg + "/trial_index", idx.data);  // in place: nothing allocated
+  return true;
+}
+
+}  // namespace uamc
