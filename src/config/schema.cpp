@@ -178,6 +178,10 @@ std::vector<Field> build_table() {
         "kg m²", "nominal plant inertia, frame B, when use_vehicle_inertia is false");
 
   // controller
+  b.add("controller.kind", UAMC_MEMBER(controller.kind), finite(), "",
+        "the law that flies the vehicle (docs/CONTROLLERS.md); backstepping = adaptive_backstepping "
+        "with lambda = k_df = k_dtau = gamma = 0",
+        {"adaptive_backstepping", "backstepping", "geometric", "geometric_integral"});
   b.add("controller.k1", UAMC_MEMBER(controller.k1), positive(), "1/s", "gain k1 (Table 3: 0.4)");
   b.add("controller.k2", UAMC_MEMBER(controller.k2), positive(), "1/s", "gain k2 (Table 3: 0.5)");
   b.add("controller.k3", UAMC_MEMBER(controller.k3), positive(), "1/s", "gain k3 (Table 3: 0.5)");
@@ -225,7 +229,29 @@ std::vector<Field> build_table() {
   b.add("controller.min_cos_tilt", UAMC_MEMBER(controller.min_cos_tilt),
         range(0, 1, true, true), "", "fail the trial when |cos φ| or |cos θ| falls below this");
   b.add("controller.min_thrust_term", UAMC_MEMBER(controller.min_thrust_term), positive(), "m/s²",
-        "fail the trial when â u falls below this");
+        "fail the trial when â u falls below this (geometric: when the commanded force per unit mass does)");
+  // controller.geometric (Lee, Leok and McClamroch 2010; integral terms: Goodarzi, Lee and Lee 2013)
+  b.add("controller.geometric.k_x", UAMC_MEMBER(controller.geometric.k_x), positive(), "N/m",
+        "position gain k_x (Lee et al.: 16 m, here scaled to m = 1/a_hat0 = 1.33 kg)");
+  b.add("controller.geometric.k_v", UAMC_MEMBER(controller.geometric.k_v), positive(), "N s/m",
+        "velocity gain k_v (Lee et al.: 5.6 m)");
+  b.add("controller.geometric.k_r", UAMC_MEMBER(controller.geometric.k_r), positive(), "N m",
+        "attitude gain k_R (Lee et al.: 8.81 for tr J = 0.3042, scaled to tr of j_v_hat0 = 0.066)");
+  b.add("controller.geometric.k_omega", UAMC_MEMBER(controller.geometric.k_omega), positive(), "N m s",
+        "angular velocity gain k_Omega (Lee et al.: 2.54, scaled as k_r)");
+  b.add("controller.geometric.e_x_max", UAMC_MEMBER(controller.geometric.e_x_max), positive(), "m",
+        "smooth saturation of the position error in A, e_x / sqrt(1 + |e_x|²/e_x_max²) "
+        "(bounds the desired acceleration and tilt; docs/CONTROLLERS.md)");
+  b.add("controller.geometric.k_i", UAMC_MEMBER(controller.geometric.k_i), non_negative(), "N/(m s)",
+        "geometric_integral: position integral gain (A gains -k_i sat(e_i))");
+  b.add("controller.geometric.c1", UAMC_MEMBER(controller.geometric.c1), non_negative(), "1/s",
+        "geometric_integral: de_i/dt = e_v + c1 e_x");
+  b.add("controller.geometric.sigma", UAMC_MEMBER(controller.geometric.sigma), positive(), "m",
+        "geometric_integral: saturation of e_i in A, where the integrator also stops (anti-windup)");
+  b.add("controller.geometric.k_ri", UAMC_MEMBER(controller.geometric.k_ri), non_negative(), "N m/s",
+        "geometric_integral: attitude integral gain (M gains -k_ri e_I)");
+  b.add("controller.geometric.c2", UAMC_MEMBER(controller.geometric.c2), non_negative(), "1/s",
+        "geometric_integral: de_I/dt = e_Omega + c2 e_R");
 
   // reference
   b.add("reference.kind", UAMC_MEMBER(reference.kind), finite(), "",

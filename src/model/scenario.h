@@ -113,7 +113,41 @@ enum class OmegaDotMode {
   kExact,                  // exact derivative with the true a, d_f (nominal plant only: an oracle)
 };
 
+/// Which law flies the vehicle (docs/CONTROLLERS.md). Persisted by name in scenario files
+/// and result files; never reorder (the schema lists the names in this order).
+enum class ControllerKind {
+  kAdaptiveBackstepping,  // the paper's law (42) with (24), (35) and ERRATA.md
+  kBackstepping,          // the same law with λ = k_df = k_dτ = Γ = 0: the non-adaptive baseline
+  kGeometric,             // Lee, Leok and McClamroch (2010), geometric tracking on SE(3)
+  kGeometricIntegral,     // its integral variant (Goodarzi, Lee and Lee 2013)
+};
+
+/// Geometric tracking control on SE(3) (Lee, Leok and McClamroch 2010) and its integral
+/// variant (Goodarzi, Lee and Lee 2013). The defaults are the paper's gains (k_x = 16 m,
+/// k_v = 5.6 m, k_R = 8.81, k_Ω = 2.54 for m = 4.34 kg, J = diag(0.0820, 0.0845, 0.1377))
+/// scaled to the model every law starts from here, m̂ = 1/a_hat0 = 1.33 kg and Ĵ from
+/// j_v_hat0 (trace ratio 0.0660/0.3042): the same natural frequencies and damping.
+struct GeometricParams {
+  double k_x = 16.0 * 1.33;                 // N/m
+  double k_v = 5.6 * 1.33;                  // N s/m
+  double k_r = 8.81 * 0.066 / 0.3042;       // N m/rad
+  double k_omega = 2.54 * 0.066 / 0.3042;   // N m s/rad
+  // Smooth saturation of the position error in A: e_x -> e_x / sqrt(1 + |e_x|²/e_x_max²)
+  // (bounded by e_x_max, the identity near zero); bounds the desired acceleration and tilt.
+  double e_x_max = 0.5;                     // m
+  // Integral variant: A gains −k_i sat_σ(e_i), ė_i = e_v + c1 e_x; M gains −k_ri e_I,
+  // ė_I = e_Ω + c2 e_R.
+  double k_i = 0.5 * 16.0 * 1.33;           // N/(m s)
+  double c1 = 1.0;                          // 1/s
+  double sigma = 2.0;                       // m s, saturation of e_i in A (anti-windup)
+  double k_ri = 0.5 * 8.81 * 0.066 / 0.3042;  // N m/(rad s)
+  double c2 = 1.0;                          // 1/s
+};
+
 struct ControllerParams {
+  ControllerKind kind = ControllerKind::kAdaptiveBackstepping;
+  GeometricParams geometric;
+
   // Table 3
   double k1 = 0.4, k2 = 0.5, k3 = 0.5, k4 = 7.0;
   double k_df = 1.0, lambda = 3.0, k_dtau = 5.0, k_psi = 1.0;

@@ -1,0 +1,129 @@
+// The named baselines (controller.kind) fly the closed loop: each converges on a set-point
+// and tracks the figure-8, on the nominal plant and in Bullet, when it is given the model
+// (the non-adaptive laws have nothing to remove a model error with); the integral variant of
+// the geometric law removes a constant disturbance and a mass error that the plain law keeps
+// as the offset its gains predict.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "capture_sink.h"
+#include "common/math.h"
+#include "config/scenario_yaml.h"
+#include "plant/nominal_plant.h"
+#include "sim/trial.h"
+
+using namespace uamc;
+using namespace uamc::testing;
+
+namespace {
+
+Scenario shipped(const std::string& name) {
+  return load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/" + name + ".yaml");
+}
+
+/// The law is given the true mass and inertia and there is no disturbance.
+Scenario with_model(Scenario sc, ControllerKind kind) {
+  sc.controller.kind = kind;
+  const TrueModelConstants c = nominal_constants(sc, false);
+  sc.controller.a_hat0 = c.a;
+  sc.controller.J_v_hat0 = inertia_to_Jv(c.J);
+  sc.disturbance = DisturbanceParams{};
+  return sc;
+}
+
+Scenario setpoint(Scenario sc) {
+  sc.reference.kind = ReferenceKind::kSetpoint;
+  sc.reference.setpoint.p = Vec3(0, 0, -1);
+  sc.reference.setpoint.yaw = 0.3;
+  sc.run.duration = 15;
+  return sc;
+}
+
+const char* name_of(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::kBackstepping: return "backstepping";
+    case ControllerKind::kGeometric: return "geometric";
+    case ControllerKind::kGeometricIntegral: return "geometric_integral";
+    default: return "adaptive_backstepping";
+  }
+}
+
+}  // namespace
+
+TEST_CASE("each baseline converges on a set-point, nominal plant and Bullet", "[sim][controllers]") {
+  const ControllerKind kind = GENERATE(ControllerKind::kBackstepping, ControllerKind::kGeometric,
+                                       ControllerKind::kGeometricIntegral);
+  const std::string plant = GENERATE(std::string("nominal_figure8"), std::string("fig4_figure8_fixed_arm"));
+  const Scenario sc = setpoint(with_model(shipped(plant), kind));
+  CaptureSink sink;
+  TrialRunner runner;
+  const TrialResult r = runner.run(sc, &sink);
+  INFO(name_of(kind) << " on " << plant << ": outcome " << outcome_name(r.outcome.code) << " " << r.outcome.reason
+                     << ", |p - p_d| at 5, 10, 15 s: " << sink.at("pos_err", 5) << ", " << sink.at("pos_err", 10)
+                     << ", " << sink.at("pos_err", 15) << " m, yaw error at 15 s " << sink.at("yaw_err", 15));
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  CHECK(sink.at("pos_err", 0) > 2.0);  // the start is 2.8 m away
+  CHECK(sink.at("pos_err", 15) < 0.02);
+  CHECK(std::abs(sink.at("yaw_err", 15)) < 0.02);
+  CHECK(sink.max_abs("pos_err", 12, 15) <= sink.max_abs("pos_err", 6, 9));
+}
+
+TEST_CASE("each baseline tracks the figure-8, nominal plant and Bullet", "[sim][controllers]") {
+  const ControllerKind kind = GENERATE(ControllerKind::kBackstepping, ControllerKind::kGeometric,
+                                       ControllerKind::kGeometricIntegral);
+  const std::string plant = GENERATE(std::string("nominal_figure8"), std::string("fig4_figure8_fixed_arm"));
+  Scenario sc = with_model(shipped(plant), kind);
+  sc.run.duration = 30;
+  CaptureSink sink;
+  TrialRunner runner;
+  const TrialResult r = runner.run(sc, &sink);
+  const double early = sink.max_abs("pos_err", 10, 20), late = sink.max_abs("pos_err", 20, 30);
+  INFO(name_of(kind) << " on " << plant << ": outcome " << outcome_name(r.outcome.code) << " " << r.outcome.reason
+                     << ", max |p - p_d| over 10-20 s " << early << " m, over 20-30 s " << late << " m");
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  CHECK(late < 0.1);
+  CHECK(late <= early * 1.2 + 1e-3);
+}
+
+TEST_CASE("the integral geometric law removes a constant disturbance and a mass error; the plain law keeps "
+          "the offset its gains predict",
+          "[sim][controllers]") {
+  Scenario sc = setpoint(shipped("nominal_figure8"));  // m = 1.9 kg, m̂ = 1/a_hat0 = 1.33 kg
+  sc.run.duration = 30;
+  sc.disturbance.force_W = Vec3(0.3, -0.2, 0.0);
+  const double m = 1.0 / nominal_constants(sc, false).a, m_hat = 1.0 / sc.controller.a_hat0;
+  // Plain law at rest: k_x s(e_x) = f_ext + (m − m̂) g e3 (thrust along e3, no velocity), with
+  // the saturation s(e) = e / sqrt(1 + |e|²/L²) inverted: |e| = |s| / sqrt(1 − |s|²/L²).
+  const Vec3 s_rest = (sc.disturbance.force_W + (m - m_hat) * kGravity * Vec3::UnitZ()) / sc.controller.geometric.k_x;
+  const double L = sc.controller.geometric.e_x_max;
+  const Vec3 predicted = s_rest / std::sqrt(1.0 - s_rest.squaredNorm() / (L * L));
+  TrialRunner runner;
+  CaptureSink plain, integral;
+  sc.controller.kind = ControllerKind::kGeometric;
+  REQUIRE(runner.run(sc, &plain).outcome.code == Outcome::kSuccess);
+  sc.controller.kind = ControllerKind::kGeometricIntegral;
+  REQUIRE(runner.run(sc, &integral).outcome.code == Outcome::kSuccess);
+  INFO("predicted offset " << predicted.norm() << " m; final error: geometric " << plain.at("pos_err", 30)
+                           << " m, geometric_integral " << integral.at("pos_err", 30) << " m");
+  CHECK(plain.at("pos_err", 30) == Approx(predicted.norm()).epsilon(0.02));
+  CHECK(integral.at("pos_err", 30) < 0.01 * predicted.norm());
+}
+
+TEST_CASE("controller.kind backstepping is the adaptive law with its adaptation gains zero, bit for bit",
+          "[sim][controllers]") {
+  Scenario sc = shipped("nominal_figure8");
+  sc.run.duration = 2;
+  Scenario zeroed = sc;
+  zeroed.controller.lambda = zeroed.controller.k_df = zeroed.controller.k_dtau = 0;
+  zeroed.controller.gamma.setZero();
+  sc.controller.kind = ControllerKind::kBackstepping;  // its own λ, k_df, k_dτ, Γ are ignored
+  TrialRunner runner;
+  const TrialResult a = runner.run(sc, nullptr), b = runner.run(zeroed, nullptr);
+  REQUIRE(a.outcome.code == Outcome::kSuccess);
+  CHECK(a.metrics.values == b.metrics.values);
+  // And it differs from the adaptive law (the gains matter).
+  sc.controller.kind = ControllerKind::kAdaptiveBackstepping;
+  const int rms = metric_index("rms_pos_err");
+  CHECK(runner.run(sc, nullptr).metrics[rms] != a.metrics[rms]);
+}
