@@ -359,7 +359,7 @@ def _load_campaign_timeseries(g) -> Optional[CampaignTimeseries]:
         ti = None
     signals, meta = {}, {}
     for name, ds in g.items():
-        if name in ("t", "trial_index") or not isinstance(ds, h5py.Dataset):
+        if name in ("t", "trial_index", "row_crc") or not isinstance(ds, h5py.Dataset):
             continue
         if ds.ndim >= 2 and ds.shape[1] == t.size:
             signals[name] = np.asarray(ds[()], dtype=float)

@@ -48,6 +48,7 @@ std::optional<ShardInfo> inspect(const std::string& path, std::vector<InputProbl
       problems.push_back(problem(path, "has no record fingerprint (written by an older uamc): re-run the shard"));
       return std::nullopt;
     }
+    verify_result_file(f);  // DamagedFile (exit 1) passes the catch below
     s.fingerprint = f.read_string("/record_fingerprint");
     s.seed = f.get_attr_int64("/", "seed");
     s.index = f.get_attr_int64("/", "shard_index");
@@ -183,15 +184,11 @@ MergeSummary merge_shards(const MergeOptions& opt) {
         if (!f.has(sg) || !src.has(sg)) continue;
         // every_nth rows of the trials this shard ran (the worst_k rows are replayed below).
         const Shard sh{s.index, N};
-        for (const auto& name : c.timeseries.signals) {
-          storage::RowArray dst = storage::RowArray::open(f, sg + "/" + name);
-          storage::RowArray ra = storage::RowArray::open(src, sg + "/" + name);
-          for (std::int64_t t = 0; t < c.n_trials; ++t) {
-            const std::int64_t row = every_nth_row(c, t);
-            if (row < 0 || !sh.contains(t)) continue;
-            const std::vector<double> v = ra.read_row(static_cast<std::uint64_t>(row));
-            dst.write_row(static_cast<std::uint64_t>(row), v.data());
-          }
+        SeriesRows dst(f, c, k);
+        const SeriesRows from(src, c, k);
+        for (std::int64_t t = 0; t < c.n_trials; ++t) {
+          const std::int64_t row = every_nth_row(c, t);
+          if (row >= 0 && sh.contains(t)) dst.copy_row(from, row);
         }
       }
       if (copied != s.own_total) throw InputError(problem(s.path, "its trial rows overlap another shard's"));

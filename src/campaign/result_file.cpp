@@ -9,6 +9,7 @@
 #include "campaign/output_file.h"
 #include "common/error.h"
 #include "config/scenario_yaml.h"
+#include "storage/checksum.h"
 
 namespace uamc {
 
@@ -118,28 +119,48 @@ std::int64_t n_every_nth_rows(const Campaign& c) {
   return n > 0 ? (c.n_trials + n - 1) / n : 0;
 }
 
+std::int64_t every_nth_row(const Campaign& c, std::int64_t trial) {
+  const std::int64_t n = c.timeseries.every_nth;
+  return n > 0 && trial % n == 0 ? trial / n : -1;
+}
+
 SeriesRows::SeriesRows(storage::H5File& f, const Campaign& c, std::int64_t controller) : L_(series_layout(c)) {
   const std::string sg = c.timeseries_group(controller);
-  if (f.has(sg))
-    for (const auto& name : c.timeseries.signals) arrays_.push_back(storage::RowArray::open(f, sg + "/" + name));
+  if (!f.has(sg)) return;
+  for (const auto& name : c.timeseries.signals) arrays_.push_back(storage::RowArray::open(f, sg + "/" + name));
+  if (f.has(sg + "/row_crc")) crc_.emplace(storage::RowArray::open(f, sg + "/row_crc"));
 }
 
 void SeriesRows::write(std::int64_t row, const std::vector<double>& series) {
   const std::size_t S = L_.t.size();
   std::size_t col = 0;
+  std::uint32_t crc = 0;
   for (std::size_t s = 0; s < arrays_.size(); ++s) {
     const int w = L_.widths[s];
     tmp_.resize(S * w);
     for (std::size_t k = 0; k < S; ++k)
       for (int j = 0; j < w; ++j) tmp_[k * w + j] = series[k * L_.row_width + col + j];
     arrays_[s].write_row(static_cast<std::uint64_t>(row), tmp_.data());
+    crc = storage::crc32(tmp_.data(), tmp_.size() * sizeof(double), crc);
     col += w;
   }
+  write_crc(row, crc);
 }
 
-std::int64_t every_nth_row(const Campaign& c, std::int64_t trial) {
-  const std::int64_t n = c.timeseries.every_nth;
-  return n > 0 && trial % n == 0 ? trial / n : -1;
+void SeriesRows::copy_row(const SeriesRows& src, std::int64_t row) {
+  std::uint32_t crc = 0;
+  for (std::size_t s = 0; s < arrays_.size(); ++s) {
+    const std::vector<double> v = src.arrays_.at(s).read_row(static_cast<std::uint64_t>(row));
+    arrays_[s].write_row(static_cast<std::uint64_t>(row), v.data());
+    crc = storage::crc32(v.data(), v.size() * sizeof(double), crc);
+  }
+  write_crc(row, crc);
+}
+
+void SeriesRows::write_crc(std::int64_t row, std::uint32_t crc) {
+  if (!crc_) return;
+  const double v = crc;  // exact: a CRC-32 is below 2^53
+  crc_->write_row(static_cast<std::uint64_t>(row), &v);
 }
 
 namespace {
@@ -173,6 +194,8 @@ void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_
         storage::RowArray::create(f, sg + "/" + name, static_cast<std::uint64_t>(K), shape,
                                   {s.unit, s.description + " (NaN after a failure)", s.frame, s.components});
       }
+  storage::RowArray::create(f, sg + "/row_crc", static_cast<std::uint64_t>(K), {1},
+                            {"1", "CRC-32 of each row's values of every signal, in signal order (checked on reading)", "", ""});
 }
 
 }  // namespace
@@ -267,6 +290,77 @@ bool replay_worst_k_of(storage::H5File& f, const Campaign& c, std::int64_t contr
   for (std::size_t r = 0; r < order.size(); ++r) idx.data[base_row + r] = order[r];
   f.overwrite_array(sg + "/trial_index", idx.data);  // in place: nothing allocated
   return true;
+}
+
+namespace {
+
+/// Up to 20 numbers of a list, then "... (N in all)".
+std::string list_of(const std::vector<std::int64_t>& v) {
+  std::string out;
+  for (std::size_t i = 0; i < std::min<std::size_t>(v.size(), 20); ++i) out += (i ? ", " : "") + std::to_string(v[i]);
+  if (v.size() > 20) out += ", ... (" + std::to_string(v.size()) + " in all)";
+  return out;
+}
+
+bool is_table(const storage::H5File& f, const std::string& g) { return f.has(g + "/status") && f.has(g + "/index"); }
+
+/// The damaged rows of a series group whose trials are done in the sibling trial table.
+void check_series(storage::H5File& f, const std::string& g, std::vector<std::string>& damage) {
+  const std::string parent = g.substr(0, g.rfind('/'));
+  const std::string tg = (parent.empty() ? std::string() : parent) + "/trials";
+  if (!is_table(f, tg) || !f.has(g + "/trial_index")) return;
+  const std::vector<std::uint8_t> status = storage::TrialTable::open(f, tg).status();
+  const auto ti = f.read_array_int64(g + "/trial_index").data;
+  std::vector<storage::RowArray> arrays;
+  for (const auto& name : f.list(g))
+    if (name != "t" && name != "trial_index" && name != "row_crc") arrays.push_back(storage::RowArray::open(f, g + "/" + name));
+  const storage::RowArray crc = storage::RowArray::open(f, g + "/row_crc");
+  std::vector<std::int64_t> bad;
+  for (std::size_t r = 0; r < ti.size(); ++r) {
+    const std::int64_t t = ti[r];
+    if (t < 0 || t >= static_cast<std::int64_t>(status.size()) || status[t] != 1) continue;  // not yet written
+    std::uint32_t c = 0;
+    for (const auto& a : arrays) {
+      const std::vector<double> v = a.read_row(r);
+      c = storage::crc32(v.data(), v.size() * sizeof(double), c);
+    }
+    if (crc.read_row(r)[0] != static_cast<double>(c)) bad.push_back(t);
+  }
+  if (!bad.empty()) damage.push_back("the time series of trial" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " in " + g);
+}
+
+void walk(storage::H5File& f, const std::string& g, std::vector<std::string>& damage) {
+  for (const auto& name : f.list(g)) {
+    const std::string p = (g == "/" ? "" : g) + "/" + name;
+    if (f.is_group(p)) {
+      if (is_table(f, p)) {
+        const auto bad = storage::TrialTable::open(f, p).damaged_rows();
+        if (!bad.empty()) damage.push_back("trial" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " of " + p);
+      } else if (f.has(p + "/row_crc")) {
+        check_series(f, p, damage);
+      } else {
+        walk(f, p, damage);
+      }
+    } else if (f.has_attr(p, "crc32")) {
+      try {
+        (void)f.read_string(p);
+      } catch (const storage::StorageError&) {
+        damage.push_back("the stored text " + p);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void verify_result_file(storage::H5File& f) {
+  std::vector<std::string> damage;
+  walk(f, "/", damage);
+  if (damage.empty()) return;
+  std::string list;
+  for (const auto& d : damage) list += (list.empty() ? "" : "; ") + d;
+  throw DamagedFile(f.path() + ": damaged records (their checksums do not match: the file was changed after uamc wrote it): " +
+                    list + ". Nothing was written; re-run the campaign (--overwrite) or the damaged shard");
 }
 
 }  // namespace uamc

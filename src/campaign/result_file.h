@@ -7,6 +7,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -66,13 +68,31 @@ class SeriesRows {
   SeriesRows(storage::H5File& f, const Campaign& c, std::int64_t controller);
   bool empty() const { return arrays_.empty(); }
   void write(std::int64_t row, const std::vector<double>& series);
-  void close() { arrays_.clear(); }  // releases the file
+  /// Copies row `row` of every signal from `src` (the same campaign's arrays in another file).
+  void copy_row(const SeriesRows& src, std::int64_t row);
+  void close() {  // releases the file
+    arrays_.clear();
+    crc_.reset();
+  }
 
  private:
+  void write_crc(std::int64_t row, std::uint32_t crc);
   SeriesLayout L_;
   std::vector<storage::RowArray> arrays_;
+  std::optional<storage::RowArray> crc_;  // row_crc: CRC-32 of each row (absent in older files)
   std::vector<double> tmp_;
 };
+
+/// A result file changed after uamc wrote it (exit code 1: not bad input).
+struct DamagedFile : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Checks every checksum of a result file (campaign, paired or tuning): the CRC-32 of each
+/// trial row marked done (and that its status is 0 or 1), of each stored text, and of each
+/// time-series row of a done trial. Throws DamagedFile naming every damaged trial, series
+/// row and text. Called on resume, merge, check and report.
+void verify_result_file(storage::H5File& f);
 
 /// Replays the worst_k trials of a complete, unsharded campaign file (the k worst by
 /// worst_metric, failed and NaN first, ties by index) into the time-series rows after the

@@ -23,8 +23,9 @@ void run_in_process(const Campaign& c, const std::vector<std::int64_t>& indices,
   run_trials(c, indices, threads, series_for, sink, cancel);
 }
 
-/// Refuses a file of other records or of another shard (resume).
-void require_resumable(const storage::H5File& f, const Campaign& c, const Shard& shard) {
+/// Refuses a damaged file, a file of other records or of another shard (resume).
+void require_resumable(storage::H5File& f, const Campaign& c, const Shard& shard) {
+  verify_result_file(f);
   require_same_records(f, c, "cannot resume");
   if (f.get_attr_int64("/", "shard_index") != shard.index || f.get_attr_int64("/", "shard_count") != shard.count)
     throw InputError(InputProblem{{f.path(), 0, 0}, "", "", "cannot resume: this file holds another shard"});

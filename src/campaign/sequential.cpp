@@ -78,15 +78,11 @@ bool write_prefix_file(const Campaign& c, const RunOptions& opt, const std::stri
       dt.write_rows(rows);
     }
     if (f.has("/timeseries") && src.has("/timeseries")) {
-      for (const auto& name : c.timeseries.signals) {
-        const storage::RowArray ra = storage::RowArray::open(src, "/timeseries/" + name);
-        storage::RowArray da = storage::RowArray::open(f, "/timeseries/" + name);
-        for (std::int64_t t = 0; t < n; ++t) {
-          const std::int64_t row = every_nth_row(cn, t);
-          if (row < 0) continue;
-          const std::vector<double> v = ra.read_row(static_cast<std::uint64_t>(row));
-          da.write_row(static_cast<std::uint64_t>(row), v.data());
-        }
+      SeriesRows da(f, cn, 0);
+      const SeriesRows ra(src, c, 0);
+      for (std::int64_t t = 0; t < n; ++t) {
+        const std::int64_t row = every_nth_row(cn, t);
+        if (row >= 0) da.copy_row(ra, row);
       }
       f.flush();
     }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign/result_file.h"
 #include "cli/commands.h"
 #include "common/error.h"
 
@@ -44,6 +45,12 @@ void add_report(CLI::App& app, std::map<CLI::App*, std::function<int()>>& action
     const std::string script = analysis_dir() + "/report.py";
     if (!std::filesystem::exists(script))
       throw InputError(InputProblem{{script, 0, 0}, "", "", "analysis/report.py not found; set UAMC_ANALYSIS_DIR to the analysis folder"});
+    // The report reads the file with h5py: check every record's checksum here first.
+    for (const auto& file : {o->file, o->compare})
+      if (!file.empty()) {
+        storage::H5File f = storage::H5File::open_ro(file);
+        verify_result_file(f);
+      }
     std::vector<std::string> args = {o->python, script, o->file, "-o", o->out};
     if (!o->compare.empty()) {
       args.push_back("--compare");

@@ -266,6 +266,10 @@ void add_check(CLI::App& app) {
   c->add_option("--require", o->reqs, "requirement, e.g. 'p95(rms_pos_err) < 0.05' or 'failure_rate == 0' (repeatable)")
       ->required();
   g_actions[c] = [o]() {
+    {
+      storage::H5File f = storage::H5File::open_ro(o->results);
+      verify_result_file(f);
+    }
     const CheckReport rep = check_requirements(o->results, o->reqs);
     for (const auto& line : rep.lines) std::cout << line << '\n';
     std::cout << (rep.all_passed ? "all requirements met\n" : "requirements missed\n");

@@ -1,6 +1,7 @@
 # Storage layer: HDF5 files of docs/FORMAT.md. Depends on common only (knows neither the
 # plant nor the controller). HDF5 is a private dependency: no public header includes hdf5.h.
 add_library(uamc_storage STATIC
+  checksum.cpp
   h5file.cpp
   hdf5_detail.cpp
   series_writer.cpp

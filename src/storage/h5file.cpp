@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "storage/checksum.h"
 #include "storage/hdf5_detail.h"
 
 namespace uamc::storage {
@@ -346,6 +347,7 @@ void H5File::write_string(const std::string& dataset_path, const std::string& te
   Hid dset = create_dataset(id_, p, type.get(), type.get(), DatasetLayout{}, meta, path_);
   const char* ptr = text.c_str();
   check(H5Dwrite(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &ptr), "cannot write string", path_, p);
+  set_attr(p, "crc32", static_cast<std::int64_t>(crc32(text.data(), text.size())));
 }
 
 std::string H5File::read_string(const std::string& dataset_path) const {
@@ -357,18 +359,23 @@ std::string H5File::read_string(const std::string& dataset_path) const {
   if (H5Sget_simple_extent_npoints(space.get()) != 1) throw StorageError("not a single string", path_, p);
   const htri_t is_vl = H5Tis_variable_str(type.get());
   if (is_vl < 0) fail("cannot read dataset type", path_, p);
+  std::string out;
   if (is_vl) {
     char* s = nullptr;
     check(H5Dread(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &s), "cannot read string", path_, p);
-    std::string out = s ? s : "";
+    out = s ? s : "";
     H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, &s);
-    return out;
+  } else {
+    const std::size_t size = H5Tget_size(type.get());
+    out.assign(size, '\0');
+    check(H5Dread(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "cannot read string", path_, p);
+    out.resize(strnlen(out.c_str(), size));
   }
-  const std::size_t size = H5Tget_size(type.get());
-  std::string buf(size, '\0');
-  check(H5Dread(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "cannot read string", path_, p);
-  buf.resize(strnlen(buf.c_str(), size));
-  return buf;
+  // Texts written by write_string carry their CRC-32 (older files and other writers: none).
+  if (has_attr(p, "crc32") && get_attr_int64(p, "crc32") != static_cast<std::int64_t>(crc32(out.data(), out.size())))
+    throw StorageError("the stored text is damaged: its CRC-32 checksum does not match (the file was changed after it was written)",
+                       path_, p);
+  return out;
 }
 
 // ---------------------------------------------------------------------------------- arrays

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <set>
 
+#include "storage/checksum.h"
 #include "storage/hdf5_detail.h"
 
 namespace uamc::storage {
@@ -40,6 +41,16 @@ T read_one(hid_t dset, std::int64_t i, const std::string& file, const std::strin
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+/// CRC-32 of a row's values (index, outcome, failure_time, params, metrics, in that order).
+std::int64_t row_crc(const TrialRow& r) {
+  std::uint32_t c = crc32(&r.index, sizeof r.index);
+  c = crc32(&r.outcome, sizeof r.outcome, c);
+  c = crc32(&r.failure_time, sizeof r.failure_time, c);
+  c = crc32(r.params.data(), r.params.size() * sizeof(double), c);
+  c = crc32(r.metrics.data(), r.metrics.size() * sizeof(double), c);
+  return c;
+}
+
 }  // namespace
 
 struct TrialTable::Impl {
@@ -49,7 +60,7 @@ struct TrialTable::Impl {
   std::int64_t n = 0;
   std::vector<std::string> param_names, metric_names, outcome_names;
   std::int32_t not_run = 0;
-  Hid index, status, outcome, failure_time;
+  Hid index, status, outcome, failure_time, crc;  // crc: absent (invalid) in older files
   std::vector<Hid> params, metrics;
 
   const std::string& fname() const { return file.path(); }
@@ -120,6 +131,9 @@ TrialTable TrialTable::create(H5File& file, const std::string& group, const Tria
   impl->failure_time =
       create_dataset(fid, impl->path("failure_time"), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, layout(&nan),
                      {"s", "simulated time of the failure (the run length for successes)", "", ""}, fname);
+  impl->crc = create_dataset(fid, impl->path("crc"), H5T_STD_I64LE, H5T_NATIVE_INT64, layout(&zero64),
+                             {"1", "CRC-32 of the row's index, outcome, failure_time, params and metrics (checked on reading)", "", ""},
+                             fname);
   ensure_group(fid, impl->path("params"), fname);
   for (const auto& c : spec.params) {
     impl->param_names.push_back(c.name);
@@ -161,6 +175,7 @@ TrialTable TrialTable::open(H5File& file, const std::string& group) {
   impl->status = open_col("status");
   impl->outcome = open_col("outcome");
   impl->failure_time = open_col("failure_time");
+  if (file.has(impl->path("crc"))) impl->crc = open_col("crc");
   impl->outcome_names = get_strings_attr(impl->outcome.get(), "outcome_names", fname, impl->path("outcome"));
   {
     Hid dcpl = checked(H5Dget_create_plist(impl->outcome.get()), H5Pclose, "cannot inspect dataset", fname,
@@ -270,6 +285,12 @@ void TrialTable::write_rows(const std::vector<TrialRow>& rows, Durability durabi
     check(H5Dwrite(t.outcome.get(), H5T_NATIVE_INT32, mspace.get(), fspace.get(), H5P_DEFAULT, out.data()),
           "cannot write rows", fname, t.path("outcome"));
   }
+  if (t.crc.valid()) {
+    std::vector<std::int64_t> crcs(m);
+    for (std::size_t k = 0; k < m; ++k) crcs[k] = row_crc(rows[order[k]]);
+    check(H5Dwrite(t.crc.get(), H5T_NATIVE_INT64, mspace.get(), fspace.get(), H5P_DEFAULT, crcs.data()), "cannot write rows",
+          fname, t.path("crc"));
+  }
   // Commit point: data first, then the status that says the rows are complete.
   t.file.flush(durability);
   const std::vector<std::int8_t> done(m, 1);
@@ -295,6 +316,44 @@ void TrialTable::write_param_column(const std::string& name, const std::vector<d
 std::vector<std::uint8_t> TrialTable::status() const {
   const auto raw = impl_->read_column<std::int8_t>(impl_->status, "status");
   return std::vector<std::uint8_t>(raw.begin(), raw.end());
+}
+
+bool TrialTable::has_checksums() const { return impl_->crc.valid(); }
+
+std::vector<std::int64_t> TrialTable::damaged_rows() const {
+  const Impl& t = *impl_;
+  const auto st = t.read_column<std::int8_t>(t.status, "status");
+  std::vector<std::int64_t> bad;
+  if (!t.crc.valid()) {
+    for (std::int64_t i = 0; i < t.n; ++i)
+      if (st[i] != 0 && st[i] != 1) bad.push_back(i);
+    return bad;
+  }
+  const auto crc = t.read_column<std::int64_t>(t.crc, "crc");
+  const auto index = read_index();
+  const auto outcome = read_outcome();
+  const auto ft = read_failure_time();
+  std::vector<std::vector<double>> p, m;
+  for (const auto& name : t.param_names) p.push_back(read_param(name));
+  for (const auto& name : t.metric_names) m.push_back(read_metric(name));
+  TrialRow r;
+  for (std::int64_t i = 0; i < t.n; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    if (st[u] == 0) continue;  // not done: rewritten by a resume, whatever it holds
+    if (st[u] != 1) {
+      bad.push_back(i);
+      continue;
+    }
+    r.index = index[u];
+    r.outcome = outcome[u];
+    r.failure_time = ft[u];
+    r.params.clear();
+    r.metrics.clear();
+    for (const auto& col : p) r.params.push_back(col[u]);
+    for (const auto& col : m) r.metrics.push_back(col[u]);
+    if (r.index != i || row_crc(r) != crc[u]) bad.push_back(i);
+  }
+  return bad;
 }
 
 std::int64_t TrialTable::n_done() const {

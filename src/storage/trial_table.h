@@ -2,7 +2,8 @@
 // tables of a tuning file; docs/FORMAT.md). Storage-generic: rows are indexed by an integer,
 // columns are named float64 datasets in two subgroups (params/, metrics/) plus
 //   index (int64, 0..N-1), status (int8: 0 not written, 1 complete), outcome (int32, with
-//   the attribute outcome_names given by the caller), failure_time (float64, s).
+//   the attribute outcome_names given by the caller), failure_time (float64, s), crc (int64:
+//   CRC-32 of the row's values, written with them; damaged_rows() checks it).
 // One 1-D dataset per column, so `h5read(file, '/trials/metrics/rms_pos_err')` works.
 //
 // Crash-safety design
@@ -102,6 +103,11 @@ class TrialTable {
   void write_param_column(const std::string& name, const std::vector<double>& values);
 
   std::vector<std::uint8_t> status() const;  // 0 or 1 per row
+  /// Rows marked done whose values do not match their CRC-32 (the `crc` column, written with
+  /// the row), and rows whose status is neither 0 nor 1: rows changed after they were
+  /// written. Tables of older files have no `crc` column: only the status is checked.
+  std::vector<std::int64_t> damaged_rows() const;
+  bool has_checksums() const;
   std::int64_t n_done() const;
   std::vector<std::int64_t> read_index() const;
   std::vector<std::int32_t> read_outcome() const;

@@ -11,6 +11,15 @@ uamc_add_test(test_merge SOURCES test_merge.cpp LIBS uamc_campaign)
 
 uamc_add_test(test_integrity SOURCES test_integrity.cpp LIBS uamc_campaign)
 
+# Single bytes of a partial file changed at known offsets (HDF5's chunk addresses).
+uamc_add_test(test_checksums SOURCES test_checksums.cpp LIBS uamc_campaign)
+if(TARGET hdf5::hdf5)
+  target_link_libraries(test_checksums PRIVATE hdf5::hdf5)
+else()
+  target_include_directories(test_checksums SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(test_checksums PRIVATE ${HDF5_C_LIBRARIES})
+endif()
+
 # Bit-identity of the adaptive law's records (data/adaptive_records.txt, written by this test).
 uamc_add_test(test_adaptive_records SOURCES test_adaptive_records.cpp LIBS uamc_campaign)
 

@@ -102,6 +102,21 @@ if command -v flock > /dev/null; then
 else
   echo "skipped: lock conflict (no flock(1) on this machine)"
 fi
+# A byte of a completed row's metric changed: check and report refuse the file, naming the trial.
+/usr/bin/python3 - "$T/ci.h5" "$T/bad.h5" <<'PY'
+import shutil, sys, h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r") as f:
+    at = f["trials/metrics/rms_pos_err"].id.get_chunk_info(0).byte_offset + 8 * 2
+with open(sys.argv[2], "r+b") as g:
+    g.seek(at); b = g.read(1); g.seek(at); g.write(bytes([b[0] ^ 1]))
+PY
+expect 1 "check refuses a damaged file" -- "$UAMC" check "$T/bad.h5" --require 'trials == 4'
+has "trial 2 of /trials"
+expect 1 "report refuses a damaged file" -- "$UAMC" report "$T/bad.h5" -o "$T/badrep"
+has "trial 2 of /trials"
+grep -q Traceback "$T/err.txt" && { echo "FAIL: a traceback"; fail=1; } || echo "ok: no traceback"
+no_file "$T/badrep" "no report folder for a damaged file"
 expect 0 "--resume of a complete file" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/ci.h5" --trials 4 -q --resume
 grep -q "nothing to do" "$T/out.txt" && echo "ok: nothing to do" || { echo "FAIL: resume of a complete file"; cat "$T/out.txt"; fail=1; }
 

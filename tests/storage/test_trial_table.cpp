@@ -195,7 +195,7 @@ TEST_CASE("Writing trial rows and series rows changes no byte outside their chun
 
   // Byte ranges of every chunk of every column.
   std::vector<std::pair<haddr_t, hsize_t>> chunks;
-  std::vector<std::string> cols = {"index", "status", "outcome", "failure_time"};
+  std::vector<std::string> cols = {"index", "status", "outcome", "failure_time", "crc"};
   for (const auto& p : t.param_names()) cols.push_back("params/" + p);
   for (const auto& m : t.metric_names()) cols.push_back("metrics/" + m);
   for (const auto& c : cols) {
@@ -295,7 +295,7 @@ TEST_CASE("Trial tables live under any group prefix such as the held-out tables 
   REQUIRE(TrialTable::open(f, "heldout/best/trials").status()[2] == 1);
   REQUIRE(f.list("/heldout") == std::vector<std::string>{"start", "best", "comparison"});
   REQUIRE(f.list("/heldout/start/trials") ==
-          std::vector<std::string>{"index", "status", "outcome", "failure_time", "params", "metrics"});
+          std::vector<std::string>{"index", "status", "outcome", "failure_time", "crc", "params", "metrics"});
   REQUIRE_THROWS_AS(TrialTable::open(f, "/heldout/none"), StorageError);
   std::string out;
   REQUIRE(uamc::storage::test::h5dump_header(path, out) == 0);
