@@ -181,7 +181,7 @@ std::vector<Field> build_table() {
   b.add("controller.kind", UAMC_MEMBER(controller.kind), finite(), "",
         "the law that flies the vehicle (docs/CONTROLLERS.md); backstepping = adaptive_backstepping "
         "with lambda = k_df = k_dtau = gamma = 0",
-        {"adaptive_backstepping", "backstepping", "geometric", "geometric_integral"});
+        {"adaptive_backstepping", "backstepping", "geometric", "geometric_integral", "px4_cascade"});
   b.add("controller.k1", UAMC_MEMBER(controller.k1), positive(), "1/s", "gain k1 (Table 3: 0.4)");
   b.add("controller.k2", UAMC_MEMBER(controller.k2), positive(), "1/s", "gain k2 (Table 3: 0.5)");
   b.add("controller.k3", UAMC_MEMBER(controller.k3), positive(), "1/s", "gain k3 (Table 3: 0.5)");
@@ -252,6 +252,60 @@ std::vector<Field> build_table() {
         "geometric_integral: attitude integral gain (M gains -k_ri e_I)");
   b.add("controller.geometric.c2", UAMC_MEMBER(controller.geometric.c2), non_negative(), "1/s",
         "geometric_integral: de_I/dt = e_Omega + c2 e_R");
+  // controller.px4 (PX4's defaults; their PX4 names in each row; scaling in docs/CONTROLLERS.md)
+  b.add("controller.px4.xy_p", UAMC_MEMBER(controller.px4.xy_p), positive(), "1/s",
+        "horizontal position gain (MPC_XY_P: 0.95)");
+  b.add("controller.px4.z_p", UAMC_MEMBER(controller.px4.z_p), positive(), "1/s",
+        "vertical position gain (MPC_Z_P: 1.0)");
+  b.add("controller.px4.xy_vel_p", UAMC_MEMBER(controller.px4.xy_vel_p), positive(), "1/s",
+        "horizontal velocity P gain, acceleration per velocity error (MPC_XY_VEL_P_ACC: 1.8)");
+  b.add("controller.px4.xy_vel_i", UAMC_MEMBER(controller.px4.xy_vel_i), non_negative(), "1/s²",
+        "horizontal velocity I gain (MPC_XY_VEL_I_ACC: 0.4)");
+  b.add("controller.px4.xy_vel_d", UAMC_MEMBER(controller.px4.xy_vel_d), non_negative(), "",
+        "horizontal velocity D gain, on the filtered derivative of v (MPC_XY_VEL_D_ACC: 0.2)");
+  b.add("controller.px4.z_vel_p", UAMC_MEMBER(controller.px4.z_vel_p), positive(), "1/s",
+        "vertical velocity P gain (MPC_Z_VEL_P_ACC: 4.0)");
+  b.add("controller.px4.z_vel_i", UAMC_MEMBER(controller.px4.z_vel_i), non_negative(), "1/s²",
+        "vertical velocity I gain (MPC_Z_VEL_I_ACC: 2.0)");
+  b.add("controller.px4.z_vel_d", UAMC_MEMBER(controller.px4.z_vel_d), non_negative(), "",
+        "vertical velocity D gain (MPC_Z_VEL_D_ACC: 0.0)");
+  b.add("controller.px4.xy_vel_max", UAMC_MEMBER(controller.px4.xy_vel_max), positive(), "m/s",
+        "limit of the horizontal velocity set-point (MPC_XY_VEL_MAX: 12)");
+  b.add("controller.px4.z_vel_max_up", UAMC_MEMBER(controller.px4.z_vel_max_up), positive(), "m/s",
+        "limit of the climb-rate set-point (MPC_Z_VEL_MAX_UP: 3)");
+  b.add("controller.px4.z_vel_max_dn", UAMC_MEMBER(controller.px4.z_vel_max_dn), positive(), "m/s",
+        "limit of the descent-rate set-point (MPC_Z_VEL_MAX_DN: 1.5)");
+  b.add("controller.px4.tilt_max_deg", UAMC_MEMBER(controller.px4.tilt_max_deg), range(0, 90, true, true), "deg",
+        "tilt limit of the thrust vector (MPC_TILTMAX_AIR: 45)");
+  b.add("controller.px4.hover_thrust", UAMC_MEMBER(controller.px4.hover_thrust), range(0, 1, true, true), "",
+        "normalised hover thrust (MPC_THR_HOVER: 0.5); normalised thrust 1 = m̂ g / hover_thrust");
+  b.add("controller.px4.thr_min", UAMC_MEMBER(controller.px4.thr_min), range(0, 1, true, false), "",
+        "minimum normalised collective thrust (MPC_THR_MIN: 0.12)");
+  b.add("controller.px4.thr_max", UAMC_MEMBER(controller.px4.thr_max), positive(), "",
+        "maximum normalised collective thrust (MPC_THR_MAX: 1.0)");
+  b.add("controller.px4.thr_xy_margin", UAMC_MEMBER(controller.px4.thr_xy_margin), range(0, 1, false, false), "",
+        "horizontal thrust kept when the vertical thrust has priority (MPC_THR_XY_MARG: 0.3)");
+  b.add("controller.px4.vel_d_cutoff", UAMC_MEMBER(controller.px4.vel_d_cutoff), positive(), "Hz",
+        "cut-off of the low-pass whose derivative is the velocity D term (MPC_VELD_LP: 5)");
+  b.add("controller.px4.att_p", UAMC_MEMBER(controller.px4.att_p), positive(), "1/s",
+        "attitude P gains roll, pitch, yaw (MC_ROLL_P, MC_PITCH_P: 6.5, MC_YAW_P: 2.8)");
+  b.add("controller.px4.yaw_weight", UAMC_MEMBER(controller.px4.yaw_weight), range(0, 1, false, false), "",
+        "weight of yaw against roll and pitch in the attitude error (MC_YAW_WEIGHT: 0.4)");
+  b.add("controller.px4.rate_max_deg", UAMC_MEMBER(controller.px4.rate_max_deg), positive(), "deg/s",
+        "body-rate set-point limits (MC_ROLLRATE_MAX, MC_PITCHRATE_MAX: 220, MC_YAWRATE_MAX: 200)");
+  b.add("controller.px4.rate_p", UAMC_MEMBER(controller.px4.rate_p), non_negative(), "s",
+        "rate P gains, normalised torque per rad/s (MC_ROLLRATE_P, MC_PITCHRATE_P: 0.15, MC_YAWRATE_P: 0.2)");
+  b.add("controller.px4.rate_i", UAMC_MEMBER(controller.px4.rate_i), non_negative(), "",
+        "rate I gains (MC_ROLLRATE_I, MC_PITCHRATE_I: 0.2, MC_YAWRATE_I: 0.1)");
+  b.add("controller.px4.rate_d", UAMC_MEMBER(controller.px4.rate_d), non_negative(), "s²",
+        "rate D gains, on the filtered derivative of w (MC_ROLLRATE_D, MC_PITCHRATE_D: 0.003, MC_YAWRATE_D: 0)");
+  b.add("controller.px4.rate_int_lim", UAMC_MEMBER(controller.px4.rate_int_lim), non_negative(), "",
+        "rate integrator limits, normalised torque (MC_RR_INT_LIM, MC_PR_INT_LIM, MC_YR_INT_LIM: 0.3)");
+  b.add("controller.px4.rate_d_cutoff", UAMC_MEMBER(controller.px4.rate_d_cutoff), positive(), "Hz",
+        "cut-off of the low-pass whose derivative is the rate D term (IMU_DGYRO_CUTOFF: 30)");
+  b.add("controller.px4.torque_authority", UAMC_MEMBER(controller.px4.torque_authority), positive(), "rad/s²",
+        "angular acceleration of normalised torque 1: tau = J_hat (torque_authority tau_n); default the gz x500's "
+        "2 x 8.55 N x 0.175 m / 0.0217 kg m² = 138");
 
   // reference
   b.add("reference.kind", UAMC_MEMBER(reference.kind), finite(), "",

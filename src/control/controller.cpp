@@ -4,6 +4,7 @@
 
 #include "control/adaptive_backstepping.h"
 #include "control/geometric.h"
+#include "control/px4_cascade.h"
 
 namespace uamc {
 
@@ -25,6 +26,8 @@ std::unique_ptr<Controller> make_controller(const ControllerParams& params) {
       return std::make_unique<GeometricController>(params, false);
     case ControllerKind::kGeometricIntegral:
       return std::make_unique<GeometricController>(params, true);
+    case ControllerKind::kPx4Cascade:
+      return std::make_unique<Px4CascadeController>(params);
   }
   throw std::invalid_argument("make_controller: unknown ControllerKind");
 }

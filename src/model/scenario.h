@@ -120,6 +120,7 @@ enum class ControllerKind {
   kBackstepping,          // the same law with λ = k_df = k_dτ = Γ = 0: the non-adaptive baseline
   kGeometric,             // Lee, Leok and McClamroch (2010), geometric tracking on SE(3)
   kGeometricIntegral,     // its integral variant (Goodarzi, Lee and Lee 2013)
+  kPx4Cascade,            // PX4's cascaded position/attitude/rate loops (control/px4_cascade.h)
 };
 
 /// Geometric tracking control on SE(3) (Lee, Leok and McClamroch 2010) and its integral
@@ -144,9 +145,37 @@ struct GeometricParams {
   double c2 = 1.0;                          // 1/s
 };
 
+/// PX4's cascaded controller (control/px4_cascade.h) with PX4's default parameters, in PX4's
+/// own units: the velocity loop gives an acceleration, the rate loop a normalised torque;
+/// px4_cascade.cpp scales them to this vehicle by m̂ = 1/a_hat0 and Ĵ = j_v_hat0.
+struct Px4Params {
+  double xy_p = 0.95, z_p = 1.0;                          // MPC_XY_P, MPC_Z_P, 1/s
+  double xy_vel_p = 1.8, xy_vel_i = 0.4, xy_vel_d = 0.2;  // MPC_XY_VEL_P/I/D_ACC
+  double z_vel_p = 4.0, z_vel_i = 2.0, z_vel_d = 0.0;     // MPC_Z_VEL_P/I/D_ACC
+  double xy_vel_max = 12.0;                               // MPC_XY_VEL_MAX, m/s
+  double z_vel_max_up = 3.0, z_vel_max_dn = 1.5;          // MPC_Z_VEL_MAX_UP, MPC_Z_VEL_MAX_DN, m/s
+  double tilt_max_deg = 45.0;                             // MPC_TILTMAX_AIR
+  double hover_thrust = 0.5;                              // MPC_THR_HOVER (normalised)
+  double thr_min = 0.12, thr_max = 1.0;                   // MPC_THR_MIN, MPC_THR_MAX (normalised)
+  double thr_xy_margin = 0.3;                             // MPC_THR_XY_MARG (normalised)
+  double vel_d_cutoff = 5.0;                              // Hz, low-pass of v for the D term (MPC_VELD_LP)
+  Vec3 att_p{6.5, 6.5, 2.8};                              // MC_ROLL_P, MC_PITCH_P, MC_YAW_P, 1/s
+  double yaw_weight = 0.4;                                // MC_YAW_WEIGHT
+  Vec3 rate_max_deg{220.0, 220.0, 200.0};                 // MC_ROLLRATE_MAX, MC_PITCHRATE_MAX, MC_YAWRATE_MAX
+  Vec3 rate_p{0.15, 0.15, 0.2};                           // MC_ROLLRATE_P, MC_PITCHRATE_P, MC_YAWRATE_P
+  Vec3 rate_i{0.2, 0.2, 0.1};                             // MC_*RATE_I
+  Vec3 rate_d{0.003, 0.003, 0.0};                         // MC_*RATE_D
+  Vec3 rate_int_lim{0.3, 0.3, 0.3};                       // MC_RR_INT_LIM, MC_PR_INT_LIM, MC_YR_INT_LIM
+  double rate_d_cutoff = 30.0;                            // Hz, low-pass of ω for the D term (IMU_DGYRO_CUTOFF)
+  // Angular acceleration of normalised torque 1 on PX4's reference airframe, the gz x500
+  // (2 rotors × 8.55 N × 0.175 m / Ixx 0.0217 kg m²): τ = Ĵ (torque_authority τ_n).
+  double torque_authority = 2.0 * 8.54858e-6 * 1000.0 * 1000.0 * 0.175 / 0.02166666666666667;  // rad/s²
+};
+
 struct ControllerParams {
   ControllerKind kind = ControllerKind::kAdaptiveBackstepping;
   GeometricParams geometric;
+  Px4Params px4;
 
   // Table 3
   double k1 = 0.4, k2 = 0.5, k3 = 0.5, k4 = 7.0;

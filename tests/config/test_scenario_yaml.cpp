@@ -370,6 +370,7 @@ TEST_CASE("Every member of the scenario aggregate has a row in the schema table"
   CHECK(member_count<NominalModelParams>() == rows("physics.nominal"));
   CHECK(member_count<ControllerParams>() == rows("controller"));
   CHECK(member_count<GeometricParams>() == rows("controller.geometric"));
+  CHECK(member_count<Px4Params>() == rows("controller.px4"));
   CHECK(member_count<ReferenceParams>() == rows("reference"));
   CHECK(member_count<Figure8Params>() == rows("reference.figure8"));
   CHECK(member_count<SetpointParams>() == rows("reference.setpoint"));

@@ -45,6 +45,7 @@ const char* name_of(ControllerKind k) {
     case ControllerKind::kBackstepping: return "backstepping";
     case ControllerKind::kGeometric: return "geometric";
     case ControllerKind::kGeometricIntegral: return "geometric_integral";
+    case ControllerKind::kPx4Cascade: return "px4_cascade";
     default: return "adaptive_backstepping";
   }
 }
@@ -53,7 +54,7 @@ const char* name_of(ControllerKind k) {
 
 TEST_CASE("each baseline converges on a set-point, nominal plant and Bullet", "[sim][controllers]") {
   const ControllerKind kind = GENERATE(ControllerKind::kBackstepping, ControllerKind::kGeometric,
-                                       ControllerKind::kGeometricIntegral);
+                                       ControllerKind::kGeometricIntegral, ControllerKind::kPx4Cascade);
   const std::string plant = GENERATE(std::string("nominal_figure8"), std::string("fig4_figure8_fixed_arm"));
   const Scenario sc = setpoint(with_model(shipped(plant), kind));
   CaptureSink sink;
@@ -71,7 +72,7 @@ TEST_CASE("each baseline converges on a set-point, nominal plant and Bullet", "[
 
 TEST_CASE("each baseline tracks the figure-8, nominal plant and Bullet", "[sim][controllers]") {
   const ControllerKind kind = GENERATE(ControllerKind::kBackstepping, ControllerKind::kGeometric,
-                                       ControllerKind::kGeometricIntegral);
+                                       ControllerKind::kGeometricIntegral, ControllerKind::kPx4Cascade);
   const std::string plant = GENERATE(std::string("nominal_figure8"), std::string("fig4_figure8_fixed_arm"));
   Scenario sc = with_model(shipped(plant), kind);
   sc.run.duration = 30;
@@ -82,7 +83,10 @@ TEST_CASE("each baseline tracks the figure-8, nominal plant and Bullet", "[sim][
   INFO(name_of(kind) << " on " << plant << ": outcome " << outcome_name(r.outcome.code) << " " << r.outcome.reason
                      << ", max |p - p_d| over 10-20 s " << early << " m, over 20-30 s " << late << " m");
   REQUIRE(r.outcome.code == Outcome::kSuccess);
-  CHECK(late < 0.1);
+  // The PX4 cascade feeds forward velocity and acceleration but not the attitude rate, so its
+  // attitude loop (rise time 0.22 s, test_px4.cpp) lags the figure-8's turning acceleration
+  // and the error settles to a periodic 0.28 m (measured) instead of converging to zero.
+  CHECK(late < (kind == ControllerKind::kPx4Cascade ? 0.35 : 0.1));
   CHECK(late <= early * 1.2 + 1e-3);
 }
 
@@ -126,4 +130,27 @@ TEST_CASE("controller.kind backstepping is the adaptive law with its adaptation 
   sc.controller.kind = ControllerKind::kAdaptiveBackstepping;
   const int rms = metric_index("rms_pos_err");
   CHECK(runner.run(sc, nullptr).metrics[rms] != a.metrics[rms]);
+}
+
+TEST_CASE("each controller flies the paper's three scenarios as shipped (model errors, disturbances, arm)",
+          "[sim][controllers]") {
+  // The shipped files: Fig. 4 (fixed arm), Fig. 5 (moving arm), Fig. 6 (pick and place, through
+  // the grasp at 29 s and the start of the transfer at 40 s); the laws keep the paper's 30 %
+  // mass and 40 % inertia errors and the disturbances. Flying means no failure outcome.
+  const ControllerKind kind = GENERATE(ControllerKind::kAdaptiveBackstepping, ControllerKind::kBackstepping,
+                                       ControllerKind::kGeometric, ControllerKind::kGeometricIntegral,
+                                       ControllerKind::kPx4Cascade);
+  for (const auto& [file, duration] : {std::pair{"fig4_figure8_fixed_arm", 10.0},
+                                       std::pair{"fig5_figure8_moving_arm", 10.0},
+                                       std::pair{"fig6_pick_and_place", 45.0}}) {
+    Scenario sc = shipped(file);
+    sc.controller.kind = kind;
+    sc.run.duration = duration;
+    TrialRunner runner;
+    const TrialResult r = runner.run(sc, nullptr);
+    INFO(name_of(kind) << " on " << file << ": " << outcome_name(r.outcome.code) << " " << r.outcome.reason
+                       << ", rms |p - p_d| " << r.metrics[metric_index("rms_pos_err")] << " m");
+    CHECK(r.outcome.code == Outcome::kSuccess);
+    CHECK(r.outcome.time == Approx(duration));
+  }
 }
