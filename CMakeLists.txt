@@ -13,12 +13,18 @@ option(UAMC_WITH_MPI "Build the MPI campaign engine (OpenMPI)" OFF)
 option(UAMC_BUILD_TESTS "Build the Catch2 and pytest suites" ON)
 option(UAMC_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(UAMC_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(UAMC_FUZZ "Build the libFuzzer target of the input readers (clang; the fuzz preset)" OFF)
 
 # Warnings are errors-clean by policy; -Werror only in CI presets so users are not blocked.
 add_library(uamc_warnings INTERFACE)
 target_compile_options(uamc_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(UAMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(UAMC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -51,6 +57,9 @@ if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
 endif()
 
 add_subdirectory(src)
+if(UAMC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(UAMC_BUILD_TESTS)
   enable_testing()

@@ -484,13 +484,13 @@ class Tune:
         return out
 
 
-def _group_arrays(g) -> Dict[str, np.ndarray]:
+def _group_arrays(g, rows: Optional[int] = None) -> Dict[str, np.ndarray]:
     out = {}
     if g is None:
         return out
     for name, ds in g.items():
         if isinstance(ds, h5py.Dataset):
-            out[name] = np.asarray(ds[()], dtype=float)
+            out[name] = np.asarray(ds[()], dtype=float)[:rows]
     return out
 
 
@@ -501,14 +501,17 @@ def load_tune(path: str) -> Tune:
         if "evaluations" not in f:
             raise UamcFileError(f"{path}: tuning file without an /evaluations group")
         ev = f["evaluations"]
-        obj = np.asarray(ev["objective"][()], dtype=float) if "objective" in ev else \
+        # The committed row count (FORMAT.md): a row written but not committed before a
+        # kill is not a row. Files without the attribute: every stored row.
+        rows = int(ev.attrs["rows"]) if "rows" in ev.attrs else None
+        obj = np.asarray(ev["objective"][()], dtype=float)[:rows] if "objective" in ev else \
             np.zeros(0)
-        index = np.asarray(ev["index"][()], dtype=np.int64) if "index" in ev else \
+        index = np.asarray(ev["index"][()], dtype=np.int64)[:rows] if "index" in ev else \
             np.arange(obj.size, dtype=np.int64)
         gains, gmeta = {}, {}
         if "gains" in ev:
             for name, ds in ev["gains"].items():
-                gains[name] = np.asarray(ds[()], dtype=float)
+                gains[name] = np.asarray(ds[()], dtype=float)[:rows]
                 gmeta[name] = attrs_dict(ds)
         meta = {}
         if "objective" in ev:
@@ -531,9 +534,9 @@ def load_tune(path: str) -> Tune:
                     campaign_source=_read_text(f, "campaign_source") or "",
                     base_scenario=_read_text(f, "base_scenario") or "",
                     index=index, gains=gains, gain_meta=gmeta, objective=obj,
-                    constraints=_group_arrays(ev.get("constraints")),
-                    stats=_group_arrays(ev.get("stats")),
-                    wall_time_s=(np.asarray(ev["wall_time_s"][()], dtype=float)
+                    constraints=_group_arrays(ev.get("constraints"), rows),
+                    stats=_group_arrays(ev.get("stats"), rows),
+                    wall_time_s=(np.asarray(ev["wall_time_s"][()], dtype=float)[:rows]
                                  if "wall_time_s" in ev else None),
                     heldout=heldout, heldout_comparison=comp, meta=meta)
 

@@ -20,6 +20,7 @@ PACKAGES=(
   openmpi-bin libopenmpi-dev  # optional MPI build (-DUAMC_WITH_MPI=ON)
   python3-numpy python3-scipy python3-matplotlib python3-h5py python3-pytest
   chromium                 # headless browser test of the HTML reports (tests/analysis)
+  clang libclang-rt-14-dev # libFuzzer target of the input readers (.ci/fuzz.sh)
 )
 
 missing=()

@@ -10,6 +10,10 @@ namespace uamc::storage {
 
 using namespace detail;
 
+namespace {
+constexpr const char* kRowsAttr = "rows";  // committed row count (docs/FORMAT.md)
+}  // namespace
+
 struct AppendTable::Impl {
   FileRef file;
   bool writable = false;
@@ -32,7 +36,9 @@ struct AppendTable::Impl {
     throw StorageError("no column '" + name + "'", fname(), group);
   }
 
-  // Rows = the shortest column: a row only some columns received before a crash is not a row.
+  // Rows = the committed count (the group's `rows` attribute, written after the row's data
+  // was flushed), at most the shortest column: a row not committed before a crash is not a
+  // row. Tables written before the attribute existed count the shortest column.
   void count_rows() {
     rows = std::numeric_limits<std::int64_t>::max();
     for (std::size_t c = 0; c < dsets.size(); ++c) {
@@ -41,6 +47,29 @@ struct AppendTable::Impl {
       rows = std::min(rows, static_cast<std::int64_t>(e[0]));
     }
     if (dsets.empty()) rows = 0;
+    const hid_t fid = file.id();
+    if (H5Aexists_by_name(fid, group.c_str(), kRowsAttr, H5P_DEFAULT) > 0) {
+      Hid a = checked(H5Aopen_by_name(fid, group.c_str(), kRowsAttr, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                      "cannot open the row count", fname(), group);
+      std::int64_t committed = 0;
+      check(H5Aread(a.get(), H5T_NATIVE_INT64, &committed), "cannot read the row count", fname(), group);
+      if (committed < 0) throw StorageError("negative row count", fname(), group);
+      rows = std::min(rows, committed);
+    }
+  }
+
+  // The commit of a row: the group's `rows` attribute, one fixed-size value rewritten in place.
+  void commit_rows(std::int64_t n) {
+    Hid g = checked(H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "cannot open the table", fname(), group);
+    Hid a;
+    if (H5Aexists(g.get(), kRowsAttr) > 0) {
+      a = checked(H5Aopen(g.get(), kRowsAttr, H5P_DEFAULT), H5Aclose, "cannot open the row count", fname(), group);
+    } else {
+      Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "cannot create dataspace", fname(), group);
+      a = checked(H5Acreate2(g.get(), kRowsAttr, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                  "cannot create the row count", fname(), group);
+    }
+    check(H5Awrite(a.get(), H5T_NATIVE_INT64, &n), "cannot write the row count", fname(), group);
   }
 };
 
@@ -100,6 +129,9 @@ AppendTable AppendTable::create(H5File& file, const std::string& group, const st
   impl->file = FileRef(file.native_id(), fname);
   impl->writable = true;
   ensure_group(file.native_id(), impl->group, fname);
+  // The commit attribute is created first, so it sits in the group header's first chunk and
+  // later link messages (the columns) never move it.
+  impl->commit_rows(0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::int64_t zero = 0;
   for (const auto& c : impl->columns) {
@@ -113,6 +145,23 @@ AppendTable AppendTable::create(H5File& file, const std::string& group, const st
     l.fill = f ? static_cast<const void*>(&nan) : static_cast<const void*>(&zero);
     impl->dsets.push_back(create_dataset(file.native_id(), impl->path(c.name), f ? H5T_IEEE_F64LE : H5T_STD_I64LE,
                                          f ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, l, c.meta, fname));
+  }
+  // Prime each column's chunk index: HDF5 builds it on the first chunk written, so without
+  // this the first append's flush would carry the index's creation, and a kill during that
+  // flush could leave the dataset pointing at an index never written (an unreadable table,
+  // found by the crash test under ASan's timing). Written here and pruned again, the index
+  // stays; later appends only add entries to it.
+  for (std::size_t c = 0; c < impl->columns.size(); ++c) {
+    const hsize_t one = 1, zero_rows = 0;
+    const std::string p = impl->path(impl->columns[c].name);
+    check(H5Dset_extent(impl->dsets[c].get(), &one), "cannot extend column", fname, p);
+    const bool f = impl->columns[c].type == ColumnType::float64;
+    Hid mspace = checked(H5Screate_simple(1, &one, nullptr), H5Sclose, "cannot create dataspace", fname, p);
+    check(H5Dwrite(impl->dsets[c].get(), f ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, mspace.get(), H5S_ALL, H5P_DEFAULT,
+                   f ? static_cast<const void*>(&nan) : static_cast<const void*>(&zero)),
+          "cannot write column", fname, p);
+    impl->file.flush(Durability::process_crash);
+    check(H5Dset_extent(impl->dsets[c].get(), &zero_rows), "cannot trim column", fname, p);
   }
   impl->rows = 0;
   impl->file.flush(Durability::process_crash);
@@ -194,6 +243,10 @@ void AppendTable::append(const std::vector<double>& float_values, const std::vec
                    H5P_DEFAULT, value),
           "cannot write row", t.fname(), p);
   }
+  // Two flushes: the row's data, then its commit. A kill between them, or during either,
+  // leaves the committed count of the last complete row; the next append trims and rewrites.
+  t.file.flush(durability);
+  t.commit_rows(static_cast<std::int64_t>(new_rows));
   t.file.flush(durability);
   t.rows = static_cast<std::int64_t>(new_rows);
 }

@@ -7,11 +7,14 @@
 // Crash tolerance (weaker than TrialTable's, because appending changes metadata): the
 // metadata cache of writable files never evicts between flushes (h5file.cpp), so a kill
 // between two appends leaves the file as the last flush wrote it. A kill *during* the flush
-// of an append can in principle leave that flush half written; the row count on reopen is the
-// shortest column length, so a row some columns received and others did not is dropped (and
-// written again by the next append), and a test kills appending processes repeatedly and
-// reopens the file. HDF5 1.10 guarantees crash-consistent appends only in SWMR mode, which
-// needs the 1.10 file format and is therefore not used (docs/FORMAT.md: default bounds).
+// of an append can leave that flush half written, so an append is two flushes: the row's
+// data, then its commit (the group's `rows` attribute, one value rewritten in place). The row
+// count on reopen is the committed count (at most the shortest column): a row not committed
+// is not a row, and the next append trims and rewrites it. The chunk index of each column is
+// built at creation, so no append's flush carries the creation of an index (a kill there left
+// an unreadable table). A test kills appending processes repeatedly and reopens the file.
+// HDF5 1.10 guarantees crash-consistent appends only in SWMR mode, which needs the 1.10 file
+// format and is therefore not used (docs/FORMAT.md: default bounds).
 #pragma once
 
 #include <cstdint>
