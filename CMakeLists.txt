@@ -13,7 +13,7 @@ option(UAMC_WITH_MPI "Build the MPI campaign engine (OpenMPI)" OFF)
 option(UAMC_BUILD_TESTS "Build the Catch2 and pytest suites" ON)
 option(UAMC_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(UAMC_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
-option(UAMC_FUZZ "Build the libFuzzer target of the input readers (clang; the fuzz preset)" OFF)
+option(UAMC_FUZZ "Build the libFuzzer target of the input readers (clang; the debug-asan preset)" OFF)
 
 # Warnings are errors-clean by policy; -Werror only in CI presets so users are not blocked.
 add_library(uamc_warnings INTERFACE)
@@ -24,8 +24,12 @@ if(UAMC_SANITIZE)
 endif()
 
 if(UAMC_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # Coverage instrumentation for libFuzzer (clang only); the debug-asan preset sets it with
+  # UAMC_SANITIZE, so the suite and the fuzz target share one sanitized build.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "UAMC_FUZZ needs clang (the debug-asan preset selects it)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Reproducibility: no fused multiply-add contraction or fast-math, so that results are the

@@ -6,11 +6,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz --target uamc_fuzz_readers -j "$(nproc)"
+# The target lives in the debug-asan build (clang, ASan, UBSan), which .ci/asan.sh built.
+cmake --preset debug-asan >/dev/null
+cmake --build --preset debug-asan --target uamc_fuzz_readers -j "$(nproc)"
 corpus="$(mktemp -d)"
 trap 'rm -rf "$corpus"' EXIT
 find campaigns -name '*.yaml' -exec cp {} "$corpus"/ \;
 echo "fuzz: $(ls "$corpus" | wc -l) seed files, ${seconds} s"
-build/fuzz/fuzz/uamc_fuzz_readers "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+build/debug-asan/fuzz/uamc_fuzz_readers "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
   -max_len=4096 -print_final_stats=1 -artifact_prefix="$corpus/"
