@@ -13,6 +13,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "common/error.h"
@@ -52,6 +53,40 @@ void AtomicOutput::commit() {
 }
 
 std::string in_progress_path(const std::string& output) { return output + ".part"; }
+
+namespace {
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  const fs::path ca = fs::weakly_canonical(a, ec), cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
+}
+
+}  // namespace
+
+void check_output_path(const std::string& output, const std::vector<std::string>& inputs, const std::string& option,
+                       bool folder) {
+  auto refuse = [&](const std::string& why) { return InputError(InputProblem{{option, 0, 0}, "", output, why}); };
+  if (output.empty())
+    throw InputError(InputProblem{{option, 0, 0}, "", "", std::string("expected a ") + (folder ? "folder" : "file") + " path, got an empty one"});
+  std::error_code ec;
+  if (!folder && fs::is_directory(output, ec)) throw refuse("is a folder; expected the path of a file to write");
+  if (folder && fs::exists(output, ec) && !fs::is_directory(output, ec))
+    throw refuse("is a file; the report is written as a folder (index.html, summary.json): choose a folder");
+  // The nearest existing ancestor must be a folder (mkdir -p creates the rest).
+  for (fs::path p = fs::path(output).parent_path(); !p.empty(); p = p.parent_path()) {
+    if (!fs::exists(p, ec)) {
+      if (p == p.parent_path()) break;
+      continue;
+    }
+    if (!fs::is_directory(p, ec)) throw refuse("its folder " + p.string() + " is a file, not a folder");
+    break;
+  }
+  for (const auto& in : inputs)
+    if (!in.empty() && (same_file(output, in) || same_file(in_progress_path(output), in)))
+      throw refuse("is the input file " + in + ", which the command reads; choose another output (refused even with --overwrite)");
+}
 
 OutputLock::OutputLock(const std::string& output) : path_(lock_path(output)) {
   for (int attempt = 0; attempt < 100; ++attempt) {
@@ -114,17 +149,16 @@ OutputFile choose_output_file(const std::string& output, bool overwrite, bool re
   return {part, true, std::move(lock)};
 }
 
-static std::string g_command_line;
-
-void set_command_line(int argc, char** argv) {
-  g_command_line.clear();
-  for (int i = 0; i < argc; ++i) {
-    if (i) g_command_line += ' ';
-    g_command_line += argv[i];
-  }
+std::string command_line() {
+  // The kernel's copy of this process's arguments (NUL-separated), so that no global has to
+  // be set by main(): a test binary records its own command line the same way.
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  while (!raw.empty() && raw.back() == '\0') raw.pop_back();
+  for (char& ch : raw)
+    if (ch == '\0') ch = ' ';
+  return raw;
 }
-
-const std::string& command_line() { return g_command_line; }
 
 void write_file_header(storage::H5File& f, const std::string& format, const std::string& cmd) {
   f.set_attr("/", "format", format);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "storage/h5file.h"
 
@@ -16,6 +17,15 @@ namespace uamc {
 
 /// Path of the in-progress file of a resumable output (renamed to the output when complete).
 std::string in_progress_path(const std::string& output);
+
+/// Refuses (InputError naming `option` and the path: exit 2), before any work, an output
+/// path that cannot be written: an empty path, a folder, a path under a file (its parent,
+/// or a parent's parent, is a regular file), or a path naming one of `inputs` (the scenario,
+/// campaign, results or tuning files the command reads, compared as files so that another
+/// spelling of the same file is caught; also its .part), even with --overwrite. With
+/// `folder`, the output is a folder (`report -o DIR`): an existing regular file is refused.
+void check_output_path(const std::string& output, const std::vector<std::string>& inputs, const std::string& option = "-o",
+                       bool folder = false);
 
 /// An exclusive lock on an output name, held while a command writes it: flock(2) on
 /// OUT.lock (holding the pid of its owner), so a second `uamc run/tune -o OUT` (even with
@@ -73,9 +83,8 @@ class AtomicOutput {
 /// uamc_version, git_revision, created_utc, command_line.
 void write_file_header(storage::H5File& f, const std::string& format, const std::string& command_line);
 
-/// The command line of this process, for file headers (set once by main()).
-void set_command_line(int argc, char** argv);
-const std::string& command_line();
+/// The command line of this process (its arguments joined by spaces), for file headers.
+std::string command_line();
 
 /// Reads a whole text file (InputError naming the file when it cannot be read).
 std::string read_text_file(const std::string& path);

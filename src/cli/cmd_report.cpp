@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign/output_file.h"
 #include "campaign/result_file.h"
 #include "cli/commands.h"
 #include "common/error.h"
@@ -25,7 +26,7 @@ std::string analysis_dir() {
 
 }  // namespace
 
-void add_report(CLI::App& app, std::map<CLI::App*, std::function<int()>>& actions) {
+void add_report(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string file, out, compare, python = "/usr/bin/python3";
     std::vector<std::string> extra, reqs;
@@ -45,6 +46,7 @@ void add_report(CLI::App& app, std::map<CLI::App*, std::function<int()>>& action
     const std::string script = analysis_dir() + "/report.py";
     if (!std::filesystem::exists(script))
       throw InputError(InputProblem{{script, 0, 0}, "", "", "analysis/report.py not found; set UAMC_ANALYSIS_DIR to the analysis folder"});
+    check_output_path(o->out, {o->file, o->compare}, "-o", /*folder=*/true);
     // The report reads the file with h5py: check every record's checksum here first.
     for (const auto& file : {o->file, o->compare})
       if (!file.empty()) {
@@ -68,6 +70,7 @@ void add_report(CLI::App& app, std::map<CLI::App*, std::function<int()>>& action
       args.push_back(self.string());
     }
     for (const auto& e : o->extra) args.push_back(e);
+    const bool existed = std::filesystem::exists(o->out);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -79,7 +82,12 @@ void add_report(CLI::App& app, std::map<CLI::App*, std::function<int()>>& action
     }
     int st = 0;
     waitpid(pid, &st, 0);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 1;
+    const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
+    if (code != 0 && !existed) {  // a failed report leaves no folder behind
+      std::error_code rm;
+      std::filesystem::remove_all(o->out, rm);
+    }
+    return code;
   };
 }
 

@@ -31,8 +31,6 @@ namespace uamc::cli {
 
 namespace {
 
-std::map<CLI::App*, std::function<int()>> g_actions;
-
 constexpr std::int64_t kMaxThreads = 4096;
 
 /// A strict command-line integer in [lo, hi] (config/number.h): a short message naming the
@@ -62,7 +60,7 @@ void print_result(const TrialResult& r) {
     std::cout << "  " << kMetricDefs[i].name << " = " << r.metrics[i] << ' ' << kMetricDefs[i].unit << '\n';
 }
 
-void add_sim(CLI::App& app) {
+void add_sim(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string scenario, out;
     bool overwrite = false;
@@ -76,7 +74,8 @@ void add_sim(CLI::App& app) {
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_option("--set", o->sets, "override a scenario value, PATH=VALUE with VALUE as in a scenario file (repeatable)");
   c->add_option("--log-period", o->log_period, "log period in s (0 = every physics step); the same as --set run.log_period=S");
-  g_actions[c] = [o]() {
+  actions[c] = [o]() {
+    check_output_path(o->out, {o->scenario});
     std::vector<std::string> sets = o->sets;
     if (!o->log_period.empty()) {
       if (!config::parse_finite(o->log_period) || *config::parse_finite(o->log_period) < 0)
@@ -91,7 +90,7 @@ void add_sim(CLI::App& app) {
   };
 }
 
-void add_run(CLI::App& app) {
+void add_run(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string campaign, out, shard, trials, seed, threads;
     bool overwrite = false, resume = false, quiet = false;
@@ -114,7 +113,7 @@ void add_run(CLI::App& app) {
                 "all must hold); --trials is then the maximum");
   c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints (default 100)")->check(CLI::PositiveNumber);
   c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint (default: --check-every)")->check(CLI::PositiveNumber);
-  g_actions[c] = [o]() {
+  actions[c] = [o]() {
     refuse_unconnected_launch();
     if (o->until.empty() && (o->min_trials > 0 || o->check_every != 100))
       throw InputError(InputProblem{{"--check-every", 0, 0}, "", "", "--check-every and --min-trials need --until"});
@@ -135,7 +134,9 @@ void add_run(CLI::App& app) {
       }
       if (!o->shard.empty()) (void)parse_shard(o->shard);
       if (!o->threads.empty()) (void)option_integer("--threads", o->threads, 0, kMaxThreads);
+      check_output_path(o->out, {o->campaign});
       loaded.emplace(load_campaign(o->campaign, ov));
+      check_output_path(o->out, {o->campaign, loaded->scenario_file});
     } catch (...) {
       err = std::current_exception();
     }
@@ -196,7 +197,7 @@ void add_run(CLI::App& app) {
   };
 }
 
-void add_replay(CLI::App& app) {
+void add_replay(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string results, out, controller;
     std::int64_t trial = -1;
@@ -209,7 +210,8 @@ void add_replay(CLI::App& app) {
   c->add_option("-o,--output", o->out, "trace file to write (HDF5)")->required();
   c->add_option("--controller", o->controller, "controller name (required when the file has several)");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
-  g_actions[c] = [o]() {
+  actions[c] = [o]() {
+    check_output_path(o->out, {o->results});
     const ReplayResult r = replay_trial(o->results, o->trial, o->out, o->overwrite, o->controller);
     print_result(r.result);
     if (r.recorded) {
@@ -223,7 +225,7 @@ void add_replay(CLI::App& app) {
   };
 }
 
-void add_merge(CLI::App& app) {
+void add_merge(CLI::App& app, Actions& actions) {
   struct Opts {
     std::vector<std::string> inputs;
     std::string out;
@@ -236,7 +238,8 @@ void add_merge(CLI::App& app) {
   c->add_option("-o,--output", o->out, "merged result file to write (HDF5)")->required();
   c->add_option("--threads", o->threads, "OpenMP threads for the worst_k replay (default: all cores)")->check(CLI::NonNegativeNumber);
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
-  g_actions[c] = [o]() {
+  actions[c] = [o]() {
+    check_output_path(o->out, o->inputs);
     MergeOptions opt;
     opt.inputs = o->inputs;
     opt.output = o->out;
@@ -255,7 +258,7 @@ void add_merge(CLI::App& app) {
   };
 }
 
-void add_check(CLI::App& app) {
+void add_check(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string results;
     std::vector<std::string> reqs;
@@ -265,7 +268,7 @@ void add_check(CLI::App& app) {
   c->add_option("results", o->results, "campaign result file (HDF5)")->required();
   c->add_option("--require", o->reqs, "requirement, e.g. 'p95(rms_pos_err) < 0.05' or 'failure_rate == 0' (repeatable)")
       ->required();
-  g_actions[c] = [o]() {
+  actions[c] = [o]() {
     {
       storage::H5File f = storage::H5File::open_ro(o->results);
       verify_result_file(f);
@@ -277,7 +280,7 @@ void add_check(CLI::App& app) {
   };
 }
 
-void add_tune(CLI::App& app) {
+void add_tune(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string file, out;
     bool overwrite = false, resume = false, quiet = false;
@@ -291,14 +294,16 @@ void add_tune(CLI::App& app) {
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "continue an interrupted tuning from its .part file");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
-  g_actions[c] = [o]() {
+  actions[c] = [o]() {
     refuse_unconnected_launch();
     // Under mpirun every rank loads the tuning; rank 0 tunes and the others run the trials
     // it distributes (tune/mpi_tune.h) until it is done.
     std::optional<tune::TuneSpec> loaded;
     std::exception_ptr err;
     try {
+      check_output_path(o->out, {o->file});
       loaded.emplace(tune::load_tune_file(o->file));
+      check_output_path(o->out, {o->file, loaded->campaign_file, loaded->campaign.scenario_file});
     } catch (...) {
       err = std::current_exception();
     }
@@ -333,7 +338,7 @@ void add_tune(CLI::App& app) {
   };
 }
 
-void add_worst(CLI::App& app) {
+void add_worst(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string campaign, out, metric = "rms_pos_err", method = "direct_l";
     std::int64_t budget = 200;
@@ -357,8 +362,10 @@ void add_worst(CLI::App& app) {
   c->add_option("--seed", o->seed, "seed of the randomised methods (crs2, isres)");
   c->add_option("--threads", o->threads, "OpenMP threads of the Monte Carlo comparison")->check(CLI::NonNegativeNumber);
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
-  g_actions[c] = [o]() {
+  actions[c] = [o]() {
+    check_output_path(o->out, {o->campaign});
     const Campaign camp = load_campaign(o->campaign);
+    check_output_path(o->out, {o->campaign, camp.scenario_file});
     AtomicOutput out(o->out, o->overwrite);
     tune::WorstOptions opt;
     opt.metric = o->metric;
@@ -391,7 +398,7 @@ void add_worst(CLI::App& app) {
   };
 }
 
-void add_rare(CLI::App& app) {
+void add_rare(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string campaign, metric = "rms_pos_err";
     double threshold = 0, p0 = 0.1;
@@ -409,7 +416,7 @@ void add_rare(CLI::App& app) {
   c->add_option("--p0", o->p0, "level probability (default 0.1)")->check(CLI::IsMember({0.1, 0.2, 0.25, 0.5}));
   c->add_option("--seed", o->seed, "seed of the sampler");
   c->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::NonNegativeNumber);
-  g_actions[c] = [o]() {
+  actions[c] = [o]() {
     const Campaign camp = load_campaign(o->campaign);
     tune::RareOptions opt;
     opt.metric = o->metric;
@@ -436,20 +443,22 @@ void add_rare(CLI::App& app) {
 
 }  // namespace
 
-void register_commands(CLI::App& app) {
-  add_sim(app);
-  add_run(app);
-  add_replay(app);
-  add_merge(app);
-  add_check(app);
-  add_tune(app);
-  add_worst(app);
-  add_rare(app);
-  add_report(app, g_actions);
+Actions register_commands(CLI::App& app) {
+  Actions actions;
+  add_sim(app, actions);
+  add_run(app, actions);
+  add_replay(app, actions);
+  add_merge(app, actions);
+  add_check(app, actions);
+  add_tune(app, actions);
+  add_worst(app, actions);
+  add_rare(app, actions);
+  add_report(app, actions);
+  return actions;
 }
 
-int run_selected(CLI::App&) {
-  for (auto& [cmd, action] : g_actions)
+int run_selected(const Actions& actions) {
+  for (const auto& [cmd, action] : actions)
     if (cmd->parsed()) return action();
   return 2;
 }

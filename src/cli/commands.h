@@ -6,11 +6,14 @@
 
 namespace uamc::cli {
 
-/// Adds every subcommand to the app.
-void register_commands(CLI::App& app);
+/// What each subcommand does when it is the one parsed (its exit code).
+using Actions = std::map<CLI::App*, std::function<int()>>;
+
+/// Adds every subcommand to the app; returns their actions.
+Actions register_commands(CLI::App& app);
 /// `uamc report` (cmd_report.cpp).
-void add_report(CLI::App& app, std::map<CLI::App*, std::function<int()>>& actions);
+void add_report(CLI::App& app, Actions& actions);
 /// Runs the subcommand that was parsed; returns the exit code.
-int run_selected(CLI::App& app);
+int run_selected(const Actions& actions);
 
 }  // namespace uamc::cli

@@ -21,14 +21,13 @@ int main(int argc, char** argv) {
   // The MPI build: every process is an MPI process (a singleton without mpirun).
   uamc::MpiEnvironment mpi(argc, argv);
 #endif
-  uamc::set_command_line(argc, argv);
   CLI::App app{"uamc: how robust is this aerial manipulator controller, and which gains make it better?"};
   app.set_version_flag("--version", std::string(uamc::kVersion) + " (" + uamc::kGitRevision + ")");
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "on errors, print the whole HDF5 error stack");
   app.fallthrough();  // --verbose after the subcommand too
-  uamc::cli::register_commands(app);
+  const uamc::cli::Actions actions = uamc::cli::register_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -42,7 +41,7 @@ int main(int argc, char** argv) {
     return 0;
 #endif
   try {
-    return uamc::cli::run_selected(app);
+    return uamc::cli::run_selected(actions);
   } catch (const uamc::SilentExit& e) {
     return e.code;  // another MPI rank reported the error
   } catch (const uamc::InputError& e) {

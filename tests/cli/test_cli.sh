@@ -117,6 +117,38 @@ expect 1 "report refuses a damaged file" -- "$UAMC" report "$T/bad.h5" -o "$T/ba
 has "trial 2 of /trials"
 grep -q Traceback "$T/err.txt" && { echo "FAIL: a traceback"; fail=1; } || echo "ok: no traceback"
 no_file "$T/badrep" "no report folder for a damaged file"
+# Output paths are checked before any work (exit 2); an output naming an input is refused
+# even with --overwrite, and the input is left as it was.
+mkdir -p "$T/scen" && cp "$SRC/campaigns/scenarios/fig5_figure8_moving_arm.yaml" "$T/scen/"
+printf 'scenario: scen/fig5_figure8_moving_arm.yaml\ntrials: 2\nset: {run.duration: 0.5}\ndispersions:\n  - {path: vehicle.mass, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}\n' > "$T/own.yaml"
+cp "$T/own.yaml" "$T/own.keep"; cp "$T/scen/fig5_figure8_moving_arm.yaml" "$T/scen.keep"; cp "$T/ci.h5" "$T/ci.keep"
+(cd "$T" && "$UAMC" run own.yaml -o '' -q > out.txt 2> err.txt); code=$?
+[ "$code" = 2 ] && echo "ok: -o '' (exit 2)" || { echo "FAIL: -o '': exit $code"; cat "$T/err.txt"; fail=1; }
+has "expected a file path"
+[ -e "$T/.part" ] && { echo "FAIL: -o '' left a .part"; fail=1; } || echo "ok: -o '' left no .part"
+printf 'x\n' > "$T/afile"
+expect 2 "an output under a file" -- "$UAMC" run "$T/own.yaml" -o "$T/afile/out.h5" -q
+has "is a file, not a folder"
+expect 2 "an output equal to the campaign file, even with --overwrite" -- "$UAMC" run "$T/own.yaml" -o "$T/own.yaml" -q --overwrite
+has "is the input file"
+expect 2 "an output equal to the campaign's scenario file, even with --overwrite" -- \
+  "$UAMC" run "$T/own.yaml" -o "$T/scen/../scen/fig5_figure8_moving_arm.yaml" -q --overwrite
+has "is the input file"
+expect 2 "sim onto its scenario file, even with --overwrite" -- "$UAMC" sim "$T/scen/fig5_figure8_moving_arm.yaml" -o "$T/scen/fig5_figure8_moving_arm.yaml" --overwrite
+expect 2 "worst onto its campaign file, even with --overwrite" -- "$UAMC" worst "$T/own.yaml" -o "$T/own.yaml" --overwrite --budget 4
+expect 2 "replay onto its results file, even with --overwrite" -- "$UAMC" replay "$T/ci.h5" --trial 0 -o "$T/ci.h5" --overwrite
+expect 2 "merge onto a shard, even with --overwrite" -- "$UAMC" merge "$T/ci.h5" -o "$T/ci.h5" --overwrite
+cmp -s "$T/own.yaml" "$T/own.keep" && cmp -s "$T/scen/fig5_figure8_moving_arm.yaml" "$T/scen.keep" && cmp -s "$T/ci.h5" "$T/ci.keep" \
+  && echo "ok: the inputs are unchanged" || { echo "FAIL: an input was changed"; fail=1; }
+expect 2 "report -o FILE" -- "$UAMC" report "$T/ci.h5" -o "$T/afile"
+has "is a file"
+grep -q Traceback "$T/err.txt" && { echo "FAIL: a traceback"; fail=1; } || echo "ok: no traceback"
+expect 2 "report onto its results file" -- "$UAMC" report "$T/ci.h5" -o "$T/ci.h5"
+# A report process that creates its folder, then fails (as report.py does on an error).
+printf '#!/bin/sh\nmkdir -p "$4"\nexit 3\n' > "$T/failing_python"; chmod +x "$T/failing_python"
+expect 3 "a report that fails" -- "$UAMC" report "$T/ci.h5" -o "$T/failed_report" --python "$T/failing_python"
+no_file "$T/failed_report" "a failed report leaves no folder"
+
 expect 0 "--resume of a complete file" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/ci.h5" --trials 4 -q --resume
 grep -q "nothing to do" "$T/out.txt" && echo "ok: nothing to do" || { echo "FAIL: resume of a complete file"; cat "$T/out.txt"; fail=1; }
 
