@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "campaign/signal_check.h"
 #include "campaign/stat_expr.h"
 #include "common/error.h"
 #include "sim/metrics.h"
@@ -82,14 +83,21 @@ class Tables {
 
 }  // namespace
 
-CheckReport check_requirements(const std::string& path, const std::vector<std::string>& reqs) {
+CheckReport check_requirements(const std::string& path, const std::vector<std::string>& reqs, const std::vector<std::string>& gates) {
   storage::H5File f = storage::H5File::open_ro(path);
   const std::string fmt = f.has_attr("/", "format") ? f.get_attr_string("/", "format") : "";
-  if (fmt != "uamc-campaign")
-    throw InputError(InputProblem{{path, 0, 0}, "format", fmt, "expected a uamc-campaign result file (written by uamc run)"});
-  const Tables tables(f, path);
+  if (fmt != "uamc-campaign" && !(fmt == "uamc-trace" && reqs.empty()))
+    throw InputError(InputProblem{{path, 0, 0}, "format", fmt,
+                                  fmt == "uamc-trace" ? "a uamc-campaign result file for --require (a trace of one trial takes --signal gates only)"
+                                                      : "a uamc-campaign result file (uamc run) or, for --signal, a uamc-trace file (uamc sim, uamc replay)"});
   CheckReport rep;
   std::vector<InputProblem> problems;
+  if (fmt == "uamc-trace") {
+    check_signals(f, fmt, gates, rep, problems);
+    if (!problems.empty()) throw InputError(problems);
+    return rep;
+  }
+  const Tables tables(f, path);
   for (const auto& text : reqs) {
     Requirement r;
     double value = 0;
@@ -110,6 +118,7 @@ CheckReport check_requirements(const std::string& path, const std::vector<std::s
     rep.lines.push_back(os.str());
     rep.all_passed &= pass;
   }
+  check_signals(f, fmt, gates, rep, problems);
   if (!problems.empty()) throw InputError(problems);
   return rep;
 }

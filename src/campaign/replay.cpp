@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "campaign/trace_file.h"
+#include "config/scenario_yaml.h"
 #include "storage/trial_table.h"
 
 namespace uamc {
@@ -40,13 +41,31 @@ std::int64_t resolve_controller(const Campaign& c, const std::string& name, cons
   return k;
 }
 
+namespace {
+
+void check_trial_index(const Campaign& c, const std::string& path, std::int64_t trial) {
+  if (trial < 0 || trial >= c.n_trials)
+    throw InputError(InputProblem{{path, 0, 0}, "--trial", std::to_string(trial),
+                                  "expected a trial index from 0 to " + std::to_string(c.n_trials - 1)});
+}
+
+}  // namespace
+
+std::string trial_scenario_text(const std::string& path, std::int64_t trial, const std::string& controller) {
+  const Campaign c = campaign_from_results(path);
+  const std::int64_t k = resolve_controller(c, controller, path);
+  check_trial_index(c, path, trial);
+  const Scenario sc = TrialFactory(c).make(trial, nullptr, k);
+  return "# The resolved scenario of trial " + std::to_string(trial) + (c.controllers.empty() ? "" : " of controller " + controller) +
+         " of campaign " + c.name + " (" + path + "),\n# written by uamc replay --export-scenario. Replay: uamc sim THIS_FILE -o trace.h5\n" +
+         emit_scenario(sc);
+}
+
 ReplayResult replay_trial(const std::string& path, std::int64_t trial, const std::string& out, bool overwrite,
                           const std::string& controller) {
   const Campaign c = campaign_from_results(path);
   const std::int64_t k = resolve_controller(c, controller, path);
-  if (trial < 0 || trial >= c.n_trials)
-    throw InputError(InputProblem{{path, 0, 0}, "--trial", std::to_string(trial),
-                                  "expected a trial index from 0 to " + std::to_string(c.n_trials - 1)});
+  check_trial_index(c, path, trial);
   ReplayResult rr;
   storage::TrialRow row;
   {

@@ -24,6 +24,11 @@ struct ReplayResult {
 ReplayResult replay_trial(const std::string& results_path, std::int64_t trial, const std::string& out,
                           bool overwrite, const std::string& controller = "");
 
+/// Trial `trial` (of `controller`) of a result file as a scenario file: its fully resolved
+/// scenario (every draw applied, every value spelled out at full precision) under a comment
+/// naming its origin. `uamc sim` of this file runs the trial's record bit for bit.
+std::string trial_scenario_text(const std::string& results_path, std::int64_t trial, const std::string& controller = "");
+
 /// Index of a named controller of a campaign (0 for "" in a single-controller campaign);
 /// an InputError naming the choices otherwise. `where` names the source (file, option).
 std::int64_t resolve_controller(const Campaign& c, const std::string& name, const std::string& where);

@@ -198,18 +198,33 @@ void add_run(CLI::App& app) {
 
 void add_replay(CLI::App& app) {
   struct Opts {
-    std::string results, out, controller;
+    std::string results, out, controller, scenario_out;
     std::int64_t trial = -1;
     bool overwrite = false;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* c = app.add_subcommand("replay", "Re-run one trial of a result file with full time series");
+  CLI::App* c = app.add_subcommand("replay", "Re-run one trial of a result file with full time series, or export its scenario");
   c->add_option("results", o->results, "campaign result file (HDF5)")->required();
   c->add_option("--trial", o->trial, "trial index")->required()->check(CLI::NonNegativeNumber);
-  c->add_option("-o,--output", o->out, "trace file to write (HDF5)")->required();
+  c->add_option("-o,--output", o->out, "trace file to write (HDF5)");
+  c->add_option("--export-scenario", o->scenario_out, "write the trial's resolved scenario (YAML) that `uamc sim` replays bit for bit");
   c->add_option("--controller", o->controller, "controller name (required when the file has several)");
-  c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
+  c->add_flag("--overwrite", o->overwrite, "replace existing output files");
   g_actions[c] = [o]() {
+    if (o->out.empty() && o->scenario_out.empty())
+      throw InputError(InputProblem{{"uamc replay", 0, 0}, "", "", "-o TRACE.h5, --export-scenario SCENARIO.yaml, or both"});
+    if (!o->scenario_out.empty()) {
+      const std::string text = trial_scenario_text(o->results, o->trial, o->controller);
+      AtomicOutput out(o->scenario_out, o->overwrite);
+      {
+        std::ofstream f(out.temp_path());
+        f << text;
+        if (!f) throw std::runtime_error("cannot write " + out.temp_path());
+      }
+      out.commit();
+      std::cout << "wrote " << o->scenario_out << " (replay: uamc sim " << o->scenario_out << " -o trace.h5)\n";
+      if (o->out.empty()) return 0;
+    }
     const ReplayResult r = replay_trial(o->results, o->trial, o->out, o->overwrite, o->controller);
     print_result(r.result);
     if (r.recorded) {
@@ -258,19 +273,22 @@ void add_merge(CLI::App& app) {
 void add_check(CLI::App& app) {
   struct Opts {
     std::string results;
-    std::vector<std::string> reqs;
+    std::vector<std::string> reqs, gates;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* c = app.add_subcommand("check", "Gate on statistics of a result file (exit 1 when a requirement is missed)");
-  c->add_option("results", o->results, "campaign result file (HDF5)")->required();
-  c->add_option("--require", o->reqs, "requirement, e.g. 'p95(rms_pos_err) < 0.05' or 'failure_rate == 0' (repeatable)")
-      ->required();
+  CLI::App* c = app.add_subcommand("check", "Gate on statistics and stored time series of a result file (exit 1 when a requirement is missed)");
+  c->add_option("results", o->results, "campaign result file, or a trace file for --signal (HDF5)")->required();
+  c->add_option("--require", o->reqs, "requirement, e.g. 'p95(rms_pos_err) < 0.05' or 'failure_rate == 0' (repeatable)");
+  c->add_option("--signal", o->gates,
+                "gate on stored series, e.g. 'max(tilt, 20, end) < 0.3' or 'pos_err <= envelope(0: 2, 10: 0.2, end: 0.2)' (repeatable)");
   g_actions[c] = [o]() {
+    if (o->reqs.empty() && o->gates.empty())
+      throw InputError(InputProblem{{"uamc check", 0, 0}, "", "", "at least one --require or --signal"});
     {
       storage::H5File f = storage::H5File::open_ro(o->results);
       verify_result_file(f);
     }
-    const CheckReport rep = check_requirements(o->results, o->reqs);
+    const CheckReport rep = check_requirements(o->results, o->reqs, o->gates);
     for (const auto& line : rep.lines) std::cout << line << '\n';
     std::cout << (rep.all_passed ? "all requirements met\n" : "requirements missed\n");
     return rep.all_passed ? 0 : 1;

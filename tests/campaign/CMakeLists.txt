@@ -7,6 +7,10 @@ uamc_add_test(test_sequential SOURCES test_sequential.cpp LIBS uamc_campaign)
 
 uamc_add_test(test_subset_simulation SOURCES test_subset_simulation.cpp LIBS uamc_campaign Boost::headers)
 
+uamc_add_test(test_signal_gate SOURCES test_signal_gate.cpp LIBS uamc_campaign)
+
+uamc_add_test(test_export_scenario SOURCES test_export_scenario.cpp LIBS uamc_campaign)
+
 uamc_add_test(test_merge SOURCES test_merge.cpp LIBS uamc_campaign)
 
 uamc_add_test(test_integrity SOURCES test_integrity.cpp LIBS uamc_campaign)

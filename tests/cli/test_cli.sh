@@ -59,8 +59,31 @@ expect 0 "a small campaign runs" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -
 expect 1 "a missed gate exits 1" -- "$UAMC" check "$T/ci.h5" --require 'p95(rms_pos_err) < 0.000001'
 expect 0 "a met gate exits 0" -- "$UAMC" check "$T/ci.h5" --require 'failure_rate == 0' --require 'trials == 4'
 expect 2 "a malformed gate exits 2" -- "$UAMC" check "$T/ci.h5" --require 'p95 rms_pos_err < 1'
+# Signal gates on stored series: the campaign's every-n-th and worst-k trials, or one trace.
+expect 0 "a met signal gate exits 0" -- "$UAMC" check "$T/ci.h5" --signal 'maxabs(p[2], 0, end) < 100' --signal 'pos_err <= envelope(0: 100, end: 100)'
+grep -q "PASS maxabs(p\[2\], 0, end) < 100: value .* (the worst of [0-9]* stored successful trials: trial" "$T/out.txt" \
+  && echo "ok: signal gate line names the worst stored trial" || { echo "FAIL: signal gate line"; cat "$T/out.txt"; fail=1; }
+expect 1 "a missed signal gate exits 1" -- "$UAMC" check "$T/ci.h5" --signal 'max(pos_err) < 0.000001'
+expect 2 "a malformed signal gate exits 2" -- "$UAMC" check "$T/ci.h5" --signal 'max(pos_err, 5) < 1'
+has "signal:1:15"
+expect 2 "a vector signal needs its index" -- "$UAMC" check "$T/ci.h5" --signal 'max(p) < 1'
+has "p\[0\]"
+expect 2 "tilt needs stored rpy" -- "$UAMC" check "$T/ci.h5" --signal 'max(tilt) < 1'
+has "rpy"
+expect 0 "a trace takes signal gates" -- "$UAMC" check "$T/ok.h5" --signal 'max(tilt, 0.5, end) < 1.5' --signal 'final(pos_err) < 10'
+expect 2 "a trace refuses statistics" -- "$UAMC" check "$T/ok.h5" --require 'failure_rate == 0'
+has "--signal gates only"
+expect 2 "check needs a gate" -- "$UAMC" check "$T/ci.h5"
+
 expect 0 "replay is bit-identical" -- "$UAMC" replay "$T/ci.h5" --trial 2 -o "$T/r2.h5"
 grep -q "bit for bit" "$T/out.txt" && echo "ok: replay identical" || { echo "FAIL: replay not identical"; cat "$T/out.txt"; fail=1; }
+want=$(grep '^  ' "$T/out.txt")
+expect 0 "replay exports a trial's scenario" -- "$UAMC" replay "$T/ci.h5" --trial 2 --export-scenario "$T/t2.yaml"
+expect 0 "sim runs the exported scenario" -- "$UAMC" sim "$T/t2.yaml" -o "$T/t2.h5"
+[ "$want" = "$(grep '^  ' "$T/out.txt")" ] && echo "ok: the exported scenario gives the replay's metrics" || { echo "FAIL: exported scenario metrics differ"; fail=1; }
+expect 2 "export refuses an existing file without --overwrite" -- "$UAMC" replay "$T/ci.h5" --trial 2 --export-scenario "$T/t2.yaml"
+has "--overwrite"
+expect 2 "replay needs an output" -- "$UAMC" replay "$T/ci.h5" --trial 2
 
 # Sequential stopping: bad --until exits 2 naming the column and writes nothing; a
 # latin_hypercube campaign (trial i depends on the count) is refused.
