@@ -297,7 +297,7 @@ void add_check(CLI::App& app) {
 
 void add_tune(CLI::App& app) {
   struct Opts {
-    std::string file, out;
+    std::string file, out, scenario_out;
     bool overwrite = false, resume = false, quiet = false;
     int threads = 0;
   };
@@ -309,6 +309,8 @@ void add_tune(CLI::App& app) {
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "continue an interrupted tuning from its .part file");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
+  c->add_option("--export-scenario", o->scenario_out,
+                "write the tuned gains, set into the held-out campaign's base scenario, as a scenario file `uamc sim` runs");
   g_actions[c] = [o]() {
     refuse_unconnected_launch();
     // Under mpirun every rank loads the tuning; rank 0 tunes and the others run the trials
@@ -334,6 +336,9 @@ void add_tune(CLI::App& app) {
         }
       }
     } end;
+    // An existing export is refused before any tuning (replaced with --overwrite or --resume).
+    std::optional<AtomicOutput> exported;
+    if (!o->scenario_out.empty()) exported.emplace(o->scenario_out, o->overwrite || o->resume);
     tune::TuneOptions opt;
     opt.output = o->out;
     opt.overwrite = o->overwrite;
@@ -347,6 +352,15 @@ void add_tune(CLI::App& app) {
       return 130;
     }
     std::cout << tune::format_report(spec, s) << "wrote " << s.final_path << " in " << s.wall_time << " s\n";
+    if (exported) {
+      {
+        std::ofstream f(exported->temp_path());
+        f << tune::tuned_scenario_text(spec, s);
+        if (!f) throw std::runtime_error("cannot write " + exported->temp_path());
+      }
+      exported->commit();
+      std::cout << "wrote " << o->scenario_out << " (run it: uamc sim " << o->scenario_out << " -o trace.h5)\n";
+    }
     return 0;
   };
 }

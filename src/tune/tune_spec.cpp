@@ -10,6 +10,7 @@
 #include "config/scenario_yaml.h"
 #include "config/yaml_reader.h"
 #include "sim/metrics.h"
+#include "tune/tune_spec_parts.h"
 
 namespace uamc::tune {
 
@@ -77,7 +78,6 @@ const std::vector<std::string> kTermKeys = {"metric", "statistic", "weight"};
 const std::vector<std::string> kConstraintKeys = {"metric", "statistic", "max", "min", "failure_rate"};
 const std::vector<std::string> kAlgorithmKeys = {"name", "local", "max_evaluations", "max_time_s", "xtol_rel", "xtol_abs", "ftol_rel", "ftol_abs",
                                                  "initial_step", "multistart", "population", "seed", "constraint_tol"};
-const std::vector<std::string> kHeldoutKeys = {"trials", "seed", "bootstrap", "confidence"};
 const std::vector<std::string> kAlgorithmNames = {"bobyqa", "sbplx", "neldermead", "cobyla", "isres", "crs2", "mlsl",
                                                   "auglag", "auglag_bobyqa", "auglag_sbplx", "auglag_neldermead", "auglag_cobyla"};
 const std::vector<std::string> kLocalNames = {"bobyqa", "sbplx", "neldermead", "cobyla"};
@@ -138,7 +138,6 @@ std::optional<StatRef> read_stat(Reader& rd, const YAML::Node& n, const std::str
 
 bool non_negative(double v) { return v >= 0; }
 bool any_finite(double) { return true; }
-bool unit_open(double v) { return v > 0 && v < 1; }
 bool step_ok(double v) { return v > 0 && v <= 1; }
 
 /// Whether the base scenario accepts the value at every target (schema::validate).
@@ -447,33 +446,6 @@ bool select_tuned_controller(Reader& rd, const YAML::Node& root, TuneSpec& s, Ca
   return true;
 }
 
-void read_heldout(Reader& rd, const YAML::Node& root, TuneSpec& s, bool have_eval_campaign) {
-  HeldoutSpec& h = s.heldout;
-  h.trials = 4 * s.campaign.n_trials;
-  h.seed = s.campaign.seed + 1;
-  const YAML::Node ho = root["heldout"];
-  if (ho) {
-    if (!ho.IsMap()) {
-      rd.problem(ho, "heldout", "expected a map with seed, trials, bootstrap, confidence");
-      return;
-    }
-    rd.check_keys(ho, "heldout", kHeldoutKeys);
-    if (ho["trials"])
-      if (auto v = rd.integer(ho["trials"], "heldout.trials", 0, kMaxTrials)) h.trials = *v;
-    if (ho["seed"])
-      if (auto v = rd.seed(ho["seed"], "heldout.seed")) h.seed = *v;
-    if (ho["bootstrap"])
-      if (auto v = rd.integer(ho["bootstrap"], "heldout.bootstrap", 0)) h.bootstrap = *v;
-    if (ho["confidence"])
-      if (auto v = rd.number_where(ho["confidence"], "heldout.confidence", unit_open, "expected a level in (0, 1), e.g. 0.95")) h.confidence = *v;
-  }
-  if (have_eval_campaign && h.trials > 0 && h.seed == s.campaign.seed) {
-    const YAML::Node at = ho && ho["seed"] ? ho["seed"] : (ho ? ho : root);
-    rd.problem(at, "heldout.seed", "expected a seed different from the evaluation seed " + std::to_string(s.campaign.seed) +
-                                       " (held-out trials must be trials the search never saw)");
-  }
-}
-
 }  // namespace
 
 TuneSpec load_tune_from_text(const std::string& text, const std::string& file, const std::string& base_dir) {
@@ -498,24 +470,13 @@ TuneSpec load_tune_from_text(const std::string& text, const std::string& file, c
   bool have_campaign = false;
   if (!root["campaign"] || !root["campaign"].IsScalar()) {
     rd.problem(root["campaign"] ? root["campaign"] : root, "campaign", "missing; expected the path of the campaign file (relative to the tuning file)");
-  } else {
-    const fs::path cp = fs::path(base_dir) / root["campaign"].Scalar();
-    s.campaign_file = cp.lexically_normal().string();
-    if (!fs::is_regular_file(cp)) {
-      std::vector<std::string> near;
-      std::error_code ec;
-      for (const auto& e : fs::directory_iterator(cp.parent_path().empty() ? "." : cp.parent_path(), ec))
-        if (e.path().extension() == ".yaml") near.push_back(e.path().filename().string());
-      const std::string sug = closest_match(cp.filename().string(), near);
-      rd.problem(root["campaign"], "campaign",
-                 "cannot read the campaign file " + s.campaign_file + (sug.empty() ? std::string() : "; did you mean '" + sug + "'?"));
-    } else {
-      try {
-        s.campaign = load_campaign(s.campaign_file, ov);
-        have_campaign = select_tuned_controller(rd, root, s, s.campaign);
-      } catch (const InputError& e) {
-        for (const auto& p : e.problems()) rd.problems.push_back(p);
-      }
+  } else if (const auto path = detail::campaign_path(rd, root["campaign"], "campaign", base_dir)) {
+    s.campaign_file = *path;
+    try {
+      s.campaign = load_campaign(s.campaign_file, ov);
+      have_campaign = select_tuned_controller(rd, root, s, s.campaign);
+    } catch (const InputError& e) {
+      for (const auto& p : e.problems()) rd.problems.push_back(p);
     }
   }
 
@@ -523,23 +484,9 @@ TuneSpec load_tune_from_text(const std::string& text, const std::string& file, c
   read_objective(rd, root, s);
   read_constraints(rd, root, s);
   read_algorithm(rd, root, s);
-  read_heldout(rd, root, s, have_campaign);
+  detail::read_heldout(rd, root, s, have_campaign, base_dir);
   if (!rd.problems.empty()) throw InputError(rd.problems);
-  if (s.heldout.trials > 0) {
-    try {
-      s.heldout_campaign = load_campaign(s.campaign_file, {s.heldout.trials, s.heldout.seed});
-      if (!s.controller.empty())
-        s.heldout_campaign = select_controller(*s.heldout_campaign, s.heldout_campaign->controller_index(s.controller));
-    } catch (const InputError& e) {
-      const YAML::Node at = root["heldout"] ? root["heldout"] : root;
-      std::vector<InputProblem> ps;
-      for (auto p : e.problems()) {
-        p.expected += " (held-out trials: seed " + std::to_string(s.heldout.seed) + ", " + std::to_string(s.heldout.trials) + " trials)";
-        ps.push_back(p);
-      }
-      throw InputError(ps);
-    }
-  }
+  detail::load_heldout_campaign(root, s);
   return s;
 }
 
@@ -601,6 +548,7 @@ std::string emit_tune_resolved(const TuneSpec& s) {
   e << YAML::Key << "constraint_tol" << YAML::Value << format_double(a.constraint_tol);
   e << YAML::EndMap;
   e << YAML::Key << "heldout" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "campaign" << YAML::Value << s.heldout.campaign_file;
   e << YAML::Key << "trials" << YAML::Value << s.heldout.trials << YAML::Key << "seed" << YAML::Value << s.heldout.seed;
   e << YAML::Key << "bootstrap" << YAML::Value << s.heldout.bootstrap << YAML::Key << "confidence" << YAML::Value
     << format_double(s.heldout.confidence);

@@ -73,6 +73,9 @@ struct AlgorithmSpec {
 };
 
 struct HeldoutSpec {
+  /// The held-out campaign file (resolved path): the evaluation campaign by default, or
+  /// another one, e.g. the campaign at its full step and horizon (docs/TUNE.md, `heldout`).
+  std::string campaign_file;
   std::int64_t trials = 0;   // 0 = no held-out validation
   std::uint64_t seed = 0;
   std::int64_t bootstrap = 2000;  // paired bootstrap resamples

@@ -78,6 +78,12 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt);
 /// The report table (in-sample and held-out values of start and best, improvement and CIs).
 std::string format_report(const TuneSpec& spec, const TuneSummary& s);
 
+/// The scenario file of the tuned gains (`uamc tune --export-scenario`): the base scenario of
+/// the held-out campaign (of the evaluation campaign when there is none) with the best gains
+/// set, resolved at full precision, under a comment naming the tuning, the gains and the
+/// held-out result. `uamc sim` of it flies exactly that scenario, undispersed.
+std::string tuned_scenario_text(const TuneSpec& spec, const TuneSummary& s);
+
 /// Value of a recorded statistic of an evaluation by name (NaN when not recorded).
 double recorded(const TuneSpec& spec, const EvalStats& v, const std::string& name);
 
