@@ -199,19 +199,35 @@ void add_run(CLI::App& app, Actions& actions) {
 
 void add_replay(CLI::App& app, Actions& actions) {
   struct Opts {
-    std::string results, out, controller;
+    std::string results, out, controller, scenario_out;
     std::int64_t trial = -1;
     bool overwrite = false;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* c = app.add_subcommand("replay", "Re-run one trial of a result file with full time series");
+  CLI::App* c = app.add_subcommand("replay", "Re-run one trial of a result file with full time series, or export its scenario");
   c->add_option("results", o->results, "campaign result file (HDF5)")->required();
   c->add_option("--trial", o->trial, "trial index")->required()->check(CLI::NonNegativeNumber);
-  c->add_option("-o,--output", o->out, "trace file to write (HDF5)")->required();
+  c->add_option("-o,--output", o->out, "trace file to write (HDF5)");
+  c->add_option("--export-scenario", o->scenario_out, "write the trial's resolved scenario (YAML) that `uamc sim` replays bit for bit");
   c->add_option("--controller", o->controller, "controller name (required when the file has several)");
-  c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
+  c->add_flag("--overwrite", o->overwrite, "replace existing output files");
   actions[c] = [o]() {
-    check_output_path(o->out, {o->results});
+    if (o->out.empty() && o->scenario_out.empty())
+      throw InputError(InputProblem{{"uamc replay", 0, 0}, "", "", "-o TRACE.h5, --export-scenario SCENARIO.yaml, or both"});
+    if (!o->out.empty()) check_output_path(o->out, {o->results});
+    if (!o->scenario_out.empty()) check_output_path(o->scenario_out, {o->results}, "--export-scenario");
+    if (!o->scenario_out.empty()) {
+      const std::string text = trial_scenario_text(o->results, o->trial, o->controller);
+      AtomicOutput out(o->scenario_out, o->overwrite);
+      {
+        std::ofstream f(out.temp_path());
+        f << text;
+        if (!f) throw std::runtime_error("cannot write " + out.temp_path());
+      }
+      out.commit();
+      std::cout << "wrote " << o->scenario_out << " (replay: uamc sim " << o->scenario_out << " -o trace.h5)\n";
+      if (o->out.empty()) return 0;
+    }
     const ReplayResult r = replay_trial(o->results, o->trial, o->out, o->overwrite, o->controller);
     print_result(r.result);
     if (r.recorded) {
@@ -261,19 +277,22 @@ void add_merge(CLI::App& app, Actions& actions) {
 void add_check(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string results;
-    std::vector<std::string> reqs;
+    std::vector<std::string> reqs, gates;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* c = app.add_subcommand("check", "Gate on statistics of a result file (exit 1 when a requirement is missed)");
-  c->add_option("results", o->results, "campaign result file (HDF5)")->required();
-  c->add_option("--require", o->reqs, "requirement, e.g. 'p95(rms_pos_err) < 0.05' or 'failure_rate == 0' (repeatable)")
-      ->required();
+  CLI::App* c = app.add_subcommand("check", "Gate on statistics and stored time series of a result file (exit 1 when a requirement is missed)");
+  c->add_option("results", o->results, "campaign result file, or a trace file for --signal (HDF5)")->required();
+  c->add_option("--require", o->reqs, "requirement, e.g. 'p95(rms_pos_err) < 0.05' or 'failure_rate == 0' (repeatable)");
+  c->add_option("--signal", o->gates,
+                "gate on stored series, e.g. 'max(tilt, 20, end) < 0.3' or 'pos_err <= envelope(0: 2, 10: 0.2, end: 0.2)' (repeatable)");
   actions[c] = [o]() {
+    if (o->reqs.empty() && o->gates.empty())
+      throw InputError(InputProblem{{"uamc check", 0, 0}, "", "", "at least one --require or --signal"});
     {
       storage::H5File f = storage::H5File::open_ro(o->results);
       verify_result_file(f);
     }
-    const CheckReport rep = check_requirements(o->results, o->reqs);
+    const CheckReport rep = check_requirements(o->results, o->reqs, o->gates);
     for (const auto& line : rep.lines) std::cout << line << '\n';
     std::cout << (rep.all_passed ? "all requirements met\n" : "requirements missed\n");
     return rep.all_passed ? 0 : 1;
@@ -282,7 +301,7 @@ void add_check(CLI::App& app, Actions& actions) {
 
 void add_tune(CLI::App& app, Actions& actions) {
   struct Opts {
-    std::string file, out;
+    std::string file, out, scenario_out;
     bool overwrite = false, resume = false, quiet = false;
     int threads = 0;
   };
@@ -294,6 +313,8 @@ void add_tune(CLI::App& app, Actions& actions) {
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "continue an interrupted tuning from its .part file");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
+  c->add_option("--export-scenario", o->scenario_out,
+                "write the tuned gains, set into the held-out campaign's base scenario, as a scenario file `uamc sim` runs");
   actions[c] = [o]() {
     refuse_unconnected_launch();
     // Under mpirun every rank loads the tuning; rank 0 tunes and the others run the trials
@@ -304,6 +325,8 @@ void add_tune(CLI::App& app, Actions& actions) {
       check_output_path(o->out, {o->file});
       loaded.emplace(tune::load_tune_file(o->file));
       check_output_path(o->out, {o->file, loaded->campaign_file, loaded->campaign.scenario_file});
+      if (!o->scenario_out.empty())
+        check_output_path(o->scenario_out, {o->file, loaded->campaign_file, loaded->campaign.scenario_file}, "--export-scenario");
     } catch (...) {
       err = std::current_exception();
     }
@@ -321,6 +344,9 @@ void add_tune(CLI::App& app, Actions& actions) {
         }
       }
     } end;
+    // An existing export is refused before any tuning (replaced with --overwrite or --resume).
+    std::optional<AtomicOutput> exported;
+    if (!o->scenario_out.empty()) exported.emplace(o->scenario_out, o->overwrite || o->resume);
     tune::TuneOptions opt;
     opt.output = o->out;
     opt.overwrite = o->overwrite;
@@ -334,6 +360,15 @@ void add_tune(CLI::App& app, Actions& actions) {
       return 130;
     }
     std::cout << tune::format_report(spec, s) << "wrote " << s.final_path << " in " << s.wall_time << " s\n";
+    if (exported) {
+      {
+        std::ofstream f(exported->temp_path());
+        f << tune::tuned_scenario_text(spec, s);
+        if (!f) throw std::runtime_error("cannot write " + exported->temp_path());
+      }
+      exported->commit();
+      std::cout << "wrote " << o->scenario_out << " (run it: uamc sim " << o->scenario_out << " -o trace.h5)\n";
+    }
     return 0;
   };
 }
