@@ -33,6 +33,7 @@ if(UAMC_WITH_MPI)
   add_test(NAME mpi_run_bit_identical_resume_and_shards
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.sh ${UAMC_MPIEXEC} $<TARGET_FILE:uamc>
                    $<TARGET_FILE:uamc_results_tool> ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_campaign.yaml
-                   ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_tune.yaml)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_tune.yaml
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_paired.yaml)
   set_tests_properties(mpi_run_bit_identical_resume_and_shards PROPERTIES TIMEOUT 600 LABELS mpi)
 endif()

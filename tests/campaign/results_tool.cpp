@@ -5,6 +5,9 @@
 //   uamc_results_tool compare-tune A.h5 B.h5
 //       the same for two tuning files (every dataset of /evaluations and /heldout but the
 //       wall times, and the best evaluation);
+//   uamc_results_tool compare-controllers A.h5 B.h5
+//       the same for two paired campaign files: every dataset below /controllers (each
+//       controller's overrides, scenario and trial table), bit for bit;
 //   uamc_results_tool partial CAMPAIGN.yaml OUT.h5
 //       runs the campaign single-process with one thread and interrupts it after its first
 //       flushed batch, leaving OUT.h5.part for a resumed run (exit 0 when it did).
@@ -38,6 +41,15 @@ int main(int argc, char** argv) {
       if (d.empty()) std::printf("identical evaluations and held-out records: %s %s\n", argv[2], argv[3]);
       return d.empty() ? 0 : 1;
     }
+    if (cmd == "compare-controllers" && argc == 4) {
+      std::vector<std::string> d;
+      const uamc::storage::H5File fa = uamc::storage::H5File::open_ro(argv[2]), fb = uamc::storage::H5File::open_ro(argv[3]);
+      if (!fa.has("/controllers") || !fb.has("/controllers")) d.push_back("/controllers");
+      else uamc::testing::compare_tree(fa, fb, "/controllers", {}, d);
+      for (const auto& x : d) std::printf("differs: %s\n", x.c_str());
+      if (d.empty()) std::printf("identical tables of every controller: %s %s\n", argv[2], argv[3]);
+      return d.empty() ? 0 : 1;
+    }
     if (cmd == "partial" && argc == 4) {
       const uamc::Campaign c = uamc::load_campaign(argv[2]);
       uamc::RunOptions o;
@@ -55,6 +67,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "uamc_results_tool: %s\n", e.what());
     return 2;
   }
-  std::fprintf(stderr, "usage: uamc_results_tool compare A.h5 B.h5 | partial CAMPAIGN.yaml OUT.h5\n");
+  std::fprintf(stderr, "usage: uamc_results_tool compare A.h5 B.h5 | compare-tune A.h5 B.h5 | compare-controllers A.h5 B.h5 | partial CAMPAIGN.yaml OUT.h5\n");
   return 2;
 }

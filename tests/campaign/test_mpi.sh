@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # MPI engine test (ctest label `mpi`; needs -DUAMC_WITH_MPI=ON):
-#   test_mpi.sh MPIRUN UAMC RESULTS_TOOL CAMPAIGN.yaml [TUNING.yaml]
+#   test_mpi.sh MPIRUN UAMC RESULTS_TOOL CAMPAIGN.yaml [TUNING.yaml [PAIRED.yaml]]
 # 1. the single-process file of a small campaign (some trials fail early: unequal lengths);
 # 2. mpirun -np 2 (one thread each) and -np 3 (oversubscribed) give the same trial records
-#    and time series bit for bit;
+#    and time series bit for bit; a paired campaign (several controllers) under mpirun -np 2
+#    gives every controller's table of the single-process file bit for bit (when given);
 # 3. an interrupted single-process file resumed under mpirun -np 2 equals it too;
 # 4. SIGINT to mpirun mid-run leaves a consistent .part file that a resumed MPI run
 #    completes to the single-process file;
@@ -14,7 +15,7 @@
 #    the fixed-N run's file;
 # 7. bad input under mpirun is reported once, exit code 2, nothing written.
 set -euo pipefail
-MPIRUN=$1 UAMC=$2 TOOL=$3 CAMPAIGN=$4 TUNE=${5:-}
+MPIRUN=$1 UAMC=$2 TOOL=$3 CAMPAIGN=$4 TUNE=${5:-} PAIRED=${6:-}
 D=$(mktemp -d /tmp/uamc_mpi_test_XXXXXX)
 trap 'rm -rf "$D"' EXIT
 cd "$D"
@@ -35,6 +36,13 @@ UAMC_MPI_STATS=1 "${MPI[@]}" -np 2 "$UAMC" run "$CAMPAIGN" -o np2.h5 --threads 1
 step "mpirun -np 3, two threads per rank"
 "${MPI[@]}" -np 3 "$UAMC" run "$CAMPAIGN" -o np3.h5 --threads 2 -q
 "$TOOL" compare single.h5 np3.h5
+
+if [ -n "$PAIRED" ]; then
+  step "a paired campaign under mpirun -np 2: every controller's table of the single process"
+  "$UAMC" run "$PAIRED" -o paired1.h5 --threads 2 -q
+  "${MPI[@]}" -np 2 "$UAMC" run "$PAIRED" -o paired2.h5 --threads 1 -q
+  "$TOOL" compare-controllers paired1.h5 paired2.h5
+fi
 
 step "interrupted single-process run resumed under mpirun -np 2"
 "$TOOL" partial "$CAMPAIGN" resumed.h5
