@@ -36,3 +36,5 @@ if(UAMC_WITH_MPI)
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_tune.yaml)
   set_tests_properties(mpi_run_bit_identical_resume_and_shards PROPERTIES TIMEOUT 600 LABELS mpi)
 endif()
+
+uamc_add_test(test_pinned_records SOURCES test_pinned_records.cpp LIBS uamc_campaign)
