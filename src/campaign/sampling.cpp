@@ -11,64 +11,18 @@
 namespace uamc {
 
 // ---------------------------------------------------------------------------------------
-// Philox4x32-10 (Salmon et al. 2011; constants and round structure of Random123's philox.h)
+// Philox4x32-10 lives in common/random.h (the trial's noise processes use it too).
 
 namespace {
 
-constexpr std::uint32_t kPhiloxM0 = 0xD2511F53u;
-constexpr std::uint32_t kPhiloxM1 = 0xCD9E8D57u;
-constexpr std::uint32_t kPhiloxW0 = 0x9E3779B9u;  // golden ratio
-constexpr std::uint32_t kPhiloxW1 = 0xBB67AE85u;  // sqrt(3) - 1
-
-inline PhiloxCounter philox_round(const PhiloxCounter& c, const PhiloxKey& k) {
-  const std::uint64_t p0 = std::uint64_t{kPhiloxM0} * c[0];
-  const std::uint64_t p1 = std::uint64_t{kPhiloxM1} * c[2];
-  const auto hi0 = static_cast<std::uint32_t>(p0 >> 32), lo0 = static_cast<std::uint32_t>(p0);
-  const auto hi1 = static_cast<std::uint32_t>(p1 >> 32), lo1 = static_cast<std::uint32_t>(p1);
-  return {hi1 ^ c[1] ^ k[0], lo1, hi0 ^ c[3] ^ k[1], lo0};
-}
-
-inline PhiloxCounter philox10(PhiloxCounter counter, PhiloxKey key) {
-  for (int round = 0; round < 10; ++round) {
-    if (round > 0) {
-      key[0] += kPhiloxW0;
-      key[1] += kPhiloxW1;
-    }
-    counter = philox_round(counter, key);
-  }
-  return counter;
-}
-
-inline PhiloxKey seed_key(std::uint64_t seed) {
-  return {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)};
-}
-
 inline std::uint64_t philox_bits(std::uint64_t seed, std::uint64_t a, std::uint32_t b,
                                  std::uint32_t stream) {
-  const PhiloxCounter out = philox10(
-      {static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(a >> 32), b, stream},
-      seed_key(seed));
-  return std::uint64_t{out[0]} | (std::uint64_t{out[1]} << 32);
+  return random_bits(seed, a, b, stream);
 }
 
 constexpr std::uint32_t stream_id(RandomStream s) { return static_cast<std::uint32_t>(s); }
 
 }  // namespace
-
-PhiloxCounter philox4x32_10(PhiloxCounter counter, PhiloxKey key) {
-  return philox10(counter, key);
-}
-
-std::uint64_t random_bits(std::uint64_t seed, std::uint64_t trial, std::uint32_t dim,
-                          std::uint32_t stream) {
-  return philox_bits(seed, trial, dim, stream);
-}
-
-double unit_open_from_bits(std::uint64_t bits) {
-  const std::uint64_t k = bits >> 11;  // 53 bits
-  if (k == 0) return 0x1p-54;
-  return static_cast<double>(k) * 0x1p-53;  // exact: k < 2^53
-}
 
 double uniform01(std::uint64_t seed, std::uint64_t trial, std::uint32_t dim,
                  std::uint32_t stream) {

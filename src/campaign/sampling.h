@@ -60,6 +60,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/random.h"
+
 namespace uamc {
 
 /// Version of the algorithms below (Philox layout, bit-to-double map, Feistel permutation,
@@ -69,30 +71,8 @@ namespace uamc {
 inline constexpr int kSamplingAlgorithmVersion = 1;
 
 // ---------------------------------------------------------------------------------------
-// Counter-based random source
-
-using PhiloxCounter = std::array<std::uint32_t, 4>;
-using PhiloxKey = std::array<std::uint32_t, 2>;
-
-/// Philox4x32 with 10 rounds (Random123's philox4x32_10), a keyed bijection of the counter.
-PhiloxCounter philox4x32_10(PhiloxCounter counter, PhiloxKey key);
-
-/// Independent uses of the same (seed, trial, dim). Callers outside this library (noise
-/// processes inside a trial, ...) take streams from kFirstUser on.
-enum class RandomStream : std::uint32_t {
-  kDesign = 0,             // kind `random` designs and plain uniform01 calls
-  kLatinOffset = 1,        // offset of a Latin-hypercube point inside its stratum
-  kLatinPermutation = 2,   // Feistel round keys of the Latin-hypercube permutations
-  kSobolScramble = 3,      // Owen scrambling bits
-  kFirstUser = 256,
-};
-
-/// 64 random bits, a pure function of its arguments (Philox layout in the header comment).
-std::uint64_t random_bits(std::uint64_t seed, std::uint64_t trial, std::uint32_t dim,
-                          std::uint32_t stream = 0);
-
-/// The top 53 bits as a double in [2^-54, 1 - 2^-53] (see the header comment).
-double unit_open_from_bits(std::uint64_t bits);
+// Counter-based random source: philox4x32_10, random_bits, unit_open_from_bits and the
+// RandomStream numbers are in common/random.h.
 
 /// A double strictly in (0,1) with 53 random bits: unit_open_from_bits(random_bits(...)).
 double uniform01(std::uint64_t seed, std::uint64_t trial, std::uint32_t dim,
