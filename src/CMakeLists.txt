@@ -1,11 +1,12 @@
 # One folder per layer, each a small library. Direction of dependencies:
 #   common (+ model, header-only) <- reference <- control        (no Bullet)
 #   common <- plant (Bullet)                                     (no controller)
+#   common <- sensing (measurement model)                        (knows neither)
 #   common <- storage (HDF5)                                     (knows neither)
 #   config (yaml-cpp) -> model
-#   sim -> plant, control, reference;  campaign -> sim, config, storage;  tune -> campaign
+#   sim -> plant, sensing, control, reference;  campaign -> sim, config, storage;  tune -> campaign
 #   cli -> everything
-foreach(layer common reference control plant storage config sim campaign tune cli)
+foreach(layer common reference control plant sensing storage config sim campaign tune cli)
   # UAMC_ONLY_LAYERS (developer convenience): configure only these layers.
   if(DEFINED UAMC_ONLY_LAYERS AND NOT layer IN_LIST UAMC_ONLY_LAYERS)
     continue()

@@ -263,7 +263,9 @@ std::vector<double> TrialFactory::design_row(std::int64_t index) const {
 }
 
 Scenario TrialFactory::make(std::int64_t index, std::vector<double>* params, std::int64_t controller) const {
-  return make_from_design(design_row(index), params, controller);
+  Scenario s = make_from_design(design_row(index), params, controller);
+  s.noise_key = {c_.seed, static_cast<std::uint64_t>(index)};  // the trial's noise streams, the same for every controller
+  return s;
 }
 
 Scenario TrialFactory::make_from_design(const std::vector<double>& u, std::vector<double>* params, std::int64_t controller) const {

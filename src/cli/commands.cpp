@@ -23,6 +23,7 @@
 #include "config/scenario_yaml.h"
 #include "config/yaml_reader.h"
 #include "sim/metrics.h"
+#include "sim/trial.h"
 #include "tune/mpi_tune.h"
 #include "tune/tuner.h"
 #include "tune/worst.h"
@@ -62,6 +63,16 @@ void print_result(const TrialResult& r) {
     std::cout << "  " << kMetricDefs[i].name << " = " << r.metrics[i] << ' ' << kMetricDefs[i].unit << '\n';
 }
 
+/// The theorem's assumption a = 1/m in [a_min, a_max], made visible (the trial also records
+/// the flag as the metric a_outside_bounds).
+void warn_assumptions(const Scenario& sc, const std::string& what) {
+  if (!a_outside_bounds(sc)) return;
+  std::cerr << "warning: " << what << ": the true a = 1/m lies outside [controller.a_min, controller.a_max] = ["
+            << sc.controller.a_min << ", " << sc.controller.a_max
+            << "] 1/kg: the adaptive law's theorem does not apply and a_hat will sit at its bound "
+               "(each trial records the metric a_outside_bounds)\n";
+}
+
 void add_sim(CLI::App& app) {
   struct Opts {
     std::string scenario, out;
@@ -84,6 +95,7 @@ void add_sim(CLI::App& app) {
       sets.push_back("run.log_period=" + o->log_period);
     }
     const Scenario sc = load_scenario_file(o->scenario, sets);
+    warn_assumptions(sc, o->scenario);
     const TrialResult r = write_trace_file(o->out, o->overwrite, sc, read_input_file(o->scenario));
     print_result(r);
     std::cout << "wrote " << o->out << '\n';
@@ -141,6 +153,7 @@ void add_run(CLI::App& app) {
     }
     agree_or_throw(err);
     const Campaign& camp = *loaded;
+    if (is_root_process()) warn_assumptions(camp.base, o->campaign + " (base scenario)");
     RunOptions opt;
     opt.output = o->out;
     opt.overwrite = o->overwrite;

@@ -124,6 +124,39 @@ std::vector<Field> build_table() {
         "joint 1 position relative to the UAV CoM, frame B (paper: at the CoM)");
   for (int i = 0; i < 3; ++i) b.link(i);
 
+  // actuators (plant/rotors.h); defaults: PX4 SITL Iris, PX4-Autopilot Gazebo model iris.sdf
+  b.add("actuators.enabled", UAMC_MEMBER(actuators.enabled), finite(), "",
+        "allocate (u, τ) to four rotors through the mixer, with per-rotor limits, motor lag "
+        "and faults; false = apply (u, τ) clamped by vehicle.thrust_* and torque_max");
+  b.add("actuators.layout", UAMC_MEMBER(actuators.layout), finite(), "",
+        "rotor layout, PX4 numbering and spins (x: 1 front-right CCW, 2 rear-left CCW, 3 "
+        "front-left CW, 4 rear-right CW; plus: 1 right, 2 left, 3 front, 4 rear)",
+        {"x", "plus"});
+  b.add("actuators.arm_length", UAMC_MEMBER(actuators.arm_length), positive(), "m",
+        "rotor hub distance from the UAV CoM in the b1-b2 plane (Iris: |(0.13, 0.22)| = 0.255)");
+  b.add("actuators.reverse_spin", UAMC_MEMBER(actuators.reverse_spin), finite(), "",
+        "swap CW and CCW on every rotor");
+  b.add("actuators.thrust_coefficient", UAMC_MEMBER(actuators.thrust_coefficient), positive(),
+        "N/(rad/s)²", "k_f in f = k_f ϖ² (Iris motorConstant: 5.84e-6)");
+  b.add("actuators.drag_torque_coefficient", UAMC_MEMBER(actuators.drag_torque_coefficient),
+        non_negative(), "N m/(rad/s)²",
+        "k_q in q = k_q ϖ², opposing the spin (Iris: momentConstant 0.06 m × k_f = 3.504e-7)");
+  b.add("actuators.f_min", UAMC_MEMBER(actuators.f_min), non_negative(), "N",
+        "lower thrust limit of each rotor");
+  b.add("actuators.f_max", UAMC_MEMBER(actuators.f_max), positive(), "N",
+        "upper thrust limit of each rotor (vehicle.thrust_max / 4 = 15)");
+  b.add("actuators.motor_time_constant", UAMC_MEMBER(actuators.motor_time_constant),
+        non_negative(), "s",
+        "τ_m of the first-order rotor-speed lag; 0 = no lag (Iris timeConstantUp: 0.0125)");
+  b.add("actuators.motor_rate_limit", UAMC_MEMBER(actuators.motor_rate_limit), non_negative(),
+        "rad/s²", "limit of |dϖ/dt|; 0 = none");
+  b.add("actuators.loe.rotor", UAMC_MEMBER(actuators.loe.rotor), finite(), "",
+        "rotor that loses effectiveness (none = no fault)", {"none", "1", "2", "3", "4"});
+  b.add("actuators.loe.fraction", UAMC_MEMBER(actuators.loe.fraction), range(0, 1, false, false),
+        "", "fraction of that rotor's thrust and drag torque lost");
+  b.add("actuators.loe.time", UAMC_MEMBER(actuators.loe.time), non_negative(), "s",
+        "time from which the rotor is degraded");
+
   // payload
   b.add("payload.mass", UAMC_MEMBER(payload.mass), non_negative(), "kg",
         "cube grasped in pick-and-place (Sec. 4.2: 0.1)");
@@ -147,6 +180,44 @@ std::vector<Field> build_table() {
         "constant external force at the UAV CoM, frame W (Sec. 4.1 figure-8: [0.3, 0.3, 0.3])");
   b.add("disturbance.torque_b", UAMC_MEMBER(disturbance.torque_B), finite(), "N m",
         "constant external torque on the UAV, frame B");
+  b.add("disturbance.step_force_w", UAMC_MEMBER(disturbance.step_force_W), finite(), "N",
+        "force step added from step_time on, frame W (0 = none)");
+  b.add("disturbance.step_torque_b", UAMC_MEMBER(disturbance.step_torque_B), finite(), "N m",
+        "torque step added from step_time on, frame B (0 = none)");
+  b.add("disturbance.step_time", UAMC_MEMBER(disturbance.step_time), non_negative(), "s",
+        "time of the force and torque steps");
+  b.add("disturbance.sine_force_w", UAMC_MEMBER(disturbance.sine_force_W), finite(), "N",
+        "amplitude of the sinusoidal force sine_force_w sin(2π f t + phase), frame W (0 = none)");
+  b.add("disturbance.sine_torque_b", UAMC_MEMBER(disturbance.sine_torque_B), finite(), "N m",
+        "amplitude of the sinusoidal torque, frame B (0 = none)");
+  b.add("disturbance.sine_frequency", UAMC_MEMBER(disturbance.sine_frequency), non_negative(), "Hz",
+        "frequency f of the sinusoidal force and torque");
+  b.add("disturbance.sine_phase", UAMC_MEMBER(disturbance.sine_phase), finite(), "rad",
+        "phase of the sinusoidal force and torque");
+
+  // wind and rotor drag (plant/wind.h)
+  b.add("wind.mean_w", UAMC_MEMBER(wind.mean_W), finite(), "m/s",
+        "mean wind velocity, frame W (0 = still air); acts through aero.drag");
+  b.add("wind.dryden.enabled", UAMC_MEMBER(wind.dryden.enabled), finite(), "",
+        "Dryden turbulence, low-altitude form of MIL-F-8785C / MIL-HDBK-1797");
+  b.add("wind.dryden.w20", UAMC_MEMBER(wind.dryden.w20), non_negative(), "m/s",
+        "wind speed at 20 ft; σ_w = 0.1 w20 (MIL-F-8785C: 15 kt = 7.72 light, 30 kt moderate, "
+        "45 kt severe)");
+  b.add("wind.dryden.altitude", UAMC_MEMBER(wind.dryden.altitude), range(0, 304.8, true, false),
+        "m", "altitude h of the intensities and length scales (low-altitude form: h < 1000 ft)");
+  b.add("wind.dryden.airspeed", UAMC_MEMBER(wind.dryden.airspeed), positive(), "m/s",
+        "airspeed V converting the spatial spectrum to time (ω = Ω V)");
+  b.add("wind.dryden.sample_period", UAMC_MEMBER(wind.dryden.sample_period), positive(), "s",
+        "period of the turbulence realisation's grid; linear in between (independent of "
+        "physics.dt)");
+  b.add("wind.gust.amplitude_w", UAMC_MEMBER(wind.gust.amplitude_W), finite(), "m/s",
+        "peak velocity of the 1-cosine gust, frame W");
+  b.add("wind.gust.onset", UAMC_MEMBER(wind.gust.onset), non_negative(), "s", "gust start time");
+  b.add("wind.gust.duration", UAMC_MEMBER(wind.gust.duration), non_negative(), "s",
+        "gust duration (full 1-cosine wave; 0 = no gust)");
+  b.add("aero.drag", UAMC_MEMBER(aero.drag), non_negative(), "kg/s",
+        "rotor drag D = diag(d_x, d_y, d_z), frame B: f = −R D Rᵀ (v − v_wind) (Faessler, "
+        "Franchi, Scaramuzza, RA-L 2018, eq. 2; 0 = none)");
 
   // initial
   b.add("initial.p_w", UAMC_MEMBER(initial.p_W), finite(), "m",
@@ -176,6 +247,40 @@ std::vector<Field> build_table() {
         finite(), "", "nominal plant: J = vehicle.inertia (else physics.nominal.inertia)");
   b.add("physics.nominal.inertia", UAMC_MEMBER(physics.nominal.inertia_B), physical_inertia(),
         "kg m²", "nominal plant inertia, frame B, when use_vehicle_inertia is false");
+
+  // sensors (sensing/sensors.h)
+  b.add("sensors.enabled", UAMC_MEMBER(sensors.enabled), finite(), "",
+        "the controller sees measured p, v, R, ω and the joint loop measured α, α̇ (needs "
+        "controller.sampled: true); false = exact state feedback");
+  b.add("sensors.position_sigma", UAMC_MEMBER(sensors.position_sigma), non_negative(), "m",
+        "position noise σ per axis, frame W");
+  b.add("sensors.velocity_sigma", UAMC_MEMBER(sensors.velocity_sigma), non_negative(), "m/s",
+        "velocity noise σ per axis, frame W");
+  b.add("sensors.attitude_sigma", UAMC_MEMBER(sensors.attitude_sigma), non_negative(), "rad",
+        "attitude noise σ per axis: R exp(S(δ)), δ in B");
+  b.add("sensors.gyro_sigma", UAMC_MEMBER(sensors.gyro_sigma), non_negative(), "rad/s",
+        "gyro white noise σ per sample (BMI088 datasheet: 0.014 °/s/√Hz; σ = density × "
+        "√(bandwidth))");
+  b.add("sensors.gyro_bias", UAMC_MEMBER(sensors.gyro_bias), finite(), "rad/s",
+        "constant gyro bias, frame B");
+  b.add("sensors.gyro_bias_walk", UAMC_MEMBER(sensors.gyro_bias_walk), non_negative(),
+        "rad/s/√s", "random-walk intensity of the gyro bias");
+  b.add("sensors.position_quantum", UAMC_MEMBER(sensors.position_quantum), non_negative(), "m",
+        "position resolution; 0 = none");
+  b.add("sensors.velocity_quantum", UAMC_MEMBER(sensors.velocity_quantum), non_negative(), "m/s",
+        "velocity resolution; 0 = none");
+  b.add("sensors.gyro_quantum", UAMC_MEMBER(sensors.gyro_quantum), non_negative(), "rad/s",
+        "gyro resolution; 0 = none (BMI088 at ±2000 °/s: 0.061 °/s = 1.065e-3)");
+  b.add("sensors.delay", UAMC_MEMBER(sensors.delay), non_negative(), "s",
+        "transport delay of p, v, R, ω, rounded to whole physics steps");
+  b.add("sensors.sample_period", UAMC_MEMBER(sensors.sample_period), positive(), "s",
+        "period of the noise grid (held in between; independent of physics.dt)");
+  b.add("sensors.joint_sigma", UAMC_MEMBER(sensors.joint_sigma), non_negative(), "rad",
+        "encoder noise σ per joint");
+  b.add("sensors.joint_rate_sigma", UAMC_MEMBER(sensors.joint_rate_sigma), non_negative(),
+        "rad/s", "joint rate noise σ per joint");
+  b.add("sensors.joint_quantum", UAMC_MEMBER(sensors.joint_quantum), non_negative(), "rad",
+        "encoder resolution; 0 = none (a 12-bit encoder: 2π/4096 = 1.534e-3)");
 
   // controller
   b.add("controller.kind", UAMC_MEMBER(controller.kind), finite(), "",
@@ -310,7 +415,7 @@ std::vector<Field> build_table() {
   // reference
   b.add("reference.kind", UAMC_MEMBER(reference.kind), finite(), "",
         "position/yaw reference; its parameters are in the sub-map of the same name",
-        {"figure8", "setpoint", "point_to_point", "pick_place"});
+        {"figure8", "setpoint", "point_to_point", "pick_place", "helix", "circle", "lissajous"});
   b.add("reference.figure8.centre", UAMC_MEMBER(reference.figure8.centre), finite(), "m",
         "figure-8 centre, frame W (SCENARIOS.md: [0, 0, -1])");
   b.add("reference.figure8.ax", UAMC_MEMBER(reference.figure8.ax), finite(), "m",
@@ -337,6 +442,29 @@ std::vector<Field> build_table() {
         "s", "start time of the quintic move");
   b.add("reference.point_to_point.duration", UAMC_MEMBER(reference.point_to_point.duration),
         positive(), "s", "duration of the quintic move");
+  b.add("reference.helix.centre", UAMC_MEMBER(reference.helix.centre), finite(), "m",
+        "helix/circle centre at t = 0, frame W");
+  b.add("reference.helix.radius", UAMC_MEMBER(reference.helix.radius), positive(), "m",
+        "radius r: p_d = centre + [r cos(w t + phase), r sin(w t + phase), climb_rate t]");
+  b.add("reference.helix.period", UAMC_MEMBER(reference.helix.period), positive(), "s",
+        "period of one turn, w = 2π/period");
+  b.add("reference.helix.phase", UAMC_MEMBER(reference.helix.phase), finite(), "rad",
+        "angle at t = 0");
+  b.add("reference.helix.climb_rate", UAMC_MEMBER(reference.helix.climb_rate), finite(), "m/s",
+        "vertical rate along e3 (NED: negative climbs); kind circle ignores it");
+  b.add("reference.lissajous.centre", UAMC_MEMBER(reference.lissajous.centre), finite(), "m",
+        "Lissajous centre, frame W");
+  b.add("reference.lissajous.amplitude", UAMC_MEMBER(reference.lissajous.amplitude), finite(), "m",
+        "amplitude A_i: p_d,i = centre_i + A_i sin(2π f_i t + phase_i) (figure-8: [1.5, 1, 0])");
+  b.add("reference.lissajous.frequency", UAMC_MEMBER(reference.lissajous.frequency),
+        non_negative(), "Hz", "frequency f_i per axis (figure-8: [0.1, 0.2, 0])");
+  b.add("reference.lissajous.phase", UAMC_MEMBER(reference.lissajous.phase), finite(), "rad",
+        "phase per axis");
+  b.add("reference.yaw.mode", UAMC_MEMBER(reference.yaw.mode), finite(), "",
+        "yaw of helix, circle and lissajous: constant ψ_d = value, or along_velocity ψ_d = "
+        "atan2(v_y, v_x) + value", {"constant", "along_velocity"});
+  b.add("reference.yaw.value", UAMC_MEMBER(reference.yaw.value), finite(), "rad",
+        "the constant yaw, or the offset from the velocity direction");
   {
     const std::string p = "reference.pick_place.";
     b.add(p + "location1", UAMC_MEMBER(reference.pick_place.location1), finite(), "m",
@@ -445,6 +573,21 @@ std::optional<RuleViolation> thrust_order(const Scenario& s) {
                            fmt(s.vehicle.thrust_min) + " N, thrust_max = " +
                            fmt(s.vehicle.thrust_max) + " N)",
                        "vehicle.thrust_min"};
+}
+
+std::optional<RuleViolation> rotor_limits(const Scenario& s) {
+  const auto& a = s.actuators;
+  if (!a.enabled || a.f_min < a.f_max) return std::nullopt;
+  return RuleViolation{"expected actuators.f_min < actuators.f_max when actuators.enabled is true "
+                       "(f_min = " + fmt(a.f_min) + " N, f_max = " + fmt(a.f_max) + " N)",
+                       "actuators.f_min"};
+}
+
+std::optional<RuleViolation> sensors_need_sampled(const Scenario& s) {
+  if (!s.sensors.enabled || s.controller.sampled) return std::nullopt;
+  return RuleViolation{"expected controller.sampled: true when sensors.enabled is true (a "
+                       "measurement is a sample; the continuous-time loop sees the exact state)",
+                       "sensors.enabled"};
 }
 
 std::optional<RuleViolation> projection_bounds(const Scenario& s) {
@@ -582,6 +725,12 @@ std::vector<Rule> build_rules() {
       {"`vehicle.thrust_min` < `vehicle.thrust_max`.",
        {"vehicle.thrust_min", "vehicle.thrust_max"},
        thrust_order},
+      {"When `actuators.enabled` is true: `actuators.f_min` < `actuators.f_max`.",
+       {"actuators.f_min", "actuators.f_max", "actuators.enabled"},
+       rotor_limits},
+      {"When `sensors.enabled` is true: `controller.sampled` is true.",
+       {"sensors.enabled", "controller.sampled"},
+       sensors_need_sampled},
       {"When `controller.project_a_hat` is true: `controller.a_min` < `controller.a_max`.",
        {"controller.a_min", "controller.a_max", "controller.project_a_hat"},
        projection_bounds},

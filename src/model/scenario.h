@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include "common/types.h"
@@ -49,6 +50,37 @@ struct VehicleParams {
   ArmParams arm;
 };
 
+enum class RotorLayout { kX, kPlus };        // never renumber: stored as enum indices
+enum class RotorId { kNone, k1, k2, k3, k4 };
+
+/// Loss of effectiveness of one rotor: from `time` on, it delivers (1 − fraction) of its
+/// thrust and drag torque.
+struct RotorFaultParams {
+  RotorId rotor = RotorId::kNone;
+  double fraction = 0.0;
+  double time = 0.0;  // s
+};
+
+/// Quadrotor rotors, mixer with per-rotor saturation, and motors (plant/rotors.h). Off by
+/// default: the command (u, τ) is then applied as clamped by vehicle.thrust_min/max and
+/// vehicle.torque_max; when on, the rotor limits replace those clamps. Defaults: the PX4
+/// SITL Iris (1.5 kg) of PX4-Autopilot's Gazebo models (iris.sdf: motorConstant 5.84e-6,
+/// momentConstant 0.06 m, timeConstantUp 0.0125 s, rotors at (±0.13, ±0.22) m), except
+/// f_max = vehicle.thrust_max / 4.
+struct RotorParams {
+  bool enabled = false;
+  RotorLayout layout = RotorLayout::kX;
+  double arm_length = 0.255;                // m, rotor hub to the UAV CoM in the b1-b2 plane
+  bool reverse_spin = false;                // swap CW and CCW on every rotor
+  double thrust_coefficient = 5.84e-6;      // k_f, N/(rad/s)²
+  double drag_torque_coefficient = 3.504e-7;  // k_q = 0.06 m × k_f, N m/(rad/s)²
+  double f_min = 0.0;                       // N per rotor
+  double f_max = 15.0;                      // N per rotor
+  double motor_time_constant = 0.0125;      // τ_m, s; 0 = no lag
+  double motor_rate_limit = 0.0;            // rad/s², |ϖ̇| limit; 0 = none
+  RotorFaultParams loe;
+};
+
 /// The cube picked up in the pick-and-place scenario; attached at the end effector E with
 /// its centre `size/2` beyond E along the link-3 axis.
 struct PayloadParams {
@@ -69,10 +101,76 @@ struct JointControlParams {
   double torque_max = 5.0;
 };
 
-/// Constant external disturbances (paper Sec. 4.1: force [0.3, 0.3, 0.3] N, frame W).
+/// External disturbances: constant (paper Sec. 4.1: force [0.3, 0.3, 0.3] N, frame W), plus
+/// an optional step (added from step_time on) and sinusoid (amplitude sin(2π f t + phase)).
+/// The adaptive law's theorem covers the constant part only.
 struct DisturbanceParams {
   Vec3 force_W = Vec3::Zero();
   Vec3 torque_B = Vec3::Zero();
+  Vec3 step_force_W = Vec3::Zero();
+  Vec3 step_torque_B = Vec3::Zero();
+  double step_time = 0.0;        // s
+  Vec3 sine_force_W = Vec3::Zero();
+  Vec3 sine_torque_B = Vec3::Zero();
+  double sine_frequency = 0.0;   // Hz
+  double sine_phase = 0.0;       // rad
+};
+
+/// Dryden turbulence, low-altitude form (plant/wind.h). Off by default.
+struct DrydenParams {
+  bool enabled = false;
+  double w20 = 7.72;            // m/s, wind speed at 20 ft (MIL-F-8785C "light": 15 kt)
+  double altitude = 10.0;       // m, sets the intensities and length scales
+  double airspeed = 5.0;        // m/s, V of the frozen-turbulence conversion ω = Ω V
+  double sample_period = 0.01;  // s, grid of the realisation (independent of physics.dt)
+};
+
+/// 1-cosine discrete gust (plant/wind.h); duration 0 = none.
+struct GustParams {
+  Vec3 amplitude_W = Vec3::Zero();  // m/s, peak gust velocity, frame W
+  double onset = 0.0;               // s
+  double duration = 0.0;            // s
+};
+
+/// Wind at the vehicle, frame W. It acts through the rotor drag of AeroParams.
+struct WindParams {
+  Vec3 mean_W = Vec3::Zero();  // m/s
+  DrydenParams dryden;
+  GustParams gust;
+};
+
+/// Linear rotor drag f = −R D Rᵀ (v − v_wind), D = diag(drag) (Faessler, Franchi and
+/// Scaramuzza, IEEE RA-L 3(2), 2018, eq. (2) with D in kg/s). Zero = no drag (default).
+struct AeroParams {
+  Vec3 drag = Vec3::Zero();  // d_x, d_y, d_z, kg/s, frame B
+};
+
+/// What the controller and the joint loop measure (sensing/sensors.h). Off by default: they
+/// see the exact plant state. Noise is drawn on a grid of `sample_period` (held in between),
+/// from counter-based streams, so refining physics.dt does not change the realisation.
+struct SensorParams {
+  bool enabled = false;
+  Vec3 position_sigma = Vec3::Zero();   // m, per axis of W
+  Vec3 velocity_sigma = Vec3::Zero();   // m/s, per axis of W
+  Vec3 attitude_sigma = Vec3::Zero();   // rad, rotation-vector noise in B: R exp(S(δ))
+  Vec3 gyro_sigma = Vec3::Zero();       // rad/s, per axis of B
+  Vec3 gyro_bias = Vec3::Zero();        // rad/s, constant bias
+  Vec3 gyro_bias_walk = Vec3::Zero();   // rad/s/√s, random-walk intensity of the bias
+  double position_quantum = 0.0;        // m; 0 = no quantisation
+  double velocity_quantum = 0.0;        // m/s
+  double gyro_quantum = 0.0;            // rad/s
+  double delay = 0.0;                   // s, transport delay, rounded to whole physics steps
+  double sample_period = 0.0025;        // s, noise grid (400 Hz)
+  Vec2 joint_sigma = Vec2::Zero();      // rad, encoder noise
+  Vec2 joint_rate_sigma = Vec2::Zero(); // rad/s
+  double joint_quantum = 0.0;           // rad, encoder resolution (e.g. 2π/4096)
+};
+
+/// Key of a trial's noise streams (common/random.h). Not a scenario file key: a campaign
+/// sets it to (campaign seed, trial index), `uamc sim` leaves it at (0, 0).
+struct NoiseKey {
+  std::uint64_t seed = 0;
+  std::uint64_t trial = 0;
 };
 
 struct InitialState {
@@ -259,7 +357,33 @@ struct PickPlaceParams {
   double t_extend1 = 25.0, t_retract_arm1 = 35.0, t_extend2 = 65.0, t_retract_arm2 = 75.0;
 };
 
-enum class ReferenceKind { kFigure8, kSetpoint, kPointToPoint, kPickPlace };
+/// Yaw of the curve references (helix, circle, Lissajous): constant, or along the horizontal
+/// velocity, ψ_d = atan2(v_y, v_x) + offset.
+enum class YawMode { kConstant, kAlongVelocity };
+
+struct CurveYawParams {
+  YawMode mode = YawMode::kConstant;
+  double value = 0.0;  // rad: ψ_d (constant) or the offset (along_velocity)
+};
+
+/// Helix (reference/curves.h): p_d = centre + [r cos(w t + phase), r sin(w t + phase),
+/// climb_rate t], w = 2π/period. climb_rate 0 is the circle.
+struct HelixParams {
+  Vec3 centre{0.0, 0.0, -1.0};
+  double radius = 1.0, period = 10.0, phase = 0.0;
+  double climb_rate = -0.05;  // m/s along e3 (negative = climbing in NED)
+};
+
+/// Lissajous curve: p_d,i = centre_i + amplitude_i sin(2π frequency_i t + phase_i). The paper's
+/// figure-8 is amplitude [1.5, 1, 0], frequency [0.1, 0.2, 0], phase 0.
+struct LissajousParams {
+  Vec3 centre{0.0, 0.0, -1.0};
+  Vec3 amplitude{1.5, 1.0, 0.0};
+  Vec3 frequency{0.1, 0.2, 0.0};  // Hz
+  Vec3 phase = Vec3::Zero();      // rad
+};
+
+enum class ReferenceKind { kFigure8, kSetpoint, kPointToPoint, kPickPlace, kHelix, kCircle, kLissajous };
 
 struct ReferenceParams {
   ReferenceKind kind = ReferenceKind::kFigure8;
@@ -267,6 +391,9 @@ struct ReferenceParams {
   SetpointParams setpoint;
   PointToPointParams point_to_point;
   PickPlaceParams pick_place;
+  HelixParams helix;   // kHelix, and kCircle with climb_rate taken as 0
+  LissajousParams lissajous;
+  CurveYawParams yaw;  // kHelix, kCircle, kLissajous
 };
 
 /// Arm joint references. kFixed: α_d = fixed. kSinusoid: per joint
@@ -305,16 +432,21 @@ struct MetricsParams {
 struct Scenario {
   std::string name = "unnamed";
   VehicleParams vehicle;
+  RotorParams actuators;
   PayloadParams payload;
   JointControlParams joints;
   DisturbanceParams disturbance;
+  WindParams wind;
+  AeroParams aero;
   InitialState initial;
   PhysicsParams physics;
+  SensorParams sensors;
   ControllerParams controller;
   ReferenceParams reference;
   ArmMotionParams arm_motion;
   RunParams run;
   MetricsParams metrics;
+  NoiseKey noise_key;
 };
 
 /// Total mass of UAV and arm links (without payload).

@@ -6,5 +6,9 @@ add_library(uamc_plant STATIC
   plant.cpp
   bullet_model.cpp
   bullet_plant.cpp
-  nominal_plant.cpp)
+  nominal_plant.cpp
+  rotors.cpp
+  actuators.cpp
+  wind.cpp
+  external.cpp)
 target_link_libraries(uamc_plant PUBLIC uamc_common PkgConfig::BULLET PRIVATE uamc_warnings)

@@ -45,7 +45,9 @@ struct PlantInvariants {
 /// theorems (no zero-order hold). The plant does not know what the controller is.
 class StageController {
  public:
-  static constexpr int kMaxStates = 32;
+  // Room for a controller's states (Controller::kMaxStates = 28), the joint loop's two
+  // integrals and four motor speeds.
+  static constexpr int kMaxStates = 40;
   virtual ~StageController() = default;
   virtual int num_states() const = 0;
   /// Inputs at stage time `t` for the plant stage state `s` and controller stage state

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "reference/curves.h"
+
 namespace uamc {
 namespace {
 
@@ -151,6 +153,9 @@ RefSample evaluate_reference(const ReferenceParams& ref, double t) {
     }
     case ReferenceKind::kPointToPoint: return point_to_point(ref.point_to_point, t);
     case ReferenceKind::kPickPlace: return pick_place(ref.pick_place, t);
+    case ReferenceKind::kHelix: return helix(ref.helix, ref.yaw, t, false);
+    case ReferenceKind::kCircle: return helix(ref.helix, ref.yaw, t, true);
+    case ReferenceKind::kLissajous: return lissajous(ref.lissajous, ref.yaw, t);
   }
   return {};
 }

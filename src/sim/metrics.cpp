@@ -42,6 +42,15 @@ void MetricsAccumulator::add(double t, double dt, double e, double y, double u, 
   if (std::sqrt(en * en + yn * yn) > p_.settle_fraction) last_unsettled_ = t + dt;
 }
 
+void MetricsAccumulator::add_actuators(double dt, const std::array<bool, 4>& saturated, double max_demand,
+                                       double err_u_sq, double err_tau_sq) {
+  for (int i = 0; i < 4; ++i)
+    if (saturated[i]) sat_time_[i] += dt;
+  max_rotor_cmd_ = std::max(max_rotor_cmd_, max_demand);
+  alloc_err_u_ += err_u_sq * dt;
+  alloc_err_tau_ += err_tau_sq * dt;
+}
+
 TrialMetrics MetricsAccumulator::finish(double t_end) const {
   TrialMetrics m;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -59,6 +68,15 @@ TrialMetrics MetricsAccumulator::finish(double t_end) const {
   set("a_hat_bound_fraction", total_time_ > 0 ? bound_time_ / total_time_ : 0.0);
   set("max_joint_err", max_joint_);
   set("sim_time", t_end);
+  const auto fraction = [&](double x) { return total_time_ > 0 ? x / total_time_ : 0.0; };
+  set("rotor1_saturation_fraction", fraction(sat_time_[0]));
+  set("rotor2_saturation_fraction", fraction(sat_time_[1]));
+  set("rotor3_saturation_fraction", fraction(sat_time_[2]));
+  set("rotor4_saturation_fraction", fraction(sat_time_[3]));
+  set("max_rotor_cmd", max_rotor_cmd_);
+  set("rms_alloc_err_thrust", std::sqrt(fraction(alloc_err_u_)));
+  set("rms_alloc_err_torque", std::sqrt(fraction(alloc_err_tau_)));
+  set("a_outside_bounds", a_outside_ ? 1.0 : 0.0);
   return m;
 }
 

@@ -9,6 +9,7 @@
 #include "control/joint_pid.h"
 #include "plant/nominal_plant.h"
 #include "reference/reference.h"
+#include "sim/plant_side.h"
 
 namespace uamc {
 
@@ -122,6 +123,16 @@ TrueParameters scenario_truth(const Scenario& sc, bool attached) {
   return {c.a, inertia_to_Jv(c.J), c.d_f, c.d_tau};
 }
 
+bool a_outside_bounds(const Scenario& sc) {
+  const ControllerParams& k = sc.controller;
+  for (bool attached : {false, true}) {
+    if (attached && sc.reference.kind != ReferenceKind::kPickPlace) continue;
+    const double a = nominal_constants(sc, attached).a;
+    if (a < k.a_min || a > k.a_max) return true;
+  }
+  return false;
+}
+
 TrialRunner::TrialRunner() = default;
 TrialRunner::~TrialRunner() = default;
 
@@ -155,25 +166,24 @@ void reference_scales(const Scenario& sc, double& p_scale, double& psi_scale) {
 
 namespace {
 
-/// The vehicle's limits, applied to a command: the one place where commands are clamped.
-void apply_limits(const ControlCommand& cmd, const VehicleParams& v, PlantInput& in) {
-  in.u = std::clamp(cmd.u, v.thrust_min, v.thrust_max);
-  in.tau_B = cmd.tau_B.cwiseMax(-v.torque_max).cwiseMin(v.torque_max);
-}
-
 /// The coupled (continuous-time) loop: the controller and the arm joint loop evaluated at
-/// every stage of the plant's integrator, their states (x_c, then the two PID integrals)
-/// integrated with the plant's. Stage 0 of each step is evaluated once, before the step, for
-/// logging, metrics and limits; the plant's own stage-0 call returns that cached result.
+/// every stage of the plant's integrator, their states (x_c, then the two PID integrals, then
+/// the plant side's motor speeds) integrated with the plant's. Stage 0 of each step is
+/// evaluated once, before the step, for logging, metrics and limits; the plant's own stage-0
+/// call returns that cached result.
 class CoupledLoop final : public StageController {
  public:
-  CoupledLoop(const Scenario& sc, const Controller& c) : sc_(sc), c_(c), nc_(c.num_states()), pid_(sc.joints) {}
-  int num_states() const override { return nc_ + 2; }
+  static constexpr int kJointStates = 2;  // the joint loop's two PID integrals
+  CoupledLoop(const Scenario& sc, const Controller& c, const PlantSide& side)
+      : sc_(sc), c_(c), side_(side), nc_(c.num_states()), pid_(sc.joints) {}
+  int num_states() const override { return motor_offset() + side_.num_states(); }
+  /// Where the motor speeds start in the loop's state.
+  int motor_offset() const { return nc_ + kJointStates; }
 
   PlantInput evaluate(int stage, double t, const PlantState& s, const double* xc, double* xc_dot) override {
     if (stage == 0 && cached_) {
       cached_ = false;
-      std::copy(dot0_, dot0_ + nc_ + 2, xc_dot);
+      std::copy(dot0_, dot0_ + num_states(), xc_dot);
       return in0_;
     }
     const RefSample r = evaluate_reference(sc_.reference, t);
@@ -185,7 +195,7 @@ class CoupledLoop final : public StageController {
       fault_time = t;
     }
     PlantInput in = base_input;
-    apply_limits(out.cmd, sc_.vehicle, in);
+    const ActuatorSample act = side_.apply(t, s, out.cmd, xc + motor_offset(), xc_dot + motor_offset(), in);
     double* idot = xc_dot + nc_;  // the joint loop's integrals follow x_c
     if (sc_.vehicle.arm.present) {
       Vec2 d;
@@ -200,6 +210,7 @@ class CoupledLoop final : public StageController {
       out0 = out;
       r0 = r;
       ar0 = ar;
+      act0 = act;
     }
     return in;
   }
@@ -218,6 +229,7 @@ class CoupledLoop final : public StageController {
   PlantInput base_input;  // disturbances
   RefSample r0;           // references at stage 0
   ArmRefSample ar0;
+  ActuatorSample act0;    // what the rotors did at stage 0
   ControlOutput out0;     // the controller's output at stage 0
   ControllerFault fault = ControllerFault::kNone;
   double fault_time = 0;
@@ -225,6 +237,7 @@ class CoupledLoop final : public StageController {
  private:
   const Scenario& sc_;
   const Controller& c_;
+  const PlantSide& side_;
   const int nc_;
   JointPid pid_;
   bool cached_ = false;
@@ -233,6 +246,9 @@ class CoupledLoop final : public StageController {
   double dot0_[StageController::kMaxStates] = {};
 };
 
+static_assert(StageController::kMaxStates >= Controller::kMaxStates + CoupledLoop::kJointStates + 4,
+              "the coupled loop's state holds x_c, the joint integrals and four motor speeds");
+
 Outcome outcome_of(ControllerFault f) {
   return f == ControllerFault::kSingularAttitude ? Outcome::kSingularAttitude
          : f == ControllerFault::kSingularThrust ? Outcome::kSingularThrust
@@ -240,6 +256,8 @@ Outcome outcome_of(ControllerFault f) {
 }
 
 using ControllerStates = SmallVec<Controller::kMaxStates>;
+
+MeasuredState measured(const StateSample& m, double t) { return {t, m.p_W, m.v_W, m.R_WB, m.w_B}; }
 
 }  // namespace
 
@@ -266,15 +284,23 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   const int nc = ctrl->num_states();
   ctrl->set_truth(scenario_truth(sc, attached));
   JointPid joints(sc.joints);  // sampled mode (the coupled loop integrates its own)
-  CoupledLoop loop(sc, *ctrl);
-  // x_c, then (coupled mode) the joint loop's two integrals; xc0 is x_c at the step's start.
+  wind_.reset(sc.wind, sc.run.duration, sc.noise_key);
+  const PlantSide side(sc, wind_);
+  CoupledLoop loop(sc, *ctrl, side);
+  HeldCommandStage held(side);  // sampled mode, when the plant side varies within a step
+  // x_c, then (coupled mode) the joint loop's two integrals and the motor speeds; xc0 is x_c
+  // at the step's start. Sampled mode keeps the motor speeds in `motors`.
   double xc[StageController::kMaxStates] = {}, xc0[StageController::kMaxStates] = {};
   double xc_dot[StageController::kMaxStates] = {};
+  double motors[StageController::kMaxStates] = {}, motors_dot[StageController::kMaxStates] = {};
+  const bool sensing = sc.sensors.enabled;  // the schema requires the sampled controller then
+  if (sensing) sensors_.reset(sc.sensors, dt, sc.noise_key);
 
   double p_scale, psi_scale;
   reference_scales(sc, p_scale, psi_scale);
   MetricsAccumulator acc;
   acc.reset(sc.metrics, sc.run.duration, p_scale, psi_scale);
+  if (a_outside_bounds(sc)) acc.set_a_outside_bounds();
 
   const int head_w = width_of(head_signals()), tel_w = telemetry_width(*ctrl);
   if (sink) {
@@ -320,13 +346,22 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
     const bool log_now = sink && i % log_every == 0;
     RefSample r;
     ArmRefSample ar;
+    ActuatorSample act;
     const MeasuredState meas{t, st.p_W, st.v_W, st.R_WB, st.w_B};
+    if (sensing) sensors_.record(i, {st.p_W, st.v_W, st.R_WB, st.w_B});
     if (coupled) {
-      if (i == 0) ctrl->initial_state(meas, evaluate_reference(sc.reference, t), xc);  // integrals start at 0
+      if (i == 0) {
+        ctrl->initial_state(meas, evaluate_reference(sc.reference, t), xc);  // integrals start at 0
+        if (side.num_states() > 0) {  // the motors start in steady state for the first command
+          loop.prepare(t, st, xc, nullptr);
+          side.initial_states(loop.out0.cmd, xc + loop.motor_offset());
+        }
+      }
       in = loop.prepare(t, st, xc, log_now ? telemetry : nullptr);
       r = loop.r0;  // the references the law just used
       ar = loop.ar0;
       out = loop.out0;
+      act = loop.act0;
       if (loop.fault != ControllerFault::kNone) {
         fail_fault(loop.fault, t, xc, st.R_WB);
         break;
@@ -335,8 +370,9 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       r = evaluate_reference(sc.reference, t);
       ar = evaluate_arm_reference(sc.arm_motion, sc.reference, t);
       if (i % ctrl_every == 0) {
-        if (i == 0) ctrl->initial_state(meas, r, xc);
-        out = ctrl->evaluate(xc, meas, r, xc_dot, telemetry);
+        const MeasuredState seen = sensing ? measured(sensors_.measure(i, t), t) : meas;  // what the controller sees
+        if (i == 0) ctrl->initial_state(seen, r, xc);
+        out = ctrl->evaluate(xc, seen, r, xc_dot, telemetry);
         if (out.fault != ControllerFault::kNone) {
           fail_fault(out.fault, t, xc, st.R_WB);
           break;
@@ -351,17 +387,26 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
           if (stage == 0) return k1;
           ControllerStates k;
           k.n = nc;
-          ctrl->evaluate(y.data(), meas, r, k.data(), nullptr);
+          ctrl->evaluate(y.data(), seen, r, k.data(), nullptr);
           return k;
         });
         next.copy_to(xc);
         ctrl->project(xc);
       }
-      apply_limits(out.cmd, sc.vehicle, in);
-      in.joint_torque = sc.vehicle.arm.present ? joints.update(st.alpha, st.alpha_dot, ar, dt) : Vec2::Zero();
+      if (i == 0) side.initial_states(out.cmd, motors);
+      act = side.apply(t, st, out.cmd, motors, motors_dot, in);
+      if (!sc.vehicle.arm.present) {
+        in.joint_torque.setZero();
+      } else if (sensing) {
+        Vec2 alpha_m, alpha_dot_m;
+        sensors_.measure_joints(t, st.alpha, st.alpha_dot, alpha_m, alpha_dot_m);
+        in.joint_torque = joints.update(alpha_m, alpha_dot_m, ar, dt);
+      } else {
+        in.joint_torque = joints.update(st.alpha, st.alpha_dot, ar, dt);
+      }
     }
     const double u_cmd = out.cmd.u;
-    const bool clamped = in.u != u_cmd;
+    const bool clamped = side.thrust_clamped(u_cmd, in);
 
     const double pos_err = (st.p_W - r.p).norm();
     const double yaw = std::atan2(st.R_WB(1, 0), st.R_WB(0, 0));  // 3-2-1 yaw
@@ -396,6 +441,11 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       break;
     }
     acc.add(t, dt, pos_err, yaw_err, in.u, in.tau_B.squaredNorm(), tilt, clamped, out.a_hat_at_bound, joint_err);
+    if (side.actuators_enabled()) {
+      const double du = out.cmd.u - act.allocated.u;
+      acc.add_actuators(dt, act.alloc.saturated, act.alloc.f_unconstrained.maxCoeff(), du * du,
+                        (out.cmd.tau_B - act.allocated.tau_B).squaredNorm());
+    }
     if (coupled) {
       std::copy(xc, xc + nc, xc0);
       plant.step_coupled(loop, xc, dt);
@@ -404,6 +454,10 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         fail_fault(loop.fault, loop.fault_time, xc0, st.R_WB);
         break;
       }
+    } else if (side.varies_within_step()) {  // motors and loads per stage, command held
+      held.cmd = out.cmd;
+      held.held = in;
+      plant.step_coupled(held, motors, dt);
     } else {
       plant.step(in, dt);
     }

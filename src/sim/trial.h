@@ -7,6 +7,8 @@
 #include "control/controller.h"
 #include "model/scenario.h"
 #include "plant/plant.h"
+#include "plant/wind.h"
+#include "sensing/sensors.h"
 #include "sim/metrics.h"
 #include "sim/outcome.h"
 #include "sim/trace_sink.h"
@@ -24,6 +26,12 @@ struct TrialResult {
 /// Bullet plant they are the lumped-mass approximation) and by the exact-ω̇_d oracle.
 TrueParameters scenario_truth(const Scenario& sc, bool payload_attached);
 
+/// True when the true a = 1/m of model (4) (with and, in pick-and-place, without the
+/// payload) lies outside [controller.a_min, controller.a_max]: the adaptive law's theorem
+/// then does not apply (the projection holds â at a bound). Recorded as the metric
+/// `a_outside_bounds`.
+bool a_outside_bounds(const Scenario& sc);
+
 /// A per-thread workspace: owns one plant of each kind and reuses them across trials.
 class TrialRunner {
  public:
@@ -36,6 +44,8 @@ class TrialRunner {
 
  private:
   std::unique_ptr<Plant> bullet_, nominal_;
+  WindField wind_;  // the trial's wind realisation (storage reused across trials)
+  Sensors sensors_;
   std::vector<double> row_;
 };
 

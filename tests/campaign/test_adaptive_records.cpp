@@ -21,6 +21,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "campaign/campaign.h"
@@ -118,6 +119,34 @@ bool close(const std::string& got, const std::string& want) {
   }
 }
 
+/// The name of the metric of a record line ("CASE metric NAME VALUE"), or "" for other lines.
+std::string metric_name(const std::string& line) {
+  std::istringstream is(line);
+  std::string name, kind, metric;
+  is >> name >> kind >> metric;
+  return kind == "metric" ? metric : std::string();
+}
+
+/// Metrics are compared by name: a metric added after the reference was written (the
+/// realism metrics of issue 9, for instance) has no reference value and is left out; every
+/// metric of the reference is still required.
+void drop_metrics_added_since(const std::vector<std::string>& want, std::vector<std::string>& got,
+                              std::vector<bool>& reordered) {
+  std::set<std::string> known;
+  for (const auto& l : want)
+    if (const std::string m = metric_name(l); !m.empty()) known.insert(m);
+  std::vector<std::string> g;
+  std::vector<bool> r;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const std::string m = metric_name(got[i]);
+    if (!m.empty() && !known.count(m)) continue;
+    g.push_back(got[i]);
+    r.push_back(reordered[i]);
+  }
+  got.swap(g);
+  reordered.swap(r);
+}
+
 std::vector<Case> cases() {
   std::vector<Case> c;
   // ci_smoke: every trial of the shipped CI campaign (Bullet, moving arm, dispersed).
@@ -169,6 +198,7 @@ TEST_CASE("the adaptive law's metrics and traces equal those before the Controll
   REQUIRE(in);
   std::vector<std::string> want;
   for (std::string l; std::getline(in, l);) want.push_back(l);
+  drop_metrics_added_since(want, got, reordered);
   REQUIRE(got.size() == want.size());
   int mismatches = 0, bit_identical = 0;
   for (std::size_t i = 0; i < got.size(); ++i) {

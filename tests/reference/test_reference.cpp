@@ -91,3 +91,48 @@ TEST_CASE("arm references match the paper and have consistent derivatives", "[re
   CHECK((evaluate_arm_reference(arm, ref, 25.0).alpha -
          0.5 * (ref.pick_place.arm_home + ref.pick_place.arm_extended)).norm() < 1e-12);
 }
+
+TEST_CASE("helix, circle and Lissajous derivatives up to snap agree with finite differences, in both yaw modes", "[reference]") {
+  for (YawMode mode : {YawMode::kConstant, YawMode::kAlongVelocity}) {
+    for (ReferenceKind kind : {ReferenceKind::kHelix, ReferenceKind::kCircle, ReferenceKind::kLissajous}) {
+      ReferenceParams ref;
+      ref.kind = kind;
+      ref.yaw.mode = mode;
+      ref.yaw.value = 0.3;
+      ref.helix.phase = 0.4;
+      ref.lissajous.amplitude = Vec3(1.5, 1.0, 0.3);
+      ref.lissajous.frequency = Vec3(0.1, 0.15, 0.05);
+      ref.lissajous.phase = Vec3(0.1, 0.2, 0.3);
+      INFO("kind " << static_cast<int>(kind) << ", yaw mode " << static_cast<int>(mode));
+      for (double t : {0.0, 1.3, 4.2, 7.7, 33.3}) check_derivatives(ref, t, 10.0);
+    }
+  }
+}
+
+TEST_CASE("the circle keeps its radius and altitude; the helix climbs at its rate; yaw follows the velocity", "[reference]") {
+  ReferenceParams ref;
+  ref.kind = ReferenceKind::kCircle;
+  ref.yaw.mode = YawMode::kAlongVelocity;
+  for (double t : {0.0, 2.0, 5.5}) {
+    const RefSample r = evaluate_reference(ref, t);
+    CHECK((r.p - ref.helix.centre).head<2>().norm() == Approx(ref.helix.radius));
+    CHECK(r.p.z() == ref.helix.centre.z());
+    CHECK(std::cos(r.psi) * r.v.y() - std::sin(r.psi) * r.v.x() == Approx(0.0).margin(1e-12));
+    CHECK(r.psi_dot == Approx(2 * kPi / ref.helix.period));  // a circle turns at w
+  }
+  ref.kind = ReferenceKind::kHelix;
+  CHECK(evaluate_reference(ref, 10.0).p.z() == Approx(ref.helix.centre.z() + 10 * ref.helix.climb_rate));
+}
+
+TEST_CASE("the Lissajous curve with frequencies f, 2f is the figure-8", "[reference]") {
+  ReferenceParams a, b;
+  a.kind = ReferenceKind::kFigure8;
+  b.kind = ReferenceKind::kLissajous;
+  b.yaw.mode = YawMode::kConstant;
+  for (double t : {0.0, 1.1, 3.7, 8.2}) {
+    const RefSample x = evaluate_reference(a, t), y = evaluate_reference(b, t);
+    CHECK((x.p - y.p).norm() < 1e-12);
+    CHECK((x.v - y.v).norm() < 1e-12);
+    CHECK((x.s - y.s).norm() < 1e-10);
+  }
+}

@@ -1,0 +1,73 @@
+#include "sensing/sensors.h"
+
+#include <cmath>
+
+#include "common/math.h"
+#include "common/random.h"
+
+namespace uamc {
+
+namespace {
+
+// Channels of the noise streams (3 components each): never renumber.
+enum Channel { kPosition = 0, kVelocity = 3, kAttitude = 6, kGyro = 9, kBiasWalk = 12, kJoint = 15, kJointRate = 17 };
+
+double quantise(double x, double q) { return q > 0 ? q * std::round(x / q) : x; }
+
+// Grid index of time t; the 1e-9 guards t = i dt landing a rounding error below a grid point.
+std::int64_t grid_index(double t, double h) { return static_cast<std::int64_t>(std::floor(t / h + 1e-9)); }
+
+}  // namespace
+
+void Sensors::reset(const SensorParams& p, double dt, const NoiseKey& key) {
+  p_ = p;
+  key_ = key;
+  delay_steps_ = std::lround(p.delay / dt);
+  ring_.assign(static_cast<std::size_t>(delay_steps_ + 1), StateSample{});
+  walk_k_ = 0;
+  walk_.setZero();
+}
+
+double Sensors::noise(int channel, std::int64_t k) const {
+  return standard_normal(key_.seed, key_.trial, static_cast<std::uint32_t>(k),
+                         static_cast<std::uint32_t>(RandomStream::kSensorNoise) + 2 * channel);
+}
+
+void Sensors::record(long i, const StateSample& s) { ring_[static_cast<std::size_t>(i % (delay_steps_ + 1))] = s; }
+
+Vec3 Sensors::bias_walk(double t) {
+  const std::int64_t k = grid_index(t, p_.sample_period);
+  const double sq = std::sqrt(p_.sample_period);
+  for (; walk_k_ < k; ++walk_k_)
+    for (int c = 0; c < 3; ++c) walk_(c) += p_.gyro_bias_walk(c) * sq * noise(kBiasWalk + c, walk_k_);
+  return walk_;
+}
+
+StateSample Sensors::measure(long i, double t) {
+  // The state recorded delay_steps_ steps ago (the first state until then).
+  const long j = std::max(i - delay_steps_, 0L);
+  const StateSample& x = ring_[static_cast<std::size_t>(j % (delay_steps_ + 1))];
+  const std::int64_t k = grid_index(t, p_.sample_period);
+  StateSample m;
+  Vec3 dR;
+  const Vec3 walk = bias_walk(t);
+  for (int c = 0; c < 3; ++c) {
+    m.p_W(c) = quantise(x.p_W(c) + p_.position_sigma(c) * noise(kPosition + c, k), p_.position_quantum);
+    m.v_W(c) = quantise(x.v_W(c) + p_.velocity_sigma(c) * noise(kVelocity + c, k), p_.velocity_quantum);
+    dR(c) = p_.attitude_sigma(c) * noise(kAttitude + c, k);
+    m.w_B(c) = quantise(x.w_B(c) + p_.gyro_bias(c) + walk(c) + p_.gyro_sigma(c) * noise(kGyro + c, k),
+                        p_.gyro_quantum);
+  }
+  m.R_WB = dR.isZero(0) ? x.R_WB : Mat3(x.R_WB * so3_exp(dR));
+  return m;
+}
+
+void Sensors::measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m) const {
+  const std::int64_t k = grid_index(t, p_.sample_period);
+  for (int c = 0; c < 2; ++c) {
+    alpha_m(c) = quantise(alpha(c) + p_.joint_sigma(c) * noise(kJoint + c, k), p_.joint_quantum);
+    alpha_dot_m(c) = alpha_dot(c) + p_.joint_rate_sigma(c) * noise(kJointRate + c, k);
+  }
+}
+
+}  // namespace uamc

@@ -1,0 +1,65 @@
+// The measurement model between the plant and the controllers (scenario section `sensors`):
+// the adaptive law sees (p, v, R, ω) with Gaussian noise, a constant and a random-walk gyro
+// bias, optional quantisation and a transport delay; the joint loop sees encoder noise and
+// quantisation. Off by default (exact state feedback).
+//
+// | quantity | measured as                                              | frame |
+// |----------|----------------------------------------------------------|-------|
+// | p        | q_p(p(t − d) + σ_p n)                                    | W     |
+// | v        | q_v(v(t − d) + σ_v n)                                    | W     |
+// | R        | R(t − d) exp(S(σ_R n))                                   | B → W |
+// | ω        | q_ω(ω(t − d) + b0 + b_w(t) + σ_ω n),  b_w: random walk   | B     |
+// | α, α̇     | q_α(α + σ_α n), α̇ + σ_α̇ n (no delay)                    | -     |
+// with q_x(y) = x_quantum · round(y / x_quantum) per component (identity when 0), n standard
+// normal per component, and d = delay rounded to whole physics steps (so the measurement at
+// step i is built from the plant state at step i − round(d / dt), exactly).
+//
+// Noise: sample k of the grid t_k = k · sample_period is drawn from the counter-based streams
+// RandomStream::kSensorNoise + 2c (common/random.h) at dim k, keyed by the scenario's
+// NoiseKey; a measurement at time t uses the sample k = floor(t / sample_period). The bias
+// walk is b_w(t_k) = Σ_{j<k} σ_b √h n_j. So the noise is a pure function of (seed, trial, t)
+// and does not depend on physics.dt.
+//
+// The measurement is a sample, so the sensors need the sampled-data controller
+// (controller.sampled: true; rule in config/schema.cpp).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/types.h"
+#include "model/scenario.h"
+
+namespace uamc {
+
+struct StateSample {
+  Vec3 p_W = Vec3::Zero(), v_W = Vec3::Zero();
+  Mat3 R_WB = Mat3::Identity();
+  Vec3 w_B = Vec3::Zero();
+};
+
+class Sensors {
+ public:
+  /// Starts a trial: physics step dt (for the delay in steps).
+  void reset(const SensorParams& p, double dt, const NoiseKey& key);
+  /// Records the true state of physics step i (call once per step, in order, from i = 0).
+  void record(long i, const StateSample& s);
+  /// The controller's measurement at physics step i (t = i dt), after record(i, ...).
+  StateSample measure(long i, double t);
+  /// The joint loop's measurement of (α, α̇) at time t.
+  void measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m) const;
+  long delay_steps() const { return delay_steps_; }
+  /// The random-walk part of the gyro bias at time t (advances monotonically).
+  Vec3 bias_walk(double t);
+
+ private:
+  double noise(int channel, std::int64_t k) const;
+  SensorParams p_;
+  NoiseKey key_;
+  long delay_steps_ = 0;
+  std::vector<StateSample> ring_;  // the last delay_steps_ + 1 true states
+  std::int64_t walk_k_ = 0;        // bias walk accumulated up to grid sample walk_k_
+  Vec3 walk_ = Vec3::Zero();
+};
+
+}  // namespace uamc
