@@ -72,7 +72,41 @@ void BM_ClosedLoopStepWithTrace(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
+// The realism models (actuators, wind, drag, disturbances, sensors) all on, against all off,
+// in the same loop mode. campaigns/scenarios/fig5_flight_realistic.yaml is the fig5 scenario
+// with every model on; `sampled` selects the sampled-data controller (needed by the sensors),
+// else the continuous-time loop with the sensors off.
+Scenario realistic(double duration, bool on, bool sampled) {
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_flight_realistic.yaml");
+  sc.run.duration = duration;
+  sc.controller.sampled = sampled;
+  sc.sensors.enabled = on && sampled;
+  if (!on) {
+    const Scenario plain;
+    sc.actuators.enabled = false;
+    sc.wind = plain.wind;
+    sc.aero = plain.aero;
+    sc.disturbance.step_force_W.setZero();
+    sc.disturbance.sine_force_W.setZero();
+    sc.disturbance.sine_torque_B.setZero();
+  }
+  return sc;
+}
+
+void BM_Realism(benchmark::State& state) {
+  const double kDuration = 10;
+  const Scenario sc = realistic(kDuration, state.range(0) != 0, state.range(1) != 0);
+  TrialRunner runner;
+  const long n = std::lround(kDuration / sc.physics.dt);
+  for (auto _ : state) benchmark::DoNotOptimize(runner.run(sc));
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
 }  // namespace
+
+// Realism on/off ratio, side by side: --benchmark_filter=Realism
+// Args: {models on, sampled-data controller}.
+BENCHMARK(BM_Realism)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
 // Argument: simulated seconds per iteration (the trace variant amortises file creation).
 BENCHMARK(BM_BareBulletStep)->Arg(10)->Unit(benchmark::kMillisecond);

@@ -1,0 +1,62 @@
+# Pick and place in flight: the authors' dispersion ranges (fig6_pick_place_authors.yaml)
+# plus arm motion, motors, a rotor fault, sensors, controller rate, turbulence and a gust, on
+# campaigns/scenarios/fig6_pick_place_realistic.yaml (sources of the nominal values in its header).
+# Ranges and their sources:
+#   arm motion ............ arm transition rate 2 1/s ± 30 %, grasp time 29 ± 1 s, release
+#                           70 ± 1 s (Table 4 / SCENARIOS.md as the centre), payload mass ± 30 %
+#   motor time constant ... U[0.0125, 0.05] s: PX4 SITL Iris timeConstantUp 0.0125 s and
+#                           timeConstantDown 0.025 s (iris.sdf), up to twice the slower one
+#   rotor fault ........... rotor 1 loses U[0, 30] % of its thrust from U[20, 80] s
+#   sensors ............... gyro σ U[1, 3] x the BMI088 figure (0.014 °/s/√Hz over 200 Hz);
+#                           position/velocity σ x U[0.5, 2]; transport delay U[0, 20] ms
+#   controller rate ....... period 0.5 or 1 ms (2000 or 1000 Hz)
+#   turbulence, gust ...... W20 U[0, 7.72] m/s (up to MIL-F-8785C "light", 15 kt), gust
+#                           amplitude U[0, 5] m/s lateral at U[30, 80] s over 2 s
+# Run: uamc run campaigns/fig6_pick_place_realistic.yaml -o fig6_pick_place_realistic.h5
+name: fig6_pick_place_realistic
+scenario: scenarios/fig6_pick_place_realistic.yaml
+trials: 200
+seed: 9009
+design: latin_hypercube
+set:
+  metrics.window_start: 0
+
+dispersions:
+  - {path: vehicle.mass, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - {path: vehicle.arm.link1.mass, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - {path: vehicle.arm.link2.mass, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - {path: vehicle.arm.link3.mass, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - path: vehicle.inertia
+    distribution: inertia
+    scale: {distribution: uniform, lo: -0.4, hi: 0.4}
+    max_angle_deg: 0
+  - {path: vehicle.arm.link1.length, distribution: uniform, relative: true, lo: -0.15, hi: 0.15}
+  - {path: vehicle.arm.link2.length, distribution: uniform, relative: true, lo: -0.15, hi: 0.15}
+  - {path: vehicle.arm.link3.length, distribution: uniform, relative: true, lo: -0.15, hi: 0.15}
+  - {path: disturbance.force_w, distribution: uniform, lo: -0.5, hi: 0.5}
+  - {path: disturbance.torque_b, distribution: uniform, lo: -0.5, hi: 0.5}
+  - {path: payload.mass, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - {path: reference.pick_place.arm_rate, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - {path: reference.pick_place.t_grasp, distribution: uniform, lo: 28, hi: 30}
+  - {path: reference.pick_place.t_release, distribution: uniform, lo: 69, hi: 71}
+  - {path: actuators.motor_time_constant, distribution: uniform, lo: 0.0125, hi: 0.05}
+  - {path: actuators.loe.fraction, distribution: uniform, lo: 0, hi: 0.3}
+  - {path: actuators.loe.time, distribution: uniform, lo: 20, hi: 80}
+  - {path: sensors.gyro_sigma[0], distribution: uniform, lo: 0.0035, hi: 0.0105}
+  - {path: sensors.gyro_sigma[1], distribution: uniform, lo: 0.0035, hi: 0.0105}
+  - {path: sensors.gyro_sigma[2], distribution: uniform, lo: 0.0035, hi: 0.0105}
+  - {path: sensors.position_sigma[0], distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
+  - {path: sensors.position_sigma[1], distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
+  - {path: sensors.velocity_sigma[0], distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
+  - {path: sensors.velocity_sigma[1], distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
+  - {path: sensors.delay, distribution: uniform, lo: 0, hi: 0.02}
+  - {path: controller.dt, distribution: choice, values: [0.0005, 0.001]}
+  - {path: wind.dryden.w20, distribution: uniform, lo: 0, hi: 7.72}
+  - {path: wind.gust.amplitude_w[1], distribution: uniform, lo: 0, hi: 5}
+  - {path: wind.gust.onset, distribution: uniform, lo: 30, hi: 80}
+
+timeseries:
+  every_nth: 20
+  worst_k: 10
+  worst_metric: rms_pos_err
+  period: 0.1
