@@ -137,8 +137,8 @@ TEST_CASE("An enum value outside the allowed names lists them", "[config][bad]")
   const auto p = expect_single_problem("physics:\n  plant: bulet\n", "physics.plant", 2, 10,
                                        "expected one of: bullet, nominal (did you mean 'bullet'?)");
   CHECK(p.value == "bulet");
-  expect_single_problem("reference:\n  kind: circle\n", "reference.kind", 2, 9,
-                        "expected one of: figure8, setpoint, point_to_point, pick_place");
+  expect_single_problem("reference:\n  kind: spiral\n", "reference.kind", 2, 9,
+                        "expected one of: figure8, setpoint, point_to_point, pick_place, helix, circle, lissajous");
 }
 
 TEST_CASE("A bool written as yes is rejected", "[config][bad]") {

@@ -357,7 +357,19 @@ TEST_CASE("Every member of the scenario aggregate has a row in the schema table"
   // When this fails, a member was added to (or removed from) src/model/scenario.h: add its
   // row to the table in src/config/schema.cpp and regenerate docs/SCENARIO.md.
   auto rows = [](const char* section) { return schema::section_children(section).size(); };
-  CHECK(member_count<Scenario>() == rows(""));
+  // noise_key is the one member without a row: the campaign sets it to (seed, trial index);
+  // it is not a scenario-file key (model/scenario.h).
+  CHECK(member_count<Scenario>() == rows("") + 1);
+  CHECK(member_count<RotorParams>() == rows("actuators"));
+  CHECK(member_count<RotorFaultParams>() == rows("actuators.loe"));
+  CHECK(member_count<WindParams>() == rows("wind"));
+  CHECK(member_count<DrydenParams>() == rows("wind.dryden"));
+  CHECK(member_count<GustParams>() == rows("wind.gust"));
+  CHECK(member_count<AeroParams>() == rows("aero"));
+  CHECK(member_count<SensorParams>() == rows("sensors"));
+  CHECK(member_count<HelixParams>() == rows("reference.helix"));
+  CHECK(member_count<LissajousParams>() == rows("reference.lissajous"));
+  CHECK(member_count<CurveYawParams>() == rows("reference.yaw"));
   CHECK(member_count<VehicleParams>() == rows("vehicle"));
   CHECK(member_count<ArmParams>() + 2 == rows("vehicle.arm"));  // links[3] -> link1, link2, link3
   for (const char* link : {"vehicle.arm.link1", "vehicle.arm.link2", "vehicle.arm.link3"})

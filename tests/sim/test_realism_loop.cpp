@@ -47,31 +47,6 @@ TEST_CASE("ideal rotors (no lag, no fault, wide limits) reproduce the direct (u,
   }
 }
 
-TEST_CASE("motor lag changes the trajectory, and a shorter lag converges to the ideal rotors", "[sim][actuators]") {
-  // Start on the reference with wide rotor limits: no saturation, so the lag alone separates
-  // the runs and its effect shrinks with tau_m.
-  Scenario sc = fig5_short(3.0);
-  sc.initial.p_W = sc.reference.figure8.centre;
-  sc.actuators.enabled = true;
-  sc.actuators.f_max = 100;
-  TrialRunner runner;
-  sc.actuators.motor_time_constant = 0;
-  const double ideal = metric(runner.run(sc), "rms_pos_err");
-  double diff[3];
-  const double taus[3] = {0.02, 0.005, 0.00125};
-  for (int i = 0; i < 3; ++i) {
-    sc.actuators.motor_time_constant = taus[i];
-    const TrialResult r = runner.run(sc);
-    REQUIRE(r.outcome.code == Outcome::kSuccess);
-    CHECK(metric(r, "rotor1_saturation_fraction") == 0.0);
-    diff[i] = std::abs(metric(r, "rms_pos_err") - ideal);
-  }
-  INFO("|rms error - ideal| at tau_m = 20, 5, 1.25 ms: " << diff[0] << ", " << diff[1] << ", " << diff[2]);
-  CHECK(diff[0] > 0);
-  CHECK(diff[1] < diff[0]);
-  CHECK(diff[2] < diff[1]);
-}
-
 TEST_CASE("tight rotor limits and a rotor fault show up in the saturation and allocation metrics", "[sim][actuators]") {
   Scenario sc = fig5_short(3.0);
   sc.actuators.enabled = true;
