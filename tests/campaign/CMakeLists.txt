@@ -3,6 +3,9 @@ uamc_add_test(test_sampling SOURCES test_sampling.cpp test_distributions.cpp
 
 uamc_add_test(test_campaign SOURCES test_campaign.cpp test_campaign_files.cpp test_controllers.cpp LIBS uamc_campaign)
 
+# Paired trials share their noise realisations (noise key = (seed, trial index)).
+uamc_add_test(test_noise_key SOURCES test_noise_key.cpp LIBS uamc_campaign)
+
 uamc_add_test(test_sequential SOURCES test_sequential.cpp LIBS uamc_campaign)
 
 uamc_add_test(test_subset_simulation SOURCES test_subset_simulation.cpp LIBS uamc_campaign Boost::headers)
