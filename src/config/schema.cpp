@@ -250,8 +250,8 @@ std::vector<Field> build_table() {
 
   // sensors (sensing/sensors.h)
   b.add("sensors.enabled", UAMC_MEMBER(sensors.enabled), finite(), "",
-        "the controller sees measured p, v, R, ω and the joint loop measured α, α̇ (needs "
-        "controller.sampled: true); false = exact state feedback");
+        "the controller sees measured p, v, R, ω and the joint loop measured α, α̇, in the "
+        "sampled and the continuous-time loop (sensing/sensors.h); false = exact state feedback");
   b.add("sensors.position_sigma", UAMC_MEMBER(sensors.position_sigma), non_negative(), "m",
         "position noise σ per axis, frame W");
   b.add("sensors.velocity_sigma", UAMC_MEMBER(sensors.velocity_sigma), non_negative(), "m/s",
@@ -583,13 +583,6 @@ std::optional<RuleViolation> rotor_limits(const Scenario& s) {
                        "actuators.f_min"};
 }
 
-std::optional<RuleViolation> sensors_need_sampled(const Scenario& s) {
-  if (!s.sensors.enabled || s.controller.sampled) return std::nullopt;
-  return RuleViolation{"expected controller.sampled: true when sensors.enabled is true (a "
-                       "measurement is a sample; the continuous-time loop sees the exact state)",
-                       "sensors.enabled"};
-}
-
 std::optional<RuleViolation> projection_bounds(const Scenario& s) {
   const auto& c = s.controller;
   if (!c.project_a_hat || c.a_min < c.a_max) return std::nullopt;
@@ -728,9 +721,6 @@ std::vector<Rule> build_rules() {
       {"When `actuators.enabled` is true: `actuators.f_min` < `actuators.f_max`.",
        {"actuators.f_min", "actuators.f_max", "actuators.enabled"},
        rotor_limits},
-      {"When `sensors.enabled` is true: `controller.sampled` is true.",
-       {"sensors.enabled", "controller.sampled"},
-       sensors_need_sampled},
       {"When `controller.project_a_hat` is true: `controller.a_min` < `controller.a_max`.",
        {"controller.a_min", "controller.a_max", "controller.project_a_hat"},
        projection_bounds},

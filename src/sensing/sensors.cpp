@@ -22,6 +22,7 @@ std::int64_t grid_index(double t, double h) { return static_cast<std::int64_t>(s
 void Sensors::reset(const SensorParams& p, double dt, const NoiseKey& key) {
   p_ = p;
   key_ = key;
+  dt_ = dt;
   delay_steps_ = std::lround(p.delay / dt);
   ring_.assign(static_cast<std::size_t>(delay_steps_ + 1), StateSample{});
   walk_k_ = 0;
@@ -43,10 +44,30 @@ Vec3 Sensors::bias_walk(double t) {
   return walk_;
 }
 
+const StateSample& Sensors::recorded(long j) const {
+  return ring_[static_cast<std::size_t>(std::max(j, 0L) % (delay_steps_ + 1))];
+}
+
 StateSample Sensors::measure(long i, double t) {
-  // The state recorded delay_steps_ steps ago (the first state until then).
-  const long j = std::max(i - delay_steps_, 0L);
-  const StateSample& x = ring_[static_cast<std::size_t>(j % (delay_steps_ + 1))];
+  return corrupt(recorded(i - delay_steps_), t);  // the state delay_steps_ steps ago
+}
+
+StateSample Sensors::measure_at(long i, double t, const StateSample& now) {
+  if (delay_steps_ == 0) return corrupt(now, t);
+  const long j = i - delay_steps_;
+  const double theta = (t - static_cast<double>(i) * dt_) / dt_;
+  if (j < 0 || theta <= 0) return corrupt(recorded(j), t);
+  const StateSample& a = recorded(j);
+  const StateSample& b = recorded(j + 1);
+  StateSample x;
+  x.p_W = a.p_W + theta * (b.p_W - a.p_W);
+  x.v_W = a.v_W + theta * (b.v_W - a.v_W);
+  x.w_B = a.w_B + theta * (b.w_B - a.w_B);
+  x.R_WB = Quat(a.R_WB).slerp(theta, Quat(b.R_WB)).toRotationMatrix();
+  return corrupt(x, t);
+}
+
+StateSample Sensors::corrupt(const StateSample& x, double t) {
   const std::int64_t k = grid_index(t, p_.sample_period);
   StateSample m;
   Vec3 dR;

@@ -11,8 +11,12 @@
 // | ω        | q_ω(ω(t − d) + b0 + b_w(t) + σ_ω n),  b_w: random walk   | B     |
 // | α, α̇     | q_α(α + σ_α n), α̇ + σ_α̇ n (no delay)                    | -     |
 // with q_x(y) = x_quantum · round(y / x_quantum) per component (identity when 0), n standard
-// normal per component, and d = delay rounded to whole physics steps (so the measurement at
-// step i is built from the plant state at step i − round(d / dt), exactly).
+// normal per component, and d = delay rounded to whole physics steps n_d = round(d / dt).
+// Sampled controller: the measurement at step i is built from the plant state at step i − n_d,
+// exactly. Continuous-time (coupled) loop: at a stage time t = (i + θ) dt, θ in [0, 1], of
+// step i the delayed state is interpolated between the recorded states of steps i − n_d and
+// i − n_d + 1 (p, v, ω linearly, R by quaternion slerp), so it is exact at θ = 0 and second
+// order in dt between; without delay it is the stage's own state.
 //
 // Noise: sample k of the grid t_k = k · sample_period is drawn from the counter-based streams
 // RandomStream::kSensorNoise + 2c (common/random.h) at dim k, keyed by the scenario's
@@ -20,8 +24,8 @@
 // walk is b_w(t_k) = Σ_{j<k} σ_b √h n_j. So the noise is a pure function of (seed, trial, t)
 // and does not depend on physics.dt.
 //
-// The measurement is a sample, so the sensors need the sampled-data controller
-// (controller.sampled: true; rule in config/schema.cpp).
+// The noise is held on its grid in both loop modes (in the coupled loop a stage may see a
+// grid point change within a step: the measurement, like a real sensor's, is not smooth).
 #pragma once
 
 #include <cstdint>
@@ -46,6 +50,10 @@ class Sensors {
   void record(long i, const StateSample& s);
   /// The controller's measurement at physics step i (t = i dt), after record(i, ...).
   StateSample measure(long i, double t);
+  /// The measurement at a stage time t in [i dt, (i + 1) dt] of step i (the coupled loop),
+  /// after record(i, ...); `now` is the stage's true state (used when there is no delay).
+  /// Calls must come in non-decreasing t (the bias walk advances).
+  StateSample measure_at(long i, double t, const StateSample& now);
   /// The joint loop's measurement of (α, α̇) at time t.
   void measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m) const;
   long delay_steps() const { return delay_steps_; }
@@ -54,7 +62,10 @@ class Sensors {
 
  private:
   double noise(int channel, std::int64_t k) const;
+  const StateSample& recorded(long j) const;  // step j's state (the first before step 0)
+  StateSample corrupt(const StateSample& x, double t);  // noise, bias, quantisation at t
   SensorParams p_;
+  double dt_ = 0;
   NoiseKey key_;
   long delay_steps_ = 0;
   std::vector<StateSample> ring_;  // the last delay_steps_ + 1 true states

@@ -166,6 +166,8 @@ void reference_scales(const Scenario& sc, double& p_scale, double& psi_scale) {
 
 namespace {
 
+MeasuredState measured(const StateSample& m, double t) { return {t, m.p_W, m.v_W, m.R_WB, m.w_B}; }
+
 /// The coupled (continuous-time) loop: the controller and the arm joint loop evaluated at
 /// every stage of the plant's integrator, their states (x_c, then the two PID integrals, then
 /// the plant side's motor speeds) integrated with the plant's. Stage 0 of each step is
@@ -188,7 +190,8 @@ class CoupledLoop final : public StageController {
     }
     const RefSample r = evaluate_reference(sc_.reference, t);
     const ArmRefSample ar = evaluate_arm_reference(sc_.arm_motion, sc_.reference, t);
-    const MeasuredState meas{t, s.p_W, s.v_W, s.R_WB, s.w_B};
+    const MeasuredState meas = sensors ? measured(sensors->measure_at(step, t, {s.p_W, s.v_W, s.R_WB, s.w_B}), t)
+                                       : MeasuredState{t, s.p_W, s.v_W, s.R_WB, s.w_B};
     const ControlOutput out = c_.evaluate(xc, meas, r, xc_dot, stage == 0 ? telemetry0_ : nullptr);
     if (out.fault != ControllerFault::kNone && fault == ControllerFault::kNone) {
       fault = out.fault;
@@ -198,8 +201,9 @@ class CoupledLoop final : public StageController {
     const ActuatorSample act = side_.apply(t, s, out.cmd, xc + motor_offset(), xc_dot + motor_offset(), in);
     double* idot = xc_dot + nc_;  // the joint loop's integrals follow x_c
     if (sc_.vehicle.arm.present) {
-      Vec2 d;
-      in.joint_torque = pid_.torque(s.alpha, s.alpha_dot, ar, Vec2(xc[nc_], xc[nc_ + 1]), &d);
+      Vec2 d, alpha = s.alpha, alpha_dot = s.alpha_dot;
+      if (sensors) sensors->measure_joints(t, s.alpha, s.alpha_dot, alpha, alpha_dot);
+      in.joint_torque = pid_.torque(alpha, alpha_dot, ar, Vec2(xc[nc_], xc[nc_ + 1]), &d);
       idot[0] = d(0);
       idot[1] = d(1);
     } else {
@@ -227,6 +231,8 @@ class CoupledLoop final : public StageController {
   }
 
   PlantInput base_input;  // disturbances
+  Sensors* sensors = nullptr;  // the measurement model; null: exact state feedback
+  long step = 0;               // the physics step being integrated (for the sensor delay)
   RefSample r0;           // references at stage 0
   ArmRefSample ar0;
   ActuatorSample act0;    // what the rotors did at stage 0
@@ -257,7 +263,6 @@ Outcome outcome_of(ControllerFault f) {
 
 using ControllerStates = SmallVec<Controller::kMaxStates>;
 
-MeasuredState measured(const StateSample& m, double t) { return {t, m.p_W, m.v_W, m.R_WB, m.w_B}; }
 
 }  // namespace
 
@@ -293,8 +298,11 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   double xc[StageController::kMaxStates] = {}, xc0[StageController::kMaxStates] = {};
   double xc_dot[StageController::kMaxStates] = {};
   double motors[StageController::kMaxStates] = {}, motors_dot[StageController::kMaxStates] = {};
-  const bool sensing = sc.sensors.enabled;  // the schema requires the sampled controller then
-  if (sensing) sensors_.reset(sc.sensors, dt, sc.noise_key);
+  const bool sensing = sc.sensors.enabled;
+  if (sensing) {
+    sensors_.reset(sc.sensors, dt, sc.noise_key);
+    loop.sensors = &sensors_;
+  }
 
   double p_scale, psi_scale;
   reference_scales(sc, p_scale, psi_scale);
@@ -350,8 +358,10 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
     const MeasuredState meas{t, st.p_W, st.v_W, st.R_WB, st.w_B};
     if (sensing) sensors_.record(i, {st.p_W, st.v_W, st.R_WB, st.w_B});
     if (coupled) {
+      loop.step = i;
       if (i == 0) {
-        ctrl->initial_state(meas, evaluate_reference(sc.reference, t), xc);  // integrals start at 0
+        const MeasuredState seen = sensing ? measured(sensors_.measure(i, t), t) : meas;
+        ctrl->initial_state(seen, evaluate_reference(sc.reference, t), xc);  // integrals start at 0
         if (side.num_states() > 0) {  // the motors start in steady state for the first command
           loop.prepare(t, st, xc, nullptr);
           side.initial_states(loop.out0.cmd, xc + loop.motor_offset());

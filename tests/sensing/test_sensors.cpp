@@ -123,6 +123,41 @@ TEST_CASE("the transport delay is exact in whole physics steps", "[sensing]") {
   }
 }
 
+TEST_CASE("between steps (the coupled loop) the delayed measurement interpolates the recorded states; no delay gives the stage state", "[sensing]") {
+  SensorParams p;
+  p.enabled = true;
+  p.delay = 0.005;  // 10 steps of 0.5 ms
+  const double dt = 0.0005;
+  Sensors s;
+  s.reset(p, dt, {});
+  REQUIRE(s.delay_steps() == 10);
+  const Vec3 axis = Vec3(1, 2, 2) / 3;
+  auto state = [&](double t) {  // p and ω linear in t, R a constant-rate rotation
+    StateSample x;
+    x.p_W = Vec3(t, -2 * t, 0.5);
+    x.w_B = Vec3(0, 0, 3 * t);
+    x.R_WB = so3_exp(0.7 * t * axis);
+    return x;
+  };
+  for (long i = 0; i < 40; ++i) {
+    s.record(i, state(i * dt));
+    for (double theta : {0.0, 0.5, 1.0}) {
+      const double t = (i + theta) * dt;
+      const StateSample m = s.measure_at(i, t, state(t));
+      const double td = std::max(t - 10 * dt, 0.0);  // before the first state: the first state
+      INFO("step " << i << " theta " << theta);
+      CHECK((m.p_W - state(td).p_W).norm() < 1e-15);
+      CHECK((m.w_B - state(td).w_B).norm() < 1e-15);
+      CHECK((m.R_WB - state(td).R_WB).norm() < 1e-12);  // slerp follows a constant-rate rotation
+      if (theta == 0.0) CHECK(m.p_W == s.measure(i, t).p_W);  // at a step: the sampled measurement
+    }
+  }
+  p.delay = 0;
+  s.reset(p, dt, {});
+  s.record(0, state(0));
+  CHECK(s.measure_at(0, 0.3 * dt, state(0.3 * dt)).p_W == state(0.3 * dt).p_W);
+}
+
 TEST_CASE("quantised channels are multiples of their quantum within half a quantum of the truth", "[sensing]") {
   SensorParams p;
   p.enabled = true;

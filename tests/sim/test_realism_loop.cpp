@@ -74,19 +74,25 @@ TEST_CASE("a vehicle heavier than 1/a_min is flagged as outside the theorem's as
   CHECK(metric(runner.run(sc), "a_outside_bounds") == 1.0);
 }
 
-TEST_CASE("sensors with zero noise, bias and delay give the sampled loop's bits", "[sim][sensors]") {
-  Scenario sc = fig5_short(2.0);
-  sc.controller.sampled = true;
-  TrialRunner runner;
-  const TrialResult plain = runner.run(sc);
-  sc.sensors.enabled = true;
-  const TrialResult sensed = runner.run(sc);
-  CHECK(std::memcmp(plain.metrics.values.data(), sensed.metrics.values.data(), sizeof(double) * kNumMetrics) == 0);
+TEST_CASE("sensors with zero noise, bias and delay give the loop's bits, sampled and coupled", "[sim][sensors]") {
+  for (bool sampled : {true, false}) {
+    INFO("sampled " << sampled);
+    Scenario sc = fig5_short(2.0);
+    sc.controller.sampled = sampled;
+    TrialRunner runner;
+    const TrialResult plain = runner.run(sc);
+    sc.sensors.enabled = true;
+    const TrialResult sensed = runner.run(sc);
+    CHECK(std::memcmp(plain.metrics.values.data(), sensed.metrics.values.data(), sizeof(double) * kNumMetrics) == 0);
+  }
 }
 
-TEST_CASE("a transport delay and sensor noise degrade tracking; the same noise key replays the same bits", "[sim][sensors]") {
+TEST_CASE("a transport delay and sensor noise degrade tracking; the same noise key replays the same bits (sampled and coupled)",
+          "[sim][sensors]") {
+  const bool sampled = GENERATE(true, false);
+  INFO("sampled " << sampled);
   Scenario sc = fig5_short(3.0);
-  sc.controller.sampled = true;
+  sc.controller.sampled = sampled;
   sc.sensors.enabled = true;
   TrialRunner runner;
   const double clean = metric(runner.run(sc), "rms_pos_err");
