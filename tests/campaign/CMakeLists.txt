@@ -3,6 +3,9 @@ uamc_add_test(test_sampling SOURCES test_sampling.cpp test_distributions.cpp
 
 uamc_add_test(test_campaign SOURCES test_campaign.cpp test_campaign_files.cpp test_controllers.cpp LIBS uamc_campaign)
 
+# Paired trials share their noise realisations (noise key = (seed, trial index)).
+uamc_add_test(test_noise_key SOURCES test_noise_key.cpp LIBS uamc_campaign)
+
 uamc_add_test(test_sequential SOURCES test_sequential.cpp LIBS uamc_campaign)
 
 uamc_add_test(test_subset_simulation SOURCES test_subset_simulation.cpp LIBS uamc_campaign Boost::headers)
@@ -41,3 +44,5 @@ if(UAMC_WITH_MPI)
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_paired.yaml)
   set_tests_properties(mpi_run_bit_identical_resume_and_shards PROPERTIES TIMEOUT 600 LABELS mpi)
 endif()
+
+uamc_add_test(test_pinned_records SOURCES test_pinned_records.cpp LIBS uamc_campaign)
