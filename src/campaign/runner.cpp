@@ -167,7 +167,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
         ++batched;
         ++sum.ran;
         progress.add(failed);
-        if (batched >= max_batch || std::chrono::duration<double>(Clock::now() - last_flush).count() > 2.0) flush();
+        if (batched >= max_batch || std::chrono::duration<double>(Clock::now() - last_flush).count() > opt.flush_period_s) flush();
       },
       &stop);
   flush();

@@ -35,6 +35,9 @@ struct RunOptions {
   /// Called after each batch of rows reaches the file, with the number of trials done so
   /// far (tests use it to interrupt or kill a run at a known point).
   std::function<void(std::int64_t done)> on_flush;
+  /// Completed trials are written at least this often (seconds), and at every batch of
+  /// max(8, 4 x threads) trials. Tests that need batches independent of speed raise it.
+  double flush_period_s = 2.0;
   /// How trials are run (empty: run_trials in this process). The MPI engine passes its own.
   TrialExecutor executor;
   int ranks = 1;            // recorded in the file's `ranks` attribute

@@ -36,6 +36,7 @@ RunSummary run(const Campaign& c, const std::string& out, bool resume, bool stop
   o.threads = 1;
   o.progress = false;
   o.cancel = &stop;
+  o.flush_period_s = 1e9;  // the first flush is the first batch of 8, however slow the build
   if (stop_after_first_flush) o.on_flush = [](std::int64_t) { stop.store(true); };
   return run_campaign(c, o);
 }
