@@ -15,27 +15,37 @@
 
 namespace uamc::tune::detail {
 
-std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads) {
-  const auto n = static_cast<std::size_t>(c.n_trials);
+std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads,
+                                std::int64_t first, std::int64_t count) {
+  if (count < 0) count = c.n_trials - first;
+  const auto n = static_cast<std::size_t>(count);
   TrialSet ts;
   ts.outcome.assign(n, static_cast<std::int32_t>(Outcome::kNotRun));
   ts.metrics.resize(n);
   std::vector<std::int64_t> idx(n);
-  std::iota(idx.begin(), idx.end(), 0);
+  std::iota(idx.begin(), idx.end(), first);
   std::size_t got = 0;
   std::atomic<bool>& stop = interrupt_flag();
   if (stop.load()) return std::nullopt;
+  if (n == 0) return ts;
   require_valid_gains(spec.free, gains, c.base, c.base_origins, spec.file);
   run_trials_distributed(  // over every MPI rank (mpi_tune.h); run_trials without MPI
       c, idx, threads, {},
       [&](TrialRecord&& r) {
-        ts.outcome[r.index] = static_cast<std::int32_t>(r.result.outcome.code);
-        ts.metrics[r.index] = r.result.metrics.values;
+        const auto k = static_cast<std::size_t>(r.index - first);
+        ts.outcome[k] = static_cast<std::int32_t>(r.result.outcome.code);
+        ts.metrics[k] = r.result.metrics.values;
         ++got;
       },
       &stop, [&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains));
   if (got != n) return std::nullopt;
   return ts;
+}
+
+bool better(const Evaluation& a, const Evaluation& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  if (!a.feasible && a.value.max_violation() != b.value.max_violation()) return a.value.max_violation() < b.value.max_violation();
+  return a.value.objective < b.value.objective;
 }
 
 namespace {
@@ -55,16 +65,9 @@ nlopt_algorithm nlopt_id(Algorithm a) {
     case Algorithm::kCrs2: return NLOPT_GN_CRS2_LM;
     case Algorithm::kMlsl: return NLOPT_G_MLSL_LDS;
     case Algorithm::kAuglag: return NLOPT_AUGLAG;
+    case Algorithm::kGrid: break;  // no NLopt method (racing.cpp)
   }
   return NLOPT_LN_BOBYQA;
-}
-
-/// Better-than for the best evaluation: feasible first, then lower violation, then lower
-/// objective; ties keep the earlier evaluation.
-bool better(const Evaluation& a, const Evaluation& b) {
-  if (a.feasible != b.feasible) return a.feasible;
-  if (!a.feasible && a.value.max_violation() != b.value.max_violation()) return a.value.max_violation() < b.value.max_violation();
-  return a.value.objective < b.value.objective;
 }
 
 class Search;

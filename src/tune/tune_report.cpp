@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -33,6 +34,32 @@ std::string ci(double est, double lo, double hi) {
 }
 
 }  // namespace
+
+std::string format_pareto(const TuneSpec& spec, const ParetoResult& p) {
+  std::ostringstream os;
+  std::size_t evals = 0;
+  for (const auto& r : p.runs) evals += r.size();
+  os << "Pareto front of " << spec.pareto.error.name() << " against " << spec.pareto.effort.name() << " on the " << spec.campaign.n_trials
+     << " evaluation trials: " << p.front.size() << " non-dominated of " << p.candidates << " feasible candidates without failures ("
+     << evals << " evaluations in " << p.runs.size() << " weighted runs)\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "%4s %10s %5s %13s %13s", "run", "weight", "eval", spec.pareto.error.name().c_str(),
+                spec.pareto.effort.name().c_str());
+  os << line;
+  for (const auto& g : spec.free) os << ' ' << std::string(g.name.size() < 13 ? 13 - g.name.size() : 0, ' ') << g.name;
+  os << '\n';
+  for (const auto& pt : p.front) {
+    std::snprintf(line, sizeof line, "%4lld %10.4g %5lld %13.6g %13.6g", static_cast<long long>(pt.run), pt.weight,
+                  static_cast<long long>(pt.evaluation), pt.error, pt.effort);
+    os << line;
+    for (std::size_t j = 0; j < pt.gains.size(); ++j) {
+      std::snprintf(line, sizeof line, " %*.6g", static_cast<int>(std::max<std::size_t>(13, spec.free[j].name.size())), pt.gains[j]);
+      os << line;
+    }
+    os << '\n';
+  }
+  return os.str();
+}
 
 std::string format_report(const TuneSpec& spec, const TuneSummary& s) {
   std::ostringstream os;
@@ -85,6 +112,20 @@ std::string format_report(const TuneSpec& spec, const TuneSummary& s) {
     auto val = [&](const EvalStats& v) { return sgn * v.constraints[i] + c.bound; };
     row(label, val(e0.value), val(eb.value), h ? val(h->start.value) : kNaN, h ? val(h->best.value) : kNaN, "");
   }
+  if (s.race) {
+    const RaceResult& r = *s.race;
+    os << "\ngrid of " << r.candidates << " candidates (the start and " << spec.algorithm.grid_points << " points per gain)";
+    if (r.racing) {
+      os << ", successive halving (first " << spec.racing.first_trials << " trials, eta " << spec.racing.eta << "):";
+      for (const auto& g : r.rungs) os << " " << g.alive << " on " << g.n_trials << ";";
+    }
+    os << "\ntrial simulations: " << r.trial_simulations << " of " << r.full_trial_simulations << " for every candidate on every trial";
+    if (r.full_trial_simulations > 0)
+      os << " (" << fmt("%.1f", 100.0 * (1.0 - static_cast<double>(r.trial_simulations) / static_cast<double>(r.full_trial_simulations)))
+         << " % saved)";
+    os << '\n';
+  }
+  if (s.pareto) os << '\n' << format_pareto(spec, *s.pareto);
   return os.str();
 }
 

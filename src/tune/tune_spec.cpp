@@ -26,6 +26,7 @@ std::string algorithm_name(Algorithm a) {
     case Algorithm::kCrs2: return "crs2";
     case Algorithm::kMlsl: return "mlsl";
     case Algorithm::kAuglag: return "auglag";
+    case Algorithm::kGrid: return "grid";
   }
   return "";
 }
@@ -71,20 +72,21 @@ std::vector<StatRef> TuneSpec::recorded_stats() const {
 namespace {
 
 
-const std::vector<std::string> kTopKeys = {"name", "campaign", "controller", "trials", "seed", "free", "objective", "constraints", "algorithm", "heldout"};
+const std::vector<std::string> kTopKeys = {"name", "campaign", "controller", "trials", "seed", "free", "objective", "constraints", "algorithm", "heldout",
+                                           "pareto", "racing"};
 const std::vector<std::string> kFreeKeys = {"path", "lo", "hi", "log", "scalar", "start"};
 const std::vector<std::string> kObjectiveKeys = {"terms", "failure_penalty", "no_success_value"};
 const std::vector<std::string> kTermKeys = {"metric", "statistic", "weight"};
 const std::vector<std::string> kConstraintKeys = {"metric", "statistic", "max", "min", "failure_rate"};
 const std::vector<std::string> kAlgorithmKeys = {"name", "local", "max_evaluations", "max_time_s", "xtol_rel", "xtol_abs", "ftol_rel", "ftol_abs",
-                                                 "initial_step", "multistart", "population", "seed", "constraint_tol"};
+                                                 "initial_step", "multistart", "population", "seed", "constraint_tol", "grid_points"};
 const std::vector<std::string> kAlgorithmNames = {"bobyqa", "sbplx", "neldermead", "cobyla", "isres", "crs2", "mlsl",
-                                                  "auglag", "auglag_bobyqa", "auglag_sbplx", "auglag_neldermead", "auglag_cobyla"};
+                                                  "auglag", "auglag_bobyqa", "auglag_sbplx", "auglag_neldermead", "auglag_cobyla", "grid"};
 const std::vector<std::string> kLocalNames = {"bobyqa", "sbplx", "neldermead", "cobyla"};
 
 std::optional<Algorithm> algorithm_from(const std::string& s) {
   for (Algorithm a : {Algorithm::kBobyqa, Algorithm::kSbplx, Algorithm::kNelderMead, Algorithm::kCobyla, Algorithm::kIsres,
-                      Algorithm::kCrs2, Algorithm::kMlsl, Algorithm::kAuglag})
+                      Algorithm::kCrs2, Algorithm::kMlsl, Algorithm::kAuglag, Algorithm::kGrid})
     if (algorithm_name(a) == s) return a;
   return std::nullopt;
 }
@@ -413,6 +415,12 @@ void read_algorithm(Reader& rd, const YAML::Node& root, TuneSpec& s) {
     if (auto v = rd.integer(al["population"], "algorithm.population", 0)) a.population = *v;
   if (al["seed"])
     if (auto v = rd.seed(al["seed"], "algorithm.seed")) a.seed = *v;
+  if (al["grid_points"]) {
+    if (a.name != Algorithm::kGrid) rd.problem(al["grid_points"], "algorithm.grid_points", "only algorithm.name: grid takes grid_points");
+    else if (auto v = rd.integer(al["grid_points"], "algorithm.grid_points", 2, 1000)) a.grid_points = *v;
+  }
+  if (a.name == Algorithm::kGrid && al["multistart"])
+    rd.problem(al["multistart"], "algorithm.multistart", "the grid has no starts; remove multistart (or choose an NLopt algorithm)");
   if (a.multistart > a.max_evaluations)
     rd.problem(al["multistart"], "algorithm.multistart", "expected at most max_evaluations (" + std::to_string(a.max_evaluations) + ") starts");
 }
@@ -447,6 +455,10 @@ bool select_tuned_controller(Reader& rd, const YAML::Node& root, TuneSpec& s, Ca
 }
 
 }  // namespace
+
+std::optional<StatRef> detail::read_stat_ref(Reader& rd, const YAML::Node& n, const std::string& key) {
+  return read_stat(rd, n, key, false);
+}
 
 TuneSpec load_tune_from_text(const std::string& text, const std::string& file, const std::string& base_dir) {
   TuneSpec s;
@@ -485,6 +497,8 @@ TuneSpec load_tune_from_text(const std::string& text, const std::string& file, c
   read_constraints(rd, root, s);
   read_algorithm(rd, root, s);
   detail::read_heldout(rd, root, s, have_campaign, base_dir);
+  detail::read_pareto(rd, root, s);
+  detail::read_racing(rd, root, s);
   if (!rd.problems.empty()) throw InputError(rd.problems);
   detail::load_heldout_campaign(root, s);
   return s;
@@ -546,7 +560,9 @@ std::string emit_tune_resolved(const TuneSpec& s) {
   e << YAML::Key << "population" << YAML::Value << a.population;
   e << YAML::Key << "seed" << YAML::Value << a.seed;
   e << YAML::Key << "constraint_tol" << YAML::Value << format_double(a.constraint_tol);
+  if (a.name == Algorithm::kGrid) e << YAML::Key << "grid_points" << YAML::Value << a.grid_points;
   e << YAML::EndMap;
+  detail::emit_pareto_racing(e, s);
   e << YAML::Key << "heldout" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "campaign" << YAML::Value << s.heldout.campaign_file;
   e << YAML::Key << "trials" << YAML::Value << s.heldout.trials << YAML::Key << "seed" << YAML::Value << s.heldout.seed;

@@ -49,7 +49,9 @@ struct Constraint {
   std::string name() const { return stat.name() + (upper ? "_max" : "_min"); }
 };
 
-enum class Algorithm { kBobyqa, kSbplx, kNelderMead, kCobyla, kIsres, kCrs2, kMlsl, kAuglag };
+/// kGrid is no NLopt method: every point of a grid of candidates (src/tune/racing.h), on every
+/// evaluation trial or raced by successive halving (`racing:`).
+enum class Algorithm { kBobyqa, kSbplx, kNelderMead, kCobyla, kIsres, kCrs2, kMlsl, kAuglag, kGrid };
 std::string algorithm_name(Algorithm a);
 /// COBYLA, ISRES and AUGLAG take the constraints; the others report their violations.
 bool handles_constraints(Algorithm a);
@@ -70,6 +72,29 @@ struct AlgorithmSpec {
   std::int64_t population = 0;           // crs2/isres/mlsl population (0 = NLopt's default)
   std::uint64_t seed = 1;                // nlopt_srand and the multi-start points
   double constraint_tol = 0;             // a candidate is feasible when every constraint <= tol
+  std::int64_t grid_points = 5;          // kGrid: points per free gain, x = i / (points - 1)
+};
+
+/// `pareto:` a weighted sweep over NLopt runs (docs/TUNE.md, "Pareto front"): run k minimises
+/// error + weights[k] x effort + failure_penalty x failure_rate on the evaluation trials (the
+/// same trials for every run and every candidate); the front is the non-dominated set of
+/// (error, effort) over every feasible candidate of every run without a failed trial.
+struct ParetoSpec {
+  bool enabled = false;
+  StatRef error{"rms_pos_err", "p95"};
+  StatRef effort{"effort_torque", "mean"};
+  std::vector<double> weights;        // the effort weight of each run (>= 0)
+  std::int64_t max_evaluations = 0;   // per run (default: algorithm.max_evaluations)
+};
+
+/// `racing:` successive halving over the grid (algorithm.name: grid): every candidate runs
+/// the first `first_trials` evaluation trials, the best 1/eta of them (ranked as the best
+/// evaluation is: feasible, violation, objective) go on to eta times as many trials, and so
+/// on up to all of them (src/tune/racing.h).
+struct RacingSpec {
+  bool enabled = false;
+  std::int64_t first_trials = 0;  // default: max(2, trials / 8)
+  std::int64_t eta = 2;           // keep ceil(alive / eta) at each rung, eta x the trials
 };
 
 struct HeldoutSpec {
@@ -96,6 +121,8 @@ struct TuneSpec {
   std::vector<Constraint> constraints;
   AlgorithmSpec algorithm;
   HeldoutSpec heldout;
+  ParetoSpec pareto;
+  RacingSpec racing;
 
   std::vector<double> x0() const;           // normalised start
   std::vector<double> start_gains() const;  // physical start

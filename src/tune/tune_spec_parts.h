@@ -1,6 +1,6 @@
 // The parts of the tuning-file reader (tune_spec.h): tune_spec.cpp reads the file and its
 // evaluation campaign; tune_spec_heldout.cpp the `heldout:` map and its campaign. Internal
-// to src/tune.
+// to src/tune. tune_spec_pareto.cpp reads `pareto:` and `racing:`.
 #pragma once
 
 #include <optional>
@@ -23,5 +23,15 @@ void read_heldout(Reader& rd, const YAML::Node& root, TuneSpec& s, bool have_eva
 /// Loads s.heldout_campaign (when s.heldout.trials > 0); InputError naming the held-out
 /// trials, or a free gain the held-out campaign disperses.
 void load_heldout_campaign(const YAML::Node& root, TuneSpec& s);
+
+/// metric + statistic of map `n` (a per-trial metric, not the failure rate).
+std::optional<StatRef> read_stat_ref(Reader& rd, const YAML::Node& n, const std::string& key);
+
+/// Reads `pareto:` into s.pareto and `racing:` into s.racing (after `algorithm:`).
+void read_pareto(Reader& rd, const YAML::Node& root, TuneSpec& s);
+void read_racing(Reader& rd, const YAML::Node& root, TuneSpec& s);
+
+/// The resolved `pareto:` and `racing:` maps (when enabled) for emit_tune_resolved.
+void emit_pareto_racing(YAML::Emitter& e, const TuneSpec& s);
 
 }  // namespace uamc::tune::detail

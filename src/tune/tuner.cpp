@@ -58,13 +58,18 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   std::vector<Evaluation> stored = detail::read_evals(spec, table);
 
   install_interrupt_handlers();
-  detail::run_search(spec, opt, table, std::move(stored), sum);
+  if (spec.algorithm.name == Algorithm::kGrid) detail::run_grid(f, spec, opt, table, stored, sum);
+  else detail::run_search(spec, opt, table, std::move(stored), sum);
   f.set_attr("/", "n_evaluations", static_cast<std::int64_t>(sum.evaluations.size()));
   f.set_attr("/", "best_evaluation", sum.best);
   f.set_attr("/", "stop_reason", sum.stop_reason);
   f.flush();
 
   bool complete = !sum.interrupted && sum.best >= 0;
+  if (complete && spec.pareto.enabled && !detail::run_pareto(f, spec, opt, sum)) {
+    sum.interrupted = true;
+    complete = false;
+  }
   if (complete && spec.heldout_campaign && !detail::run_heldout(f, spec, sum, opt)) {
     sum.interrupted = true;
     complete = false;

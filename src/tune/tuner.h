@@ -59,6 +59,41 @@ struct HeldoutComparison {
   double confidence = 0.95;
 };
 
+/// One point of a Pareto front (docs/TUNE.md, "Pareto front"): a candidate of sweep run
+/// `run`, its error and effort statistics on the evaluation trials.
+struct ParetoPoint {
+  std::int64_t run = 0, evaluation = 0;  // sweep run, evaluation index within it
+  double weight = 0;                     // the run's effort weight
+  std::vector<double> x, gains;
+  double error = 0, effort = 0;
+};
+
+struct ParetoResult {
+  std::vector<double> weights;
+  std::vector<std::vector<Evaluation>> runs;  // each run's evaluations (its objective's values)
+  std::vector<ParetoPoint> front;             // non-dominated, by increasing effort
+  std::int64_t candidates = 0;                // feasible evaluations without a failed trial
+  std::int64_t ran = 0, reused = 0;
+};
+
+/// The indices of the non-dominated points of (error, effort) pairs, both minimised: no
+/// other point is <= in both and < in one. Of points with equal values only the first is
+/// kept. Ordered by increasing effort (then error, then index).
+std::vector<std::size_t> non_dominated(const std::vector<std::pair<double, double>>& points);
+
+/// The race of algorithm grid (successive halving, docs/TUNE.md "Racing").
+struct RaceRung {
+  std::int64_t n_trials = 0;  // trials per candidate at this rung (a prefix of the evaluation trials)
+  std::int64_t alive = 0;     // candidates evaluated at this rung
+};
+struct RaceResult {
+  bool racing = false;                  // false: every candidate on every trial
+  std::int64_t candidates = 0;          // the start and the grid points
+  std::int64_t trial_simulations = 0;   // trials simulated (start included)
+  std::int64_t full_trial_simulations = 0;  // candidates x evaluation trials
+  std::vector<RaceRung> rungs;
+};
+
 struct TuneSummary {
   std::vector<Evaluation> evaluations;
   std::int64_t best = -1;          // index into evaluations
@@ -67,6 +102,8 @@ struct TuneSummary {
   std::string stop_reason;
   bool interrupted = false, complete = false;
   std::optional<HeldoutComparison> heldout;
+  std::optional<ParetoResult> pareto;  // with `pareto:`
+  std::optional<RaceResult> race;      // with algorithm.name: grid
   double wall_time = 0;
   std::string final_path;
 };
@@ -77,6 +114,9 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt);
 
 /// The report table (in-sample and held-out values of start and best, improvement and CIs).
 std::string format_report(const TuneSpec& spec, const TuneSummary& s);
+
+/// The Pareto front table (run, weight, evaluation, error, effort, gains).
+std::string format_pareto(const TuneSpec& spec, const ParetoResult& p);
 
 /// The scenario file of the tuned gains (`uamc tune --export-scenario`): the base scenario of
 /// the held-out campaign (of the evaluation campaign when there is none) with the best gains

@@ -3,6 +3,8 @@
 //   search.cpp      a candidate on a trial set, and the NLopt search over candidates
 //   heldout.cpp     the held-out trials of the start and best gains and their comparison
 //   tune_report.cpp the text report
+//   pareto.cpp      the weighted sweep of NLopt runs and its non-dominated front
+//   racing.cpp      algorithm grid: every grid candidate, or successive halving over them
 //   tuner.cpp       run_tune: the file, the search, the held-out run, in that order
 // Internal to src/tune; not part of its interface.
 #pragma once
@@ -33,12 +35,30 @@ std::vector<Evaluation> read_evals(const TuneSpec& spec, const storage::AppendTa
 void create_layout(storage::H5File& f, const TuneSpec& spec, const std::string& resolved);
 
 // ---- search.cpp
-/// Runs every trial of `c` with the gains; nullopt when interrupted.
-std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads);
+/// Runs trials first .. first + count - 1 of `c` with the gains (count < 0: up to the last
+/// trial); nullopt when interrupted.
+std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads,
+                                std::int64_t first = 0, std::int64_t count = -1);
+/// Better-than for the best evaluation: feasible first, then lower violation, then lower
+/// objective (false on ties, so the earlier one stays best).
+bool better(const Evaluation& a, const Evaluation& b);
 /// The search: fills sum.evaluations, best, ran, reused, start_results, stop_reason,
 /// interrupted; evaluations stored in the file (`stored`) are taken instead of simulated.
 void run_search(const TuneSpec& spec, const TuneOptions& opt, storage::AppendTable& table, std::vector<Evaluation> stored,
                 TuneSummary& sum);
+
+// ---- pareto.cpp
+/// Runs (or resumes) the sweep's NLopt runs into /pareto and writes the front; fills
+/// sum.pareto; false when interrupted.
+bool run_pareto(storage::H5File& f, const TuneSpec& spec, const TuneOptions& opt, TuneSummary& sum);
+
+// ---- racing.cpp
+/// algorithm grid: every candidate of the grid on the evaluation trials, or raced by
+/// successive halving (spec.racing); the fully evaluated ones go to /evaluations (stored
+/// rows are checked, bit for bit, on resume), the race to /racing. Fills the same fields of
+/// `sum` as run_search, and sum.race.
+void run_grid(storage::H5File& f, const TuneSpec& spec, const TuneOptions& opt, storage::AppendTable& table,
+              const std::vector<Evaluation>& stored, TuneSummary& sum);
 
 // ---- heldout.cpp
 /// Runs (or completes) the held-out trials of the start and best gains into /heldout and

@@ -1,0 +1,148 @@
+// The Pareto front of `pareto:` (docs/TUNE.md, "Pareto front"): a weighted sweep over NLopt
+// runs. Run k is the tuning's search (the same algorithm, start, constraints and failure
+// penalty) with the objective
+//
+//     error + weights[k] · effort + failure_penalty · failure_rate
+//
+// on the same evaluation trials as the main search (common random numbers), stored in its
+// own evaluation table /pareto/run_K (the layout of /evaluations) and resumed like it. The
+// front is the non-dominated set of (error, effort) over every feasible evaluation of every
+// run whose trials all succeeded (so both statistics are over the same trials), written to
+// /pareto/front. A weighted sum reaches only the convex part of a front by its optima; the
+// filter over every evaluated candidate also keeps the non-convex points the runs passed.
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+
+#include "storage/append_table.h"
+#include "tune/tuner_parts.h"
+
+namespace uamc::tune {
+
+std::vector<std::size_t> non_dominated(const std::vector<std::pair<double, double>>& p) {
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  // By effort, then error, then index: a point is dominated iff an earlier point in this
+  // order has an error <= its error (strictly better in one, or equal in both: a duplicate).
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (p[a].second != p[b].second) return p[a].second < p[b].second;
+    return p[a].first < p[b].first;
+  });
+  std::vector<std::size_t> out;
+  for (std::size_t i : order) {
+    if (!out.empty() && p[out.back()].first <= p[i].first) continue;
+    out.push_back(i);
+  }
+  return out;
+}
+
+namespace detail {
+
+namespace {
+
+/// The tuning with run k's objective and budget.
+TuneSpec sweep_spec(const TuneSpec& spec, double weight) {
+  TuneSpec s = spec;
+  s.objective.terms = {{spec.pareto.error, 1.0}, {spec.pareto.effort, weight}};
+  s.algorithm.max_evaluations = spec.pareto.max_evaluations;
+  s.algorithm.multistart = std::min(spec.algorithm.multistart, spec.pareto.max_evaluations);
+  return s;
+}
+
+std::string run_group(std::size_t k) { return "/pareto/run_" + std::to_string(k); }
+
+void write_front(storage::H5File& f, const TuneSpec& spec, const ParetoResult& r) {
+  const std::string g = "/pareto/front";
+  if (f.has(g)) f.remove(g);
+  f.create_group(g);
+  f.set_attr(g, "n_points", static_cast<std::int64_t>(r.front.size()));
+  f.set_attr(g, "candidates", r.candidates);
+  std::vector<std::int64_t> run, ev;
+  std::vector<double> w, err, eff;
+  for (const auto& p : r.front) {
+    run.push_back(p.run);
+    ev.push_back(p.evaluation);
+    w.push_back(p.weight);
+    err.push_back(p.error);
+    eff.push_back(p.effort);
+  }
+  const auto cols = eval_columns(sweep_spec(spec, 0));
+  auto unit_of = [&](const std::string& col) {
+    for (const auto& c : cols)
+      if (c.name == col) return c.meta.unit;
+    return std::string("1");
+  };
+  f.write_array<std::int64_t>(g + "/run", run, {"1", "sweep run of the point (/pareto/run_K)", "", ""});
+  f.write_array<std::int64_t>(g + "/evaluation", ev, {"1", "evaluation index within its run", "", ""});
+  f.write_array<double>(g + "/weight", w, {"1", "effort weight of the point's run (objective units per effort unit)", "", ""});
+  f.write_array<double>(g + "/error", err,
+                        {unit_of("stats/" + spec.pareto.error.name()), spec.pareto.error.name() + " on the evaluation trials", "", ""});
+  f.write_array<double>(g + "/effort", eff,
+                        {unit_of("stats/" + spec.pareto.effort.name()), spec.pareto.effort.name() + " on the evaluation trials", "", ""});
+  for (std::size_t j = 0; j < spec.free.size(); ++j) {
+    std::vector<double> gj;
+    for (const auto& p : r.front) gj.push_back(p.gains[j]);
+    f.write_array<double>(g + "/gains/" + spec.free[j].name, gj, {unit_of("gains/" + spec.free[j].name), "gain " + spec.free[j].name, "", ""});
+  }
+}
+
+}  // namespace
+
+bool run_pareto(storage::H5File& f, const TuneSpec& spec, const TuneOptions& opt, TuneSummary& sum) {
+  const ParetoSpec& ps = spec.pareto;
+  ParetoResult res;
+  res.weights = ps.weights;
+  f.create_group("/pareto");
+  f.set_attr("/pareto", "method", std::string("weighted sweep: error + weight x effort + failure_penalty x failure_rate, one NLopt run per weight"));
+  f.set_attr("/pareto", "error", ps.error.name());
+  f.set_attr("/pareto", "effort", ps.effort.name());
+  f.set_attr("/pareto", "weights", ps.weights);
+  f.set_attr("/pareto", "max_evaluations", ps.max_evaluations);
+  for (std::size_t k = 0; k < ps.weights.size(); ++k) {
+    const TuneSpec ss = sweep_spec(spec, ps.weights[k]);
+    const std::string g = run_group(k);
+    const bool fresh = !f.has(g);
+    storage::AppendTable t = fresh ? storage::AppendTable::create(f, g, eval_columns(ss)) : storage::AppendTable::open(f, g, eval_columns(ss));
+    if (fresh) f.set_attr(g, "weight", ps.weights[k]);
+    std::vector<Evaluation> stored = read_evals(ss, t);
+    if (opt.progress)
+      std::fprintf(stderr, "tune: pareto run %zu/%zu: %s + %g x %s\n", k + 1, ps.weights.size(), ps.error.name().c_str(), ps.weights[k],
+                   ps.effort.name().c_str());
+    TuneSummary rs;
+    run_search(ss, opt, t, std::move(stored), rs);
+    res.ran += rs.ran;
+    res.reused += rs.reused;
+    if (rs.interrupted) {
+      sum.stop_reason = rs.stop_reason;
+      return false;
+    }
+    f.set_attr(g, "n_evaluations", static_cast<std::int64_t>(rs.evaluations.size()));
+    f.set_attr(g, "stop_reason", rs.stop_reason);
+    res.runs.push_back(std::move(rs.evaluations));
+  }
+  std::vector<std::pair<double, double>> pts;
+  std::vector<std::pair<std::size_t, std::size_t>> where;
+  for (std::size_t k = 0; k < res.runs.size(); ++k) {
+    const TuneSpec ss = sweep_spec(spec, ps.weights[k]);
+    for (std::size_t i = 0; i < res.runs[k].size(); ++i) {
+      const Evaluation& e = res.runs[k][i];
+      if (!e.feasible || e.value.n_failed > 0) continue;
+      pts.emplace_back(recorded(ss, e.value, ps.error.name()), recorded(ss, e.value, ps.effort.name()));
+      where.emplace_back(k, i);
+    }
+  }
+  res.candidates = static_cast<std::int64_t>(pts.size());
+  for (std::size_t i : non_dominated(pts)) {
+    const auto [k, j] = where[i];
+    const Evaluation& e = res.runs[k][j];
+    res.front.push_back({static_cast<std::int64_t>(k), e.index, ps.weights[k], e.x, e.gains, pts[i].first, pts[i].second});
+  }
+  write_front(f, spec, res);
+  f.flush();
+  sum.pareto = std::move(res);
+  return true;
+}
+
+}  // namespace detail
+
+}  // namespace uamc::tune
