@@ -1,5 +1,6 @@
-"""Tuning report (uamc-tune files): convergence of the search, the gains tried, and the
-held-out comparison of the start and the best gains."""
+"""Tuning report (uamc-tune files): convergence of the search, the gains tried, the Pareto
+front of a weighted sweep (``pareto:``), the race of a grid (``racing:``), and the held-out
+comparison of the start and the best gains."""
 from __future__ import annotations
 
 import time
@@ -250,6 +251,106 @@ class TuneReport:
         self.rep.summary["heldout"] = out
         self.rep.section("heldout", "Held-out comparison", body)
 
+    def pareto_section(self):
+        """The front of /pareto/front over every candidate of the sweep's runs (all on the
+        evaluation trials), the start and the best of the main search when their
+        statistics are recorded."""
+        pa = self.tu.pareto
+        if not pa or not pa.get("front"):
+            self.rep.summary["pareto"] = None
+            return
+        at = pa["attrs"]
+        en, fn = str(at.get("error", "error")), str(at.get("effort", "effort"))
+        fr = pa["front"]
+        err, eff = np.asarray(fr["error"], float), np.asarray(fr["effort"], float)
+        eu, fu = pretty_unit(pa["units"].get("error", "")), pretty_unit(pa["units"].get("effort", ""))
+        fig, ax = plt.subplots(figsize=(7.5, 4.6))
+        n_all = 0
+        for k, run in enumerate(pa["runs"]):
+            e, w = run["stats"].get(en), run["stats"].get(fn)
+            if e is None or w is None:
+                continue
+            ok = run["feasible"] & (run["n_failed"] == 0)
+            n_all += int(ok.sum())
+            ax.plot(w[ok], e[ok], ".", ms=5, alpha=0.55,
+                    label=f"run {k}: weight {fmt(run['weight'])}")
+            if (~ok).any():
+                ax.plot(w[~ok], e[~ok], "x", ms=4, color="0.6")
+        order = np.argsort(eff, kind="stable")
+        ax.step(eff[order], err[order], where="post", color="k", lw=1.0, alpha=0.6)
+        ax.plot(eff, err, "o", mfc="none", mec="k", ms=9, mew=1.4, label="Pareto front")
+        tu = self.tu
+        if en in tu.stats and fn in tu.stats and tu.n_evaluations:
+            bi = tu.best_evaluation()
+            ok = tu.feasible()
+            ax.plot(tu.stats[fn][ok], tu.stats[en][ok], ".", ms=5, color="0.35", alpha=0.6,
+                    label="main search")
+            ax.plot(tu.stats[fn][0], tu.stats[en][0], "ks", ms=7, label="start")
+            ax.plot(tu.stats[fn][bi], tu.stats[en][bi], "*", color="#ff7f0e", ms=13,
+                    label="best of the main objective")
+        ax.set_xlabel(fn + (f" [{fu}]" if fu and fu != "1" else ""))
+        ax.set_ylabel(en + (f" [{eu}]" if eu and eu != "1" else ""))
+        ps.legend_above(ax, ncol=3)
+        gains = pa.get("front_gains", {})
+        rows = []
+        for i in order:
+            run = int(fr["run"][i])
+            rows.append(["main search" if run < 0 else str(run), fmt(fr["weight"][i]), str(int(fr["evaluation"][i])),
+                         fmt(err[i]), fmt(eff[i])] + [fmt(gains[g][i]) for g in gains])
+        self.rep.summary["pareto"] = {
+            "error": en, "effort": fn, "weights": at.get("weights"),
+            "n_front": int(err.size), "n_candidates": n_all,
+            "front": {"error": err.tolist(), "effort": eff.tolist(),
+                      "gains": {g: np.asarray(v).tolist() for g, v in gains.items()}}}
+        body = (f"<p>A weighted sweep: one NLopt run per effort weight w, minimising {esc(en)} + "
+                f"w · {esc(fn)} + failure penalty · failure rate, every candidate on the same "
+                f"evaluation trials. The front (circles) is the non-dominated set over all "
+                f"feasible candidates without a failed trial of the runs ({n_all}) and of the main "
+                f"search ({int(err.size)} points); crosses: infeasible or with failures.</p>")
+        body += self.rep.figure(fig, "pareto", f"{esc(en)} against {esc(fn)} of every candidate "
+                                "of the sweep, the Pareto front, the start and the best gains.")
+        body += table(["run", "weight", "evaluation", f"{esc(en)} [{esc(eu)}]",
+                       f"{esc(fn)} [{esc(fu)}]"] + [esc(g) for g in gains], rows)
+        self.rep.section("pareto", "Pareto front: error against effort", body)
+
+    def racing_section(self):
+        """The race of algorithm grid: each candidate's objective on the trials of each rung."""
+        ra = self.tu.racing
+        if not ra or "candidate" not in ra:
+            self.rep.summary["racing"] = None
+            return
+        at = ra["attrs"]
+        cand, ntr = np.asarray(ra["candidate"]), np.asarray(ra["n_trials"])
+        obj, kept = np.asarray(ra["objective"], float), np.asarray(ra["kept"])
+        sims, full = int(at.get("trial_simulations", 0)), int(at.get("full_trial_simulations", 0))
+        racing = bool(at.get("racing", 0))
+        fig, ax = plt.subplots(figsize=(7.5, 4.2))
+        for c in np.unique(cand):
+            m = cand == c
+            last_kept = bool(kept[m][-1])
+            ax.plot(ntr[m], obj[m], "-" if last_kept else ":", marker="o" if last_kept else "x",
+                    ms=4, lw=0.9, color="#ff7f0e" if last_kept and ntr[m][-1] == ntr.max() else "0.55")
+        ps.logscale(ax, "x")
+        fin = obj[np.isfinite(obj)]
+        if fin.size and np.all(fin > 0) and fin.max() / fin.min() > 30:
+            ps.logscale(ax, "y")
+        ax.set_xlabel("evaluation trials run (prefix of the campaign's trials)")
+        ax.set_ylabel("objective on those trials")
+        saved = 100.0 * (1 - sims / full) if full else float("nan")
+        self.rep.summary["racing"] = {"racing": racing, "candidates": int(at.get("candidates", 0)),
+                                      "trial_simulations": sims, "full_trial_simulations": full,
+                                      "saved_percent": saved}
+        body = (f"<p>{int(at.get('candidates', 0))} candidates (the start and a grid of "
+                f"{int(at.get('grid_points', 0))} points per gain)"
+                + (f", successive halving from {int(at.get('first_trials', 0))} trials, keeping "
+                   f"1/{int(at.get('eta', 2))} at each rung" if racing else
+                   ", every candidate on every trial")
+                + f". Trial simulations: {sims} of {full} ({fmt(saved)} % saved).</p>")
+        body += self.rep.figure(fig, "racing", "Objective of each candidate on the trials of "
+                                "each rung; dotted with a cross: dropped; orange: evaluated on "
+                                "every trial.")
+        self.rep.section("racing", "Racing: candidates dropped early", body)
+
     def build(self):
         t0, c0 = time.perf_counter(), time.process_time()
         self.rep.summary["kind"] = "tune"
@@ -259,6 +360,8 @@ class TuneReport:
         self.run_section()
         self.convergence_section()
         self.gains_section()
+        self.pareto_section()
+        self.racing_section()
         self.heldout_section()
         self.rep.summary["build_time_s"] = time.perf_counter() - t0
         self.rep.summary["build_cpu_s"] = time.process_time() - c0

@@ -425,6 +425,12 @@ class Tune:
     heldout_comparison: Dict[str, Any]        # attributes of /heldout/comparison
     meta: Dict[str, Dict[str, str]] = field(default_factory=dict)  # unit, description of
     #                                          objective, constraints/<n>, stats/<n>
+    # /pareto (docs/FORMAT.md): {"attrs", "runs": [{"weight", "stats", "n_failed",
+    # "feasible"}], "front": {column: array}, "front_gains": {gain: array}, "units"}; {} if none
+    pareto: Dict[str, Any] = field(default_factory=dict)
+    # /racing: {"attrs", column: array for candidate, rung, n_trials, kept, objective,
+    # max_violation, candidate_x}; {} if none
+    racing: Dict[str, Any] = field(default_factory=dict)
 
     @property
     def n_evaluations(self) -> int:
@@ -494,6 +500,43 @@ def _group_arrays(g, rows: Optional[int] = None) -> Dict[str, np.ndarray]:
     return out
 
 
+def _load_pareto(f) -> Dict[str, Any]:
+    if "pareto" not in f:
+        return {}
+    g = f["pareto"]
+    out: Dict[str, Any] = {"attrs": attrs_dict(g), "runs": [], "front": {}, "front_gains": {},
+                           "units": {}}
+    k = 0
+    while f"run_{k}" in g:
+        r = g[f"run_{k}"]
+        rows = int(r.attrs["rows"]) if "rows" in r.attrs else None
+        out["runs"].append({
+            "weight": float(_to_py(r.attrs["weight"])) if "weight" in r.attrs else float("nan"),
+            "stats": _group_arrays(r.get("stats"), rows),
+            "n_failed": np.asarray(r["n_failed"][()], dtype=np.int64)[:rows],
+            "feasible": np.asarray(r["feasible"][()], dtype=np.int64)[:rows] != 0})
+        k += 1
+    if "front" in g:
+        fr = g["front"]
+        for name, ds in fr.items():
+            if isinstance(ds, h5py.Dataset):
+                out["front"][name] = np.asarray(ds[()])
+                out["units"][name] = _meta(ds).get("unit", "")
+        out["front_gains"] = _group_arrays(fr.get("gains"))
+    return out
+
+
+def _load_racing(f) -> Dict[str, Any]:
+    if "racing" not in f:
+        return {}
+    g = f["racing"]
+    out: Dict[str, Any] = {"attrs": attrs_dict(g)}
+    for name, ds in g.items():
+        if isinstance(ds, h5py.Dataset):
+            out[name] = np.asarray(ds[()])
+    return out
+
+
 def load_tune(path: str) -> Tune:
     """Load a ``uamc-tune`` file; ``/heldout`` is optional."""
     f, _ = open_uamc(path, "uamc-tune")
@@ -538,7 +581,8 @@ def load_tune(path: str) -> Tune:
                     stats=_group_arrays(ev.get("stats"), rows),
                     wall_time_s=(np.asarray(ev["wall_time_s"][()], dtype=float)[:rows]
                                  if "wall_time_s" in ev else None),
-                    heldout=heldout, heldout_comparison=comp, meta=meta)
+                    heldout=heldout, heldout_comparison=comp, meta=meta,
+                    pareto=_load_pareto(f), racing=_load_racing(f))
 
 
 # ----------------------------------------------------------------------------------------

@@ -6,11 +6,14 @@
 //
 // on the same evaluation trials as the main search (common random numbers), stored in its
 // own evaluation table /pareto/run_K (the layout of /evaluations) and resumed like it. The
-// front is the non-dominated set of (error, effort) over every feasible evaluation of every
-// run whose trials all succeeded (so both statistics are over the same trials), written to
-// /pareto/front. A weighted sum reaches only the convex part of a front by its optima; the
+// front is the non-dominated set of (error, effort) over every feasible evaluation whose
+// trials all succeeded (so both statistics are over the same trials): those of every run,
+// and those of the main search (run -1) when it records both statistics (p95 rms_pos_err and
+// mean effort_torque it always records); written to /pareto/front. A weighted sum reaches only the convex part of a front by its optima; the
 // filter over every evaluated candidate also keeps the non-convex points the runs passed.
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <numeric>
 
@@ -72,9 +75,9 @@ void write_front(storage::H5File& f, const TuneSpec& spec, const ParetoResult& r
       if (c.name == col) return c.meta.unit;
     return std::string("1");
   };
-  f.write_array<std::int64_t>(g + "/run", run, {"1", "sweep run of the point (/pareto/run_K)", "", ""});
+  f.write_array<std::int64_t>(g + "/run", run, {"1", "sweep run of the point (/pareto/run_K; -1: the main search, /evaluations)", "", ""});
   f.write_array<std::int64_t>(g + "/evaluation", ev, {"1", "evaluation index within its run", "", ""});
-  f.write_array<double>(g + "/weight", w, {"1", "effort weight of the point's run (objective units per effort unit)", "", ""});
+  f.write_array<double>(g + "/weight", w, {"1", "effort weight of the point's run (objective units per effort unit; NaN for the main search)", "", ""});
   f.write_array<double>(g + "/error", err,
                         {unit_of("stats/" + spec.pareto.error.name()), spec.pareto.error.name() + " on the evaluation trials", "", ""});
   f.write_array<double>(g + "/effort", eff,
@@ -120,22 +123,29 @@ bool run_pareto(storage::H5File& f, const TuneSpec& spec, const TuneOptions& opt
     f.set_attr(g, "stop_reason", rs.stop_reason);
     res.runs.push_back(std::move(rs.evaluations));
   }
+  // The candidates: every evaluation of the main search (run -1) whose statistics include
+  // the error and the effort, then every evaluation of each run.
   std::vector<std::pair<double, double>> pts;
-  std::vector<std::pair<std::size_t, std::size_t>> where;
+  std::vector<const Evaluation*> which;
+  std::vector<std::int64_t> run_of;
+  auto add = [&](const TuneSpec& ss, const Evaluation& e, std::int64_t run) {
+    if (!e.feasible || e.value.n_failed > 0) return;
+    const double err = recorded(ss, e.value, ps.error.name()), eff = recorded(ss, e.value, ps.effort.name());
+    if (std::isnan(err) || std::isnan(eff)) return;  // the main search did not record them
+    pts.emplace_back(err, eff);
+    which.push_back(&e);
+    run_of.push_back(run);
+  };
+  for (const Evaluation& e : sum.evaluations) add(spec, e, -1);
   for (std::size_t k = 0; k < res.runs.size(); ++k) {
     const TuneSpec ss = sweep_spec(spec, ps.weights[k]);
-    for (std::size_t i = 0; i < res.runs[k].size(); ++i) {
-      const Evaluation& e = res.runs[k][i];
-      if (!e.feasible || e.value.n_failed > 0) continue;
-      pts.emplace_back(recorded(ss, e.value, ps.error.name()), recorded(ss, e.value, ps.effort.name()));
-      where.emplace_back(k, i);
-    }
+    for (const Evaluation& e : res.runs[k]) add(ss, e, static_cast<std::int64_t>(k));
   }
   res.candidates = static_cast<std::int64_t>(pts.size());
   for (std::size_t i : non_dominated(pts)) {
-    const auto [k, j] = where[i];
-    const Evaluation& e = res.runs[k][j];
-    res.front.push_back({static_cast<std::int64_t>(k), e.index, ps.weights[k], e.x, e.gains, pts[i].first, pts[i].second});
+    const Evaluation& e = *which[i];
+    const double w = run_of[i] < 0 ? std::numeric_limits<double>::quiet_NaN() : ps.weights[static_cast<std::size_t>(run_of[i])];
+    res.front.push_back({run_of[i], e.index, w, e.x, e.gains, pts[i].first, pts[i].second});
   }
   write_front(f, spec, res);
   f.flush();

@@ -41,7 +41,7 @@ std::string format_pareto(const TuneSpec& spec, const ParetoResult& p) {
   for (const auto& r : p.runs) evals += r.size();
   os << "Pareto front of " << spec.pareto.error.name() << " against " << spec.pareto.effort.name() << " on the " << spec.campaign.n_trials
      << " evaluation trials: " << p.front.size() << " non-dominated of " << p.candidates << " feasible candidates without failures ("
-     << evals << " evaluations in " << p.runs.size() << " weighted runs)\n";
+     << evals << " evaluations in " << p.runs.size() << " weighted runs, and the main search's; run -1: the main search)\n";
   char line[512];
   std::snprintf(line, sizeof line, "%4s %10s %5s %13s %13s", "run", "weight", "eval", spec.pareto.error.name().c_str(),
                 spec.pareto.effort.name().c_str());

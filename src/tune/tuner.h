@@ -60,10 +60,10 @@ struct HeldoutComparison {
 };
 
 /// One point of a Pareto front (docs/TUNE.md, "Pareto front"): a candidate of sweep run
-/// `run`, its error and effort statistics on the evaluation trials.
+/// `run` (-1: of the main search), its error and effort statistics on the evaluation trials.
 struct ParetoPoint {
-  std::int64_t run = 0, evaluation = 0;  // sweep run, evaluation index within it
-  double weight = 0;                     // the run's effort weight
+  std::int64_t run = 0, evaluation = 0;  // sweep run (-1: main search), evaluation index within it
+  double weight = 0;                     // the run's effort weight (NaN for the main search)
   std::vector<double> x, gains;
   double error = 0, effort = 0;
 };
@@ -72,7 +72,7 @@ struct ParetoResult {
   std::vector<double> weights;
   std::vector<std::vector<Evaluation>> runs;  // each run's evaluations (its objective's values)
   std::vector<ParetoPoint> front;             // non-dominated, by increasing effort
-  std::int64_t candidates = 0;                // feasible evaluations without a failed trial
+  std::int64_t candidates = 0;                // feasible evaluations without a failed trial (runs and main search)
   std::int64_t ran = 0, reused = 0;
 };
 

@@ -101,10 +101,11 @@ TEST_CASE("the stored Pareto front is non-dominated, complete, and matches a re-
   for (std::size_t i = 0; i < err.size(); ++i)
     for (std::size_t j = 0; j < err.size(); ++j)
       if (i != j) CHECK_FALSE(dominates(err[j], eff[j], err[i], eff[i]));
-  // Complete: every feasible candidate of every run without a failure is matched or dominated.
+  // Complete: every feasible candidate without a failure, of every run and of the main
+  // search, is matched or dominated.
   std::size_t candidates = 0;
-  for (std::size_t k = 0; k < s.pareto.weights.size(); ++k) {
-    storage::AppendTable t = storage::AppendTable::open(f, "/pareto/run_" + std::to_string(k));
+  for (std::size_t k = 0; k <= s.pareto.weights.size(); ++k) {
+    storage::AppendTable t = storage::AppendTable::open(f, k == 0 ? std::string("/evaluations") : "/pareto/run_" + std::to_string(k - 1));
     const auto e = t.read_float("stats/p95_rms_pos_err"), w = t.read_float("stats/mean_effort_torque");
     const auto nf = t.read_int("n_failed"), fe = t.read_int("feasible");
     for (std::size_t i = 0; i < e.size(); ++i) {
