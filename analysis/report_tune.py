@@ -17,6 +17,14 @@ from report_page import (FAIL_COLOR, SUCCESS_COLOR, Report, esc, fmt, fmt_ci,
 from uamc_io import load_tune
 
 
+def non_dominated_pairs(err: np.ndarray, eff: np.ndarray):
+    """The sorted distinct (error, effort) pairs that no other pair dominates (both
+    minimised: <= in both and < in one)."""
+    pts = sorted(set(zip(err.tolist(), eff.tolist())))
+    return [p for p in pts
+            if not any(q[0] <= p[0] and q[1] <= p[1] and q != p for q in pts)]
+
+
 class TuneReport:
     def __init__(self, args, rep: Report):
         self.a = args
@@ -265,17 +273,30 @@ class TuneReport:
         err, eff = np.asarray(fr["error"], float), np.asarray(fr["effort"], float)
         eu, fu = pretty_unit(pa["units"].get("error", "")), pretty_unit(pa["units"].get("effort", ""))
         fig, ax = plt.subplots(figsize=(7.5, 4.6))
-        n_all = 0
         for k, run in enumerate(pa["runs"]):
             e, w = run["stats"].get(en), run["stats"].get(fn)
             if e is None or w is None:
                 continue
             ok = run["feasible"] & (run["n_failed"] == 0)
-            n_all += int(ok.sum())
             ax.plot(w[ok], e[ok], ".", ms=5, alpha=0.55,
                     label=f"run {k}: weight {fmt(run['weight'])}")
             if (~ok).any():
                 ax.plot(w[~ok], e[~ok], "x", ms=4, color="0.6")
+        # Independent check: the non-dominated set of the candidates, recomputed here.
+        ce, cf = [], []
+        for run in pa["runs"]:
+            e, w = run["stats"].get(en), run["stats"].get(fn)
+            if e is not None and w is not None:
+                ok = run["feasible"] & (run["n_failed"] == 0)
+                ce += list(e[ok])
+                cf += list(w[ok])
+        tu0 = self.tu
+        if en in tu0.stats and fn in tu0.stats and "failure_rate" in tu0.stats:
+            ok = tu0.feasible() & (tu0.stats["failure_rate"] == 0)
+            ce += list(tu0.stats[en][ok])
+            cf += list(tu0.stats[fn][ok])
+        recomputed = non_dominated_pairs(np.asarray(ce, float), np.asarray(cf, float))
+        matches = recomputed == sorted(set(zip(err.tolist(), eff.tolist())))
         order = np.argsort(eff, kind="stable")
         ax.step(eff[order], err[order], where="post", color="k", lw=1.0, alpha=0.6)
         ax.plot(eff, err, "o", mfc="none", mec="k", ms=9, mew=1.4, label="Pareto front")
@@ -299,14 +320,19 @@ class TuneReport:
                          fmt(err[i]), fmt(eff[i])] + [fmt(gains[g][i]) for g in gains])
         self.rep.summary["pareto"] = {
             "error": en, "effort": fn, "weights": at.get("weights"),
-            "n_front": int(err.size), "n_candidates": n_all,
+            "n_front": int(err.size), "n_candidates": len(ce),
+            "front_matches_candidates": bool(matches),
             "front": {"error": err.tolist(), "effort": eff.tolist(),
                       "gains": {g: np.asarray(v).tolist() for g, v in gains.items()}}}
         body = (f"<p>A weighted sweep: one NLopt run per effort weight w, minimising {esc(en)} + "
                 f"w · {esc(fn)} + failure penalty · failure rate, every candidate on the same "
                 f"evaluation trials. The front (circles) is the non-dominated set over all "
-                f"feasible candidates without a failed trial of the runs ({n_all}) and of the main "
+                f"{len(ce)} feasible candidates without a failed trial of the runs and of the main "
                 f"search ({int(err.size)} points); crosses: infeasible or with failures.</p>")
+        body += ("<p>Recomputed here from the stored candidates, the non-dominated set is the "
+                 "stored front.</p>" if matches else
+                 "<p class=\"warn\">The non-dominated set recomputed from the stored candidates "
+                 "differs from the stored front (/pareto/front).</p>")
         body += self.rep.figure(fig, "pareto", f"{esc(en)} against {esc(fn)} of every candidate "
                                 "of the sweep, the Pareto front, the start and the best gains.")
         body += table(["run", "weight", "evaluation", f"{esc(en)} [{esc(eu)}]",

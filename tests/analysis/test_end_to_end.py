@@ -100,3 +100,34 @@ def test_plot_trace_on_a_real_replayed_trial(campaign):
     assert "b_position_error.png" in pngs and "c_df_a.png" in pngs
     for p in out.glob("*.png"):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_tune_report_draws_the_stored_pareto_front_and_the_race(campaign):
+    """A real tuning with a Pareto sweep and a raced grid: the report's front is the file's,
+    the front it recomputes from the stored candidates is the same, and the race's trial
+    count is the file's and below the full grid's."""
+    d, _, _ = campaign
+    common = ("campaign: small.yaml\nfree:\n  - {path: controller.k1, lo: 0.1, hi: 5, log: true}\n"
+              "objective:\n  terms: [{metric: rms_pos_err, statistic: p95}]\nheldout: {trials: 0}\n")
+    (d / "tp.yaml").write_text(common + "trials: 4\nalgorithm: {name: bobyqa, max_evaluations: 4}\n"
+                               "pareto: {weights: [0, 0.1], max_evaluations: 4}\n")
+    (d / "tr.yaml").write_text(common + "trials: 8\nalgorithm: {name: grid, grid_points: 4}\n"
+                               "racing: {first_trials: 2, eta: 2}\n")
+    for name in ("tp", "tr"):
+        run(UAMC, "tune", str(d / f"{name}.yaml"), "-o", str(d / f"{name}.h5"), "-q")
+        run(PY, os.path.join(ROOT, "analysis", "report.py"), str(d / f"{name}.h5"), "-o",
+            str(d / f"{name}_report"))
+    sp = json.loads((d / "tp_report" / "summary.json").read_text())["pareto"]
+    with h5py.File(d / "tp.h5") as f:
+        err, eff = f["pareto/front/error"][:], f["pareto/front/effort"][:]
+    assert sp["n_front"] == err.size >= 1
+    assert sp["front"]["error"] == err.tolist() and sp["front"]["effort"] == eff.tolist()
+    assert sp["front_matches_candidates"]
+    html = (d / "tp_report" / "index.html").read_text()
+    assert 'id="fig_pareto"' in html
+    sr = json.loads((d / "tr_report" / "summary.json").read_text())["racing"]
+    with h5py.File(d / "tr.h5") as f:
+        sims = int(f["racing"].attrs["trial_simulations"])
+        full = int(f["racing"].attrs["full_trial_simulations"])
+    assert sr["trial_simulations"] == sims < full == sr["full_trial_simulations"]
+    assert 'id="fig_racing"' in (d / "tr_report" / "index.html").read_text()
