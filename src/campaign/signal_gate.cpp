@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -229,6 +230,42 @@ std::string SignalGate::signal_text() const {
 }
 
 SignalGate parse_signal_gate(const std::string& text, const std::string& where) { return GateParser(text, where).parse(); }
+
+std::string gate_geometry_json(const SignalGate& g) {
+  auto str = [](const std::string& v) {
+    std::string o = "\"";
+    for (char c : v) {
+      if (c == '"' || c == '\\') o += '\\';
+      if (static_cast<unsigned char>(c) < 0x20) continue;
+      o += c;
+    }
+    return o + "\"";
+  };
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string("null");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  const bool env = g.func == "envelope";
+  std::ostringstream o;
+  o << "{\"text\": " << str(g.text) << ", \"func\": " << str(g.func) << ", \"signal\": " << str(g.signal)
+    << ", \"component\": " << g.component << ", \"abs\": " << (g.abs ? "true" : "false") << ", \"controller\": " << str(g.controller)
+    << ", \"op\": " << str(g.op);
+  if (env) {
+    o << ", \"envelope\": [";
+    for (std::size_t i = 0; i < g.envelope.size(); ++i) {
+      const bool end = i + 1 == g.envelope.size() && g.t1_end;
+      o << (i ? ", " : "") << "[" << (end ? std::string("null") : num(g.envelope[i].first)) << ", " << num(g.envelope[i].second) << "]";
+    }
+    o << "]";
+  } else {
+    o << ", \"bound\": " << num(g.bound) << ", \"t0\": " << (g.has_window ? num(g.t0) : "null")
+      << ", \"t1\": " << (g.has_window && !g.t1_end ? num(g.t1) : "null");
+  }
+  o << "}";
+  return o.str();
+}
 
 GateValue evaluate_gate(const SignalGate& g, const std::vector<double>& t, const std::vector<double>& y) {
   const double t_last = t.empty() ? 0.0 : t.back();

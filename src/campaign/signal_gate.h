@@ -55,6 +55,12 @@ struct SignalGate {
 /// the column of the problem.
 SignalGate parse_signal_gate(const std::string& text, const std::string& where);
 
+/// The parsed gate as one JSON object, for plots of the bound (`uamc check --gate-geometry`,
+/// analysis/report_gates.py): text, func, signal, component (-1: none), abs, controller, op,
+/// and either bound, t0, t1 (null: no window / the end) or envelope [[t, b], ...] (t null:
+/// the end of the series).
+std::string gate_geometry_json(const SignalGate& g);
+
 /// A gate's value on one series: `value` OP bound (for an envelope, the worst margin y − b,
 /// compared with 0), at time `t` (NaN when the value has no time, e.g. overshoot undefined).
 struct GateValue {

@@ -18,6 +18,7 @@
 #include "campaign/replay.h"
 #include "campaign/runner.h"
 #include "campaign/sequential.h"
+#include "campaign/signal_gate.h"
 #include "campaign/trace_file.h"
 #include "config/number.h"
 #include "config/scenario_yaml.h"
@@ -291,6 +292,7 @@ void add_check(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string results;
     std::vector<std::string> reqs, gates;
+    bool geometry = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("check", "Gate on statistics and stored time series of a result file (exit 1 when a requirement is missed)");
@@ -298,6 +300,8 @@ void add_check(CLI::App& app, Actions& actions) {
   c->add_option("--require", o->reqs, "requirement, e.g. 'p95(rms_pos_err) < 0.05' or 'failure_rate == 0' (repeatable)");
   c->add_option("--signal", o->gates,
                 "gate on stored series, e.g. 'max(tilt, 20, end) < 0.3' or 'pos_err <= envelope(0: 2, 10: 0.2, end: 0.2)' (repeatable)");
+  c->add_flag("--gate-geometry", o->geometry,
+              "after the verdict, one line 'GATE {json}' per --signal gate: the parsed gate (signal, window, bound or envelope) for plots");
   actions[c] = [o]() {
     if (o->reqs.empty() && o->gates.empty())
       throw InputError(InputProblem{{"uamc check", 0, 0}, "", "", "at least one --require or --signal"});
@@ -308,6 +312,8 @@ void add_check(CLI::App& app, Actions& actions) {
     const CheckReport rep = check_requirements(o->results, o->reqs, o->gates);
     for (const auto& line : rep.lines) std::cout << line << '\n';
     std::cout << (rep.all_passed ? "all requirements met\n" : "requirements missed\n");
+    if (o->geometry)
+      for (const auto& g : o->gates) std::cout << "GATE " << gate_geometry_json(parse_signal_gate(g, "--signal")) << '\n';
     return rep.all_passed ? 0 : 1;
   };
 }
