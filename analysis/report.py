@@ -95,6 +95,10 @@ def parse_args(argv=None):
     ap.add_argument("--require", action="append", default=[], metavar="EXPR",
                     help="requirement shown in the summary, evaluated by `uamc check` "
                          "(repeatable; needs --uamc)")
+    ap.add_argument("--signal", action="append", default=[], metavar="GATE",
+                    help="gate on the stored time series, e.g. 'max(pos_err, 5, end) < 0.5', "
+                         "evaluated by `uamc check --signal` and its bound drawn on the "
+                         "stored trials (repeatable; needs --uamc)")
     ap.add_argument("--uamc", default=os.environ.get("UAMC"), metavar="PATH",
                     help="the uamc binary: evaluates --require (uamc check) and simulates "
                          "the nominal trial (uamc sim); default $UAMC")

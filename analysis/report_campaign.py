@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import time
+from typing import Dict
 
 import numpy as np
 
@@ -32,6 +33,7 @@ class CampaignReport:
         self.a = args
         self.rep = rep
         self.camp = load_campaign(args.file)
+        self._checks = None
         self.tt = self.camp.trials
         self.level = args.level
         self.metrics = ordered_metrics(self.tt.metrics.keys())
@@ -155,12 +157,19 @@ class CampaignReport:
                                    only_success=not self.a.all_trials)
         self.rep.section("comparison", f"Comparison with {name_b}", body)
 
+    def checks(self) -> Dict:
+        """The requirements and signal gates evaluated by uamc check (once)."""
+        if self._checks is None:
+            self._checks = run_checks(self.a.uamc, self.a.file, self.a.require,
+                                      getattr(self.a, "signal", []))
+        return self._checks
+
     def summary_section(self):
         """Key numbers, requirements (evaluated by uamc check) and the trial counts, shown
         at the top of the page."""
         s, tt = self.rep.summary, self.tt
         fs = s["outcomes"]
-        checks = run_checks(self.a.uamc, self.a.file, self.a.require)
+        checks = self.checks()
         lvl = int(round(100 * self.level))
         keys = [m for m in self.a.key_metrics if m in s.get("metrics", {})]
         key_numbers = {m: {k: s["metrics"][m].get(k) for k in
@@ -195,7 +204,8 @@ class CampaignReport:
         else:
             parts.append("<p class=\"note\">No requirements given (add <code>--require "
                          "'p95(rms_pos_err) &lt; 0.05'</code> to <code>uamc report</code>; "
-                         "they are evaluated by <code>uamc check</code>).</p>")
+                         "they are evaluated by <code>uamc check</code>; <code>--signal</code> gates the "
+                         "stored time series and draws the bound).</p>")
         not_run = self.tt.n_rows_total - tt.n_done
         rows = [["trials", f"{tt.n_done} done of {self.tt.n_rows_total}" +
                  (f" (<span class=\"warn\">{not_run} not run</span>)" if not_run else "")],

@@ -21,6 +21,7 @@ from typing import Dict, List
 import numpy as np
 
 import plotstyle as ps
+import report_gates
 from plotstyle import plt
 from report_page import esc, fmt, pretty_unit
 from uamc_io import UamcFileError, load_trace, load_yaml_text
@@ -116,6 +117,8 @@ def section(ctx):
         body += '<p class="warn">No unbiased row to draw a band from.</p>'
     body += envelope_figure(ctx, ts, band_rows, worst, nominal, window, out)
     body += worst_signals_figure(ctx, ts, worst, nominal, window)
+    gates_html, out["signal_gates"] = report_gates.figure(ctx, ts, failed, ctx.checks())
+    body += gates_html
     if worst:
         body += "<ul>" + "".join(f"<li>{esc(w['label'])}: <code>uamc replay "
                                  f"{esc(ctx.a.file)} --trial {w['index']} -o "

@@ -29,7 +29,7 @@ std::string analysis_dir() {
 void add_report(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string file, out, compare, python = "/usr/bin/python3";
-    std::vector<std::string> extra, reqs;
+    std::vector<std::string> extra, reqs, gates;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("report", "Statistical HTML report and summary.json of a campaign or tuning file");
@@ -39,6 +39,9 @@ void add_report(CLI::App& app, Actions& actions) {
   // one value per --require, so that `-- extra options` still reach analysis/report.py
   c->add_option("--require", o->reqs,
                 "requirement shown in the report's summary, evaluated by uamc check (repeatable)")
+      ->allow_extra_args(false);
+  c->add_option("--signal", o->gates,
+                "signal gate evaluated by uamc check --signal, its bound drawn on the stored trials (repeatable)")
       ->allow_extra_args(false);
   c->add_option("--python", o->python, "Python interpreter with numpy, scipy, matplotlib, h5py");
   c->add_option("extra", o->extra, "further options for analysis/report.py (after --)");
@@ -61,6 +64,10 @@ void add_report(CLI::App& app, Actions& actions) {
     for (const auto& r : o->reqs) {
       args.push_back("--require");
       args.push_back(r);
+    }
+    for (const auto& g : o->gates) {
+      args.push_back("--signal");
+      args.push_back(g);
     }
     // this binary evaluates the requirements (uamc check) and runs the nominal trial (uamc sim)
     std::error_code ec;

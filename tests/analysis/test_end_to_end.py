@@ -131,3 +131,45 @@ def test_tune_report_draws_the_stored_pareto_front_and_the_race(campaign):
         full = int(f["racing"].attrs["full_trial_simulations"])
     assert sr["trial_simulations"] == sims < full == sr["full_trial_simulations"]
     assert 'id="fig_racing"' in (d / "tr_report" / "index.html").read_text()
+
+
+def test_report_draws_each_signal_gate_bound_as_uamc_check_parsed_it(campaign):
+    """report --signal: the verdicts are uamc check's, the drawn bound is the parsed gate's
+    (envelope points, window level), the highlighted trial is the one check names."""
+    d, a, _ = campaign
+    gates = ["pos_err <= envelope(0: 3.5, 2: 1.5, end: 1.2)", "max(p[2], 1, 3) < 0.05",
+             "maxabs(yaw_err, 1, end) < 1"]
+    args = [UAMC, "report", str(a), "-o", str(d / "gates_report")]
+    for g in gates:
+        args += ["--signal", g]
+    run(*args)
+    s = json.loads((d / "gates_report" / "summary.json").read_text())
+    chk = subprocess.run([UAMC, "check", str(a)] + sum((["--signal", g] for g in gates), []),
+                         capture_output=True, text=True)
+    verdicts = [ln.startswith("PASS") for ln in chk.stdout.splitlines()
+                if ln.startswith(("PASS", "FAIL"))]
+    res = [r for r in s["summary"]["checks"]["results"] if r.get("gate")]
+    assert [r["passed"] for r in res] == verdicts and len(res) == 3
+    drawn = s["timeseries"]["signal_gates"]
+    assert [g["gate"] for g in drawn] == gates
+    t_end = s["timeseries"]["t"][-1]
+    assert drawn[0]["bound_t"] == [0.0, 2.0, t_end] and drawn[0]["bound"] == [3.5, 1.5, 1.2]
+    assert drawn[1]["bound_t"] == [1.0, 3.0] and drawn[1]["bound"] == [0.05, 0.05]
+    assert drawn[2]["bound_t"] == [1.0, t_end]
+    stored = set(s["timeseries"]["trial_index"])
+    for g, r in zip(drawn, res):
+        assert g["worst_trial"] == r["worst_trial"] and g["worst_trial"] in stored
+    assert 'id="fig_signal_gates"' in (d / "gates_report" / "index.html").read_text()
+
+
+def test_overshoot_bound_is_the_level_where_the_overshoot_equals_the_bound():
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    import report_gates
+    t = np.linspace(0, 10, 1001)
+    y = 1 - np.exp(-0.3 * t) * np.cos(2 * t)        # a step 0 -> 1 with overshoot
+    geo = {"func": "overshoot", "t0": None, "t1": None, "bound": 0.25}
+    tb, bb, why = report_gates.bound_line(geo, t, y)
+    assert why is None and tb.tolist() == [0.0, 10.0]
+    y0, yf = y[0], y[-1]
+    # the drawn level: the value of y whose overshoot is exactly the bound
+    assert (bb[0] - yf) / abs(yf - y0) == pytest.approx(0.25)

@@ -175,3 +175,18 @@ TEST_CASE("tilt derived from a trace's rpy has the maximum the trial's max_tilt 
   CHECK_THAT(miss.lines[0], Contains("FAIL max(tilt)"));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("the gate geometry JSON holds the parsed window, bound and envelope at full precision", "[signal_gate]") {
+  const std::string w = gate_geometry_json(parse_signal_gate("maxabs(p[2]@adaptive, 5, end) <= 0.1", "--signal"));
+  CHECK_THAT(w, Contains("\"func\": \"maxabs\""));
+  CHECK_THAT(w, Contains("\"signal\": \"p\", \"component\": 2"));
+  CHECK_THAT(w, Contains("\"controller\": \"adaptive\""));
+  CHECK_THAT(w, Contains("\"bound\": 0.10000000000000001, \"t0\": 5, \"t1\": null"));  // 0.1 to 17 digits
+  CHECK_THAT(gate_geometry_json(parse_signal_gate("max(tilt) < 0.3", "--signal")), Contains("\"t0\": null, \"t1\": null"));
+  CHECK_THAT(gate_geometry_json(parse_signal_gate("final(psi, 2, 7.5) > -1", "--signal")), Contains("\"t0\": 2, \"t1\": 7.5"));
+  const std::string e = gate_geometry_json(parse_signal_gate("abs(yaw_err) < envelope(0: 2, 3: 0.5, end: 0.25)", "--signal"));
+  CHECK_THAT(e, Contains("\"abs\": true"));
+  CHECK_THAT(e, Contains("\"envelope\": [[0, 2], [3, 0.5], [null, 0.25]]"));
+  const std::string f = gate_geometry_json(parse_signal_gate("pos_err < envelope(0: 2, 9: 0.5)", "--signal"));
+  CHECK_THAT(f, Contains("\"envelope\": [[0, 2], [9, 0.5]]"));
+}
