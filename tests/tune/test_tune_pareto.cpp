@@ -212,6 +212,28 @@ TEST_CASE("racing gives the same race and evaluations for 1 and 2 threads, bit f
   CHECK(a.race->trial_simulations == b.race->trial_simulations);
 }
 
+TEST_CASE("a resumed raced grid takes its stored evaluations and reaches the uninterrupted result", "[tune][racing][resume]") {
+  std::string text = grid_tune(true);
+  text.replace(text.find("heldout: {trials: 0}"), 20, "heldout: {trials: 3, seed: 12}");
+  Problem p(text);
+  const TuneSpec s = p.spec();
+  const TuneSummary full = tune_to(s, p.out("full.h5"));
+  REQUIRE(full.complete);
+  // Interrupted after the race stored its first evaluation: the held-out trials do not run.
+  const TuneSummary cut = tune_to(s, p.out("cut.h5"), false, 2, [&](std::int64_t k) {
+    if (k == 0) interrupt_flag().store(true);
+  });
+  interrupt_flag().store(false);
+  REQUIRE_FALSE(cut.complete);
+  const TuneSummary resumed = tune_to(s, p.out("cut.h5"), true);
+  REQUIRE(resumed.complete);
+  CHECK(resumed.reused == static_cast<std::int64_t>(cut.evaluations.size()));
+  CHECK(resumed.best == full.best);
+  CHECK(same_bits(resumed.evaluations[resumed.best].gains, full.evaluations[full.best].gains));
+  REQUIRE(resumed.heldout.has_value());
+  CHECK(resumed.heldout->best.value.objective == full.heldout->best.value.objective);
+}
+
 TEST_CASE("pareto and racing sections are checked", "[tune][spec]") {
   const std::string base = "campaign: c.yaml\nfree:\n  - {path: controller.k1, lo: 0.1, hi: 5, log: true}\n"
                            "objective:\n  terms: [{metric: rms_pos_err, statistic: p95}]\n";
