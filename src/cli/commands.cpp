@@ -444,8 +444,7 @@ void add_worst(CLI::App& app, Actions& actions) {
     std::cout << "worst case of " << o->metric << " (" << o->method << " + BOBYQA, " << r.search.evaluations_global << " + "
               << r.search.evaluations_local << " trials): score " << r.search.value << ", outcome "
               << outcome_name(r.trial.outcome.code) << ", " << o->metric << " = " << r.trial.metrics[metric_index(o->metric)]
-              << "\nplain Monte Carlo, " << r.mc_trials << " trials: worst score " << r.mc_worst << " (trial "
-              << r.mc_worst_trial << ")\n";
+              << '\n' << tune::worst_comparison(opt, r) << '\n';
     for (std::size_t i = 0; i < r.params.size(); ++i) std::cout << "  " << r.param_names[i] << " = " << r.params[i] << '\n';
     std::cout << "wrote " << o->out << " (replay: uamc sim " << o->out << " -o trace.h5)\n";
     return 0;

@@ -165,6 +165,17 @@ WorstResult find_worst(const Campaign& c, const WorstOptions& opt, const std::at
   return r;
 }
 
+std::string worst_comparison(const WorstOptions& opt, const WorstResult& r) {
+  std::ostringstream os;
+  os.precision(6);
+  const double d = r.search.value - r.mc_worst;
+  os << "Against plain Monte Carlo on the same budget (" << r.mc_trials << " trials, those of uamc run --trials " << opt.search.budget
+     << "): search " << r.search.value << ", Monte Carlo " << r.mc_worst << " (trial " << r.mc_worst_trial << "); search - Monte Carlo = "
+     << d << ": " << (d > 0 ? "the search found the worse case" : d < 0 ? "Monte Carlo found the worse case" : "the same score")
+     << " (scores: the metric, or " << kFailureScore << " + the unflown fraction for a failure).";
+  return os.str();
+}
+
 std::string worst_scenario_text(const Campaign& c, const WorstOptions& opt, const WorstResult& r) {
   std::ostringstream os;
   os.precision(17);
@@ -173,8 +184,7 @@ std::string worst_scenario_text(const Campaign& c, const WorstOptions& opt, cons
      << "# found by uamc worst: " << method << " (" << r.search.evaluations_global << " trials) then BOBYQA ("
      << r.search.evaluations_local << " trials), budget " << opt.search.budget << ".\n"
      << "# score " << r.search.value << " (outcome " << outcome_name(r.trial.outcome.code) << ", " << opt.metric << " = "
-     << r.trial.metrics[metric_index(opt.metric)] << "); plain Monte Carlo on the same budget: worst score " << r.mc_worst
-     << " (trial " << r.mc_worst_trial << ").\n# Parameters:\n";
+     << r.trial.metrics[metric_index(opt.metric)] << ").\n# " << worst_comparison(opt, r) << "\n# Parameters:\n";
   for (std::size_t i = 0; i < r.params.size(); ++i) os << "#   " << r.param_names[i] << " = " << r.params[i] << '\n';
   os << "# Replay: uamc sim THIS_FILE -o worst_trace.h5\n";
   os << emit_scenario(r.scenario);

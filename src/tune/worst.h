@@ -73,6 +73,10 @@ void design_box(const Campaign& c, std::vector<double>& lo, std::vector<double>&
 /// the result is incomplete and the caller reports the interruption).
 WorstResult find_worst(const Campaign& c, const WorstOptions& opt, const std::atomic<bool>* cancel = nullptr);
 
+/// The comparison of the search with plain Monte Carlo on the same budget, one sentence:
+/// both worst scores, the Monte Carlo trial, their difference and which found the worse case.
+std::string worst_comparison(const WorstOptions& opt, const WorstResult& r);
+
 /// The scenario file `uamc sim` replays: the worst scenario, resolved, with a comment header
 /// naming the campaign, the search and its result.
 std::string worst_scenario_text(const Campaign& c, const WorstOptions& opt, const WorstResult& r);

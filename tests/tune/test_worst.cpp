@@ -85,3 +85,31 @@ TEST_CASE("the worst scenario written for uamc sim replays to the searched trial
   CHECK(r.scenario.vehicle.mass >= mass0 * 0.7);
   CHECK(r.scenario.vehicle.mass <= mass0 * 1.3);
 }
+
+TEST_CASE("the Monte Carlo comparison is the worst of the campaign's first budget trials", "[worst]") {
+  const Campaign c = testing::test_campaign(8, "random");
+  WorstOptions o;
+  o.metric = "rms_pos_err";
+  o.search.budget = 12;
+  o.threads = 2;
+  const WorstResult r = find_worst(c, o);
+  // Recomputed trial by trial: the trials `uamc run --trials 12` flies.
+  Campaign mc = c;
+  mc.n_trials = o.search.budget;
+  const TrialFactory factory(mc);
+  TrialRunner runner;
+  const int m = metric_index(o.metric);
+  double worst = -1;
+  std::int64_t at = -1;
+  for (std::int64_t i = 0; i < mc.n_trials; ++i) {
+    const double s = worst_score(runner.run(factory.make(i)), m, c.base.run.duration);
+    if (s > worst) worst = s, at = i;
+  }
+  CHECK(r.mc_worst == worst);
+  CHECK(r.mc_worst_trial == at);
+  const std::string says = worst_comparison(o, r);
+  CHECK_THAT(says, Catch::Matchers::Contains("(trial " + std::to_string(at) + ")"));
+  CHECK_THAT(says, Catch::Matchers::Contains(r.search.value > worst ? "the search found the worse case"
+                                             : r.search.value < worst ? "Monte Carlo found the worse case" : "the same score"));
+  CHECK_THAT(worst_scenario_text(c, o, r), Catch::Matchers::Contains(says));
+}
