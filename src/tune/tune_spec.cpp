@@ -415,12 +415,6 @@ void read_algorithm(Reader& rd, const YAML::Node& root, TuneSpec& s) {
     if (auto v = rd.integer(al["population"], "algorithm.population", 0)) a.population = *v;
   if (al["seed"])
     if (auto v = rd.seed(al["seed"], "algorithm.seed")) a.seed = *v;
-  if (al["grid_points"]) {
-    if (a.name != Algorithm::kGrid) rd.problem(al["grid_points"], "algorithm.grid_points", "only algorithm.name: grid takes grid_points");
-    else if (auto v = rd.integer(al["grid_points"], "algorithm.grid_points", 2, 1000)) a.grid_points = *v;
-  }
-  if (a.name == Algorithm::kGrid && al["multistart"])
-    rd.problem(al["multistart"], "algorithm.multistart", "the grid has no starts; remove multistart (or choose an NLopt algorithm)");
   if (a.multistart > a.max_evaluations)
     rd.problem(al["multistart"], "algorithm.multistart", "expected at most max_evaluations (" + std::to_string(a.max_evaluations) + ") starts");
 }

@@ -1,5 +1,5 @@
-// `pareto:` (the weighted sweep of a Pareto front) and `racing:` (successive halving over the
-// grid) of a tuning file (docs/TUNE.md).
+// `pareto:` (the weighted sweep of a Pareto front), `racing:` (successive halving over the
+// grid) and the grid's own `algorithm.grid_points` of a tuning file (docs/TUNE.md).
 #include <cmath>
 
 #include "common/error.h"
@@ -60,6 +60,15 @@ void read_pareto(Reader& rd, const YAML::Node& root, TuneSpec& s) {
 }
 
 void read_racing(Reader& rd, const YAML::Node& root, TuneSpec& s) {
+  if (const YAML::Node al = root["algorithm"]; al && al.IsMap()) {
+    AlgorithmSpec& a = s.algorithm;
+    if (al["grid_points"]) {
+      if (a.name != Algorithm::kGrid) rd.problem(al["grid_points"], "algorithm.grid_points", "only algorithm.name: grid takes grid_points");
+      else if (auto v = rd.integer(al["grid_points"], "algorithm.grid_points", 2, 1000)) a.grid_points = *v;
+    }
+    if (a.name == Algorithm::kGrid && al["multistart"])
+      rd.problem(al["multistart"], "algorithm.multistart", "the grid has no starts; remove multistart (or choose an NLopt algorithm)");
+  }
   if (s.algorithm.name == Algorithm::kGrid && !s.free.empty()) {
     const double c = std::pow(static_cast<double>(s.algorithm.grid_points), static_cast<double>(s.free.size()));
     if (c > 1e5) {

@@ -27,7 +27,8 @@ void load_heldout_campaign(const YAML::Node& root, TuneSpec& s);
 /// metric + statistic of map `n` (a per-trial metric, not the failure rate).
 std::optional<StatRef> read_stat_ref(Reader& rd, const YAML::Node& n, const std::string& key);
 
-/// Reads `pareto:` into s.pareto and `racing:` into s.racing (after `algorithm:`).
+/// Reads `pareto:` into s.pareto, and `racing:` into s.racing with algorithm.grid_points
+/// (after `algorithm:` and `free:`).
 void read_pareto(Reader& rd, const YAML::Node& root, TuneSpec& s);
 void read_racing(Reader& rd, const YAML::Node& root, TuneSpec& s);
 

@@ -251,5 +251,10 @@ TEST_CASE("pareto and racing sections are checked", "[tune][spec]") {
   one("pareto: {weights: [0, 1], effort: {metric: effort_torqe, statistic: mean}}\n", "pareto.effort.metric", "effort_torque");
   one("algorithm: {name: grid}\nracing: {first_trials: 4}\n", "racing.first_trials", "fewer first trials");
   one("algorithm: {name: bobyqa, grid_points: 3}\n", "algorithm.grid_points", "only algorithm.name: grid");
+  one("algorithm: {name: grid, multistart: 2}\n", "algorithm.multistart", "the grid has no starts");
+  const auto big = problems_of(grid_tune(false, "  - {path: controller.k1, lo: 0.1, hi: 5}\n  - {path: controller.k4, lo: 1, hi: 50}\n", 400));
+  REQUIRE(big.size() == 1);
+  CHECK(big[0].key == "algorithm.grid_points");
+  CHECK_THAT(big[0].expected, Catch::Matchers::Contains("160000 candidates"));
   CHECK(problems_of(base + "algorithm: {name: grid, grid_points: 3}\nracing: {first_trials: 2, eta: 3}\n").empty());
 }
