@@ -90,8 +90,13 @@ void write_race(storage::H5File& f, const TuneSpec& spec, const RaceResult& r, c
   f.write_array<std::int64_t>(g + "/rung", rung, {"1", "rung number", "", ""});
   f.write_array<std::int64_t>(g + "/n_trials", nt, {"1", "evaluation trials 0 .. n_trials - 1 the candidate had run at this rung", "", ""});
   f.write_array<std::int64_t>(g + "/kept", kept, {"1", "1: went on to the next rung (or finished); 0: dropped here", "", ""});
-  f.write_array<double>(g + "/objective", obj, {"1", "objective on the rung's trials (unit: that of /evaluations/objective)", "", ""});
-  f.write_array<double>(g + "/max_violation", viol, {"1", "max(0, every constraint) on the rung's trials", "", ""});
+  std::string obj_unit = "1", viol_unit = "1";  // those of the /evaluations columns
+  for (const auto& c : eval_columns(spec)) {
+    if (c.name == "objective") obj_unit = c.meta.unit;
+    if (c.name == "max_violation") viol_unit = c.meta.unit;
+  }
+  f.write_array<double>(g + "/objective", obj, {obj_unit, "objective on the rung's trials", "", ""});
+  f.write_array<double>(g + "/max_violation", viol, {viol_unit, "max(0, every constraint) on the rung's trials", "", ""});
 }
 
 }  // namespace

@@ -52,6 +52,21 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
+/// Datasets of the file whose unit attribute is empty.
+std::vector<std::string> without_unit(const storage::H5File& f) {
+  std::vector<std::string> todo{"/"}, missing;
+  while (!todo.empty()) {
+    const std::string g = todo.back();
+    todo.pop_back();
+    for (const auto& name : f.list(g)) {
+      const std::string path = (g == "/" ? "" : g) + "/" + name;
+      if (f.is_group(path)) todo.push_back(path);
+      else if (f.read_meta(path).unit.empty()) missing.push_back(path);
+    }
+  }
+  return missing;
+}
+
 std::vector<InputProblem> problems_of(const std::string& text) {
   Problem p(text);
   try {
@@ -97,6 +112,7 @@ TEST_CASE("the stored Pareto front is non-dominated, complete, and matches a re-
   REQUIRE(err.size() >= 2);  // the weights 0 and 0.1 trade error for effort on this problem
   REQUIRE(err.size() == r.pareto->front.size());
   CHECK(f.get_attr_string("/pareto/front/error", "unit") == "m");
+  CHECK(without_unit(f).empty());
   // Non-dominated.
   for (std::size_t i = 0; i < err.size(); ++i)
     for (std::size_t j = 0; j < err.size(); ++j)
@@ -179,6 +195,11 @@ TEST_CASE("racing selects the full grid's best when the gap is clear, with fewer
   CHECK(same_bits(rb.gains, fb.gains));
   CHECK(rb.value.objective == fb.value.objective);  // the same trials, the same bits
   CHECK(race.race->trial_simulations < full.race->trial_simulations);
+  {
+    storage::H5File f = storage::H5File::open_ro(race_p.out("race.h5"));
+    CHECK(without_unit(f).empty());
+    CHECK(f.read_meta("/racing/objective").unit == "m");  // the objective's: p95 rms_pos_err
+  }
   CHECK(race.race->full_trial_simulations == full.race->full_trial_simulations);
   // The race's rungs: growing prefixes, fewer candidates, ending on every trial.
   REQUIRE(race.race->rungs.size() >= 2);
