@@ -270,6 +270,7 @@ class TuneReport:
         at = pa["attrs"]
         en, fn = str(at.get("error", "error")), str(at.get("effort", "effort"))
         fr = pa["front"]
+        par = "epsilon" if "epsilon" in fr else "weight"
         err, eff = np.asarray(fr["error"], float), np.asarray(fr["effort"], float)
         eu, fu = pretty_unit(pa["units"].get("error", "")), pretty_unit(pa["units"].get("effort", ""))
         fig, ax = plt.subplots(figsize=(7.5, 4.6))
@@ -277,9 +278,9 @@ class TuneReport:
             e, w = run["stats"].get(en), run["stats"].get(fn)
             if e is None or w is None:
                 continue
-            ok = run["feasible"] & (run["n_failed"] == 0)
+            ok = self._front_ok(run)
             ax.plot(w[ok], e[ok], ".", ms=5, alpha=0.55,
-                    label=f"run {k}: weight {fmt(run['weight'])}")
+                    label=f"run {k}: {par} {fmt(run['weight'])}")
             if (~ok).any():
                 ax.plot(w[~ok], e[~ok], "x", ms=4, color="0.6")
         # Independent check: the non-dominated set of the candidates, recomputed here.
@@ -287,7 +288,7 @@ class TuneReport:
         for run in pa["runs"]:
             e, w = run["stats"].get(en), run["stats"].get(fn)
             if e is not None and w is not None:
-                ok = run["feasible"] & (run["n_failed"] == 0)
+                ok = self._front_ok(run)
                 ce += list(e[ok])
                 cf += list(w[ok])
         tu0 = self.tu
@@ -316,17 +317,20 @@ class TuneReport:
         rows = []
         for i in order:
             run = int(fr["run"][i])
-            rows.append(["main search" if run < 0 else str(run), fmt(fr["weight"][i]), str(int(fr["evaluation"][i])),
+            rows.append(["main search" if run < 0 else str(run), fmt(fr[par][i]), str(int(fr["evaluation"][i])),
                          fmt(err[i]), fmt(eff[i])] + [fmt(gains[g][i]) for g in gains])
         self.rep.summary["pareto"] = {
-            "error": en, "effort": fn, "weights": at.get("weights"),
+            "error": en, "effort": fn, "method": at.get("method"),
+            "weights": at.get("weights"), "epsilons": at.get("epsilons"),
             "n_front": int(err.size), "n_candidates": len(ce),
             "front_matches_candidates": bool(matches),
             "front": {"error": err.tolist(), "effort": eff.tolist(),
                       "gains": {g: np.asarray(v).tolist() for g, v in gains.items()}}}
-        body = (f"<p>A weighted sweep: one NLopt run per effort weight w, minimising {esc(en)} + "
-                f"w · {esc(fn)} + failure penalty · failure rate, every candidate on the same "
-                f"evaluation trials. The front (circles) is the non-dominated set over all "
+        how = (f"one NLopt run per effort bound ε, minimising {esc(en)} + failure penalty · "
+               f"failure rate subject to {esc(fn)} ≤ ε" if par == "epsilon" else
+               f"one NLopt run per effort weight w, minimising {esc(en)} + w · {esc(fn)} + "
+               f"failure penalty · failure rate")
+        body = (f"<p>A sweep: {how}, every candidate on the same evaluation trials. The front (circles) is the non-dominated set over all "
                 f"{len(ce)} feasible candidates without a failed trial of the runs and of the main "
                 f"search ({int(err.size)} points); crosses: infeasible or with failures.</p>")
         body += ("<p>Recomputed here from the stored candidates, the non-dominated set is the "
@@ -335,9 +339,19 @@ class TuneReport:
                  "differs from the stored front (/pareto/front).</p>")
         body += self.rep.figure(fig, "pareto", f"{esc(en)} against {esc(fn)} of every candidate "
                                 "of the sweep, the Pareto front, the start and the best gains.")
-        body += table(["run", "weight", "evaluation", f"{esc(en)} [{esc(eu)}]",
+        body += table(["run", par, "evaluation", f"{esc(en)} [{esc(eu)}]",
                        f"{esc(fn)} [{esc(fu)}]"] + [esc(g) for g in gains], rows)
         self.rep.section("pareto", "Pareto front: error against effort", body)
+
+    def _front_ok(self, run) -> np.ndarray:
+        """A run's candidates eligible for the front: the tuning's own constraints met (an
+        epsilon run's effort bound is not one of them) and no failed trial."""
+        ok = run["n_failed"] == 0
+        for name in self.tu.constraints:
+            c = run["constraints"].get(name)
+            if c is not None:
+                ok = ok & (np.nan_to_num(c, nan=np.inf) <= 0.0)
+        return ok
 
     def racing_section(self):
         """The race of algorithm grid: each candidate's objective on the trials of each rung."""

@@ -425,7 +425,7 @@ class Tune:
     heldout_comparison: Dict[str, Any]        # attributes of /heldout/comparison
     meta: Dict[str, Dict[str, str]] = field(default_factory=dict)  # unit, description of
     #                                          objective, constraints/<n>, stats/<n>
-    # /pareto (docs/FORMAT.md): {"attrs", "runs": [{"weight", "stats", "n_failed",
+    # /pareto (docs/FORMAT.md): {"attrs", "runs": [{"weight" (or epsilon), "stats", "n_failed",
     # "feasible"}], "front": {column: array}, "front_gains": {gain: array}, "units"}; {} if none
     pareto: Dict[str, Any] = field(default_factory=dict)
     # /racing: {"attrs", column: array for candidate, rung, n_trials, kept, objective,
@@ -511,8 +511,9 @@ def _load_pareto(f) -> Dict[str, Any]:
         r = g[f"run_{k}"]
         rows = int(r.attrs["rows"]) if "rows" in r.attrs else None
         out["runs"].append({
-            "weight": float(_to_py(r.attrs["weight"])) if "weight" in r.attrs else float("nan"),
+            "weight": float(_to_py(r.attrs.get("weight", r.attrs.get("epsilon", float("nan"))))),
             "stats": _group_arrays(r.get("stats"), rows),
+            "constraints": _group_arrays(r.get("constraints"), rows),
             "n_failed": np.asarray(r["n_failed"][()], dtype=np.int64)[:rows],
             "feasible": np.asarray(r["feasible"][()], dtype=np.int64)[:rows] != 0})
         k += 1

@@ -41,9 +41,10 @@ std::string format_pareto(const TuneSpec& spec, const ParetoResult& p) {
   for (const auto& r : p.runs) evals += r.size();
   os << "Pareto front of " << spec.pareto.error.name() << " against " << spec.pareto.effort.name() << " on the " << spec.campaign.n_trials
      << " evaluation trials: " << p.front.size() << " non-dominated of " << p.candidates << " feasible candidates without failures ("
-     << evals << " evaluations in " << p.runs.size() << " weighted runs, and the main search's; run -1: the main search)\n";
+     << evals << " evaluations in " << p.runs.size() << (spec.pareto.epsilon() ? " epsilon-constraint" : " weighted")
+     << " runs, and the main search's; run -1: the main search)\n";
   char line[512];
-  std::snprintf(line, sizeof line, "%4s %10s %5s %13s %13s", "run", "weight", "eval", spec.pareto.error.name().c_str(),
+  std::snprintf(line, sizeof line, "%4s %10s %5s %13s %13s", "run", spec.pareto.epsilon() ? "epsilon" : "weight", "eval", spec.pareto.error.name().c_str(),
                 spec.pareto.effort.name().c_str());
   os << line;
   for (const auto& g : spec.free) os << ' ' << std::string(g.name.size() < 13 ? 13 - g.name.size() : 0, ' ') << g.name;

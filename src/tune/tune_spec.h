@@ -75,16 +75,21 @@ struct AlgorithmSpec {
   std::int64_t grid_points = 5;          // kGrid: points per free gain, x = i / (points - 1)
 };
 
-/// `pareto:` a weighted sweep over NLopt runs (docs/TUNE.md, "Pareto front"): run k minimises
-/// error + weights[k] x effort + failure_penalty x failure_rate on the evaluation trials (the
-/// same trials for every run and every candidate); the front is the non-dominated set of
-/// (error, effort) over every feasible candidate of every run without a failed trial.
+/// `pareto:` a sweep over NLopt runs (docs/TUNE.md, "Pareto front") on the evaluation trials
+/// (the same trials for every run and every candidate). Weighted: run k minimises
+/// error + weights[k] x effort + failure_penalty x failure_rate. Epsilon-constraint: run k
+/// minimises error + failure_penalty x failure_rate subject to effort <= epsilons[k] (and
+/// the tuning's constraints). The front is the non-dominated set of (error, effort) over
+/// every candidate of every run that meets the tuning's constraints without a failed trial.
 struct ParetoSpec {
   bool enabled = false;
   StatRef error{"rms_pos_err", "p95"};
   StatRef effort{"effort_torque", "mean"};
-  std::vector<double> weights;        // the effort weight of each run (>= 0)
+  std::vector<double> weights;        // weighted sweep: the effort weight of each run (>= 0)
+  std::vector<double> epsilons;       // epsilon-constraint sweep: the effort bound of each run
   std::int64_t max_evaluations = 0;   // per run (default: algorithm.max_evaluations)
+  bool epsilon() const { return !epsilons.empty(); }
+  std::size_t runs() const { return epsilon() ? epsilons.size() : weights.size(); }
 };
 
 /// `racing:` successive halving over the grid (algorithm.name: grid): every candidate runs

@@ -10,10 +10,30 @@ namespace uamc::tune::detail {
 
 namespace {
 
-const std::vector<std::string> kParetoKeys = {"error", "effort", "weights", "max_evaluations"};
+const std::vector<std::string> kParetoKeys = {"error", "effort", "weights", "epsilons", "max_evaluations"};
 const std::vector<std::string> kRacingKeys = {"first_trials", "eta"};
 
 bool non_negative(double v) { return v >= 0; }
+bool finite(double) { return true; }
+
+/// A list of at least two distinct numbers satisfying `ok` (the run parameters of the sweep).
+std::vector<double> read_list(Reader& rd, const YAML::Node& n, const std::string& key, bool (*ok)(double), const std::string& what,
+                              const std::string& item) {
+  std::vector<double> out;
+  if (!n.IsSequence() || n.size() < 2) {
+    rd.problem(n, key, "expected a list of at least two " + what + ", one NLopt run each");
+    return out;
+  }
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    if (auto v = rd.number_where(n[i], k, ok, item)) {
+      for (double prev : out)
+        if (prev == *v) rd.problem(n[i], k, format_double(*v) + " is given twice");
+      out.push_back(*v);
+    }
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -21,7 +41,7 @@ void read_pareto(Reader& rd, const YAML::Node& root, TuneSpec& s) {
   const YAML::Node p = root["pareto"];
   if (!p) return;
   if (!p.IsMap()) {
-    rd.problem(p, "pareto", "expected a map with weights and optionally error, effort, max_evaluations");
+    rd.problem(p, "pareto", "expected a map with weights or epsilons and optionally error, effort, max_evaluations");
     return;
   }
   rd.check_keys(p, "pareto", kParetoKeys);
@@ -42,19 +62,17 @@ void read_pareto(Reader& rd, const YAML::Node& root, TuneSpec& s) {
     if (auto st = read_stat_ref(rd, n, key)) (std::string(k) == "error" ? ps.error : ps.effort) = *st;
   }
   if (ps.error.name() == ps.effort.name()) rd.problem(p, "pareto.effort", "expected a statistic other than the error's (" + ps.error.name() + ")");
-  const YAML::Node w = p["weights"];
-  if (!w) rd.problem(p, "pareto.weights", "missing; expected a list of effort weights >= 0, one NLopt run each, e.g. [0, 0.001, 0.01]");
-  else if (!w.IsSequence() || w.size() < 2)
-    rd.problem(w, "pareto.weights", "expected a list of at least two effort weights >= 0, one NLopt run each");
-  else
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      const std::string key = "pareto.weights[" + std::to_string(i) + "]";
-      if (auto v = rd.number_where(w[i], key, non_negative, "expected a finite weight >= 0")) {
-        for (double prev : ps.weights)
-          if (prev == *v) rd.problem(w[i], key, "weight " + format_double(*v) + " is given twice");
-        ps.weights.push_back(*v);
-      }
-    }
+  const YAML::Node w = p["weights"], e = p["epsilons"];
+  if (w && e) rd.problem(e, "pareto.epsilons", "expected either weights (a weighted sweep) or epsilons (an epsilon-constraint sweep), not both");
+  else if (!w && !e)
+    rd.problem(p, "pareto.weights", "missing; expected weights: [0, 0.001, 0.01] (effort weights >= 0) or epsilons: [...] (effort bounds)");
+  else if (w) ps.weights = read_list(rd, w, "pareto.weights", non_negative, "effort weights >= 0", "expected a finite weight >= 0");
+  else {
+    ps.epsilons = read_list(rd, e, "pareto.epsilons", finite, "effort bounds", "expected a finite effort bound (the effort statistic's unit)");
+    if (!handles_constraints(s.algorithm.name))
+      rd.problem(e, "pareto.epsilons", "an epsilon-constraint sweep bounds the effort by an NLopt constraint; expected algorithm.name "
+                                       "cobyla, isres or auglag (not " + algorithm_name(s.algorithm.name) + ")");
+  }
   if (p["max_evaluations"])
     if (auto v = rd.integer(p["max_evaluations"], "pareto.max_evaluations", 1)) ps.max_evaluations = *v;
 }
@@ -104,8 +122,8 @@ void emit_pareto_racing(YAML::Emitter& e, const TuneSpec& s) {
     const ParetoSpec& p = s.pareto;
     e << YAML::Key << "pareto" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "error" << YAML::Value << p.error.name() << YAML::Key << "effort" << YAML::Value << p.effort.name();
-    e << YAML::Key << "weights" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (double w : p.weights) e << format_double(w);
+    e << YAML::Key << (p.epsilon() ? "epsilons" : "weights") << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double w : p.epsilon() ? p.epsilons : p.weights) e << format_double(w);
     e << YAML::EndSeq << YAML::Key << "max_evaluations" << YAML::Value << p.max_evaluations << YAML::EndMap;
   }
   if (s.racing.enabled)

@@ -63,13 +63,13 @@ struct HeldoutComparison {
 /// `run` (-1: of the main search), its error and effort statistics on the evaluation trials.
 struct ParetoPoint {
   std::int64_t run = 0, evaluation = 0;  // sweep run (-1: main search), evaluation index within it
-  double weight = 0;                     // the run's effort weight (NaN for the main search)
+  double weight = 0;                     // the run's effort weight or epsilon (NaN for the main search)
   std::vector<double> x, gains;
   double error = 0, effort = 0;
 };
 
 struct ParetoResult {
-  std::vector<double> weights;
+  std::vector<double> weights;                // each run's effort weight, or its epsilon
   std::vector<std::vector<Evaluation>> runs;  // each run's evaluations (its objective's values)
   std::vector<ParetoPoint> front;             // non-dominated, by increasing effort
   std::int64_t candidates = 0;                // feasible evaluations without a failed trial (runs and main search)

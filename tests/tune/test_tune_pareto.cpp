@@ -152,6 +152,46 @@ TEST_CASE("the stored Pareto front is non-dominated, complete, and matches a re-
   }
 }
 
+TEST_CASE("an epsilon-constraint sweep bounds each run's effort and keeps a non-dominated front", "[tune][pareto]") {
+  std::string text = kParetoTune;
+  text.replace(text.find("algorithm: {name: bobyqa"), 24, "algorithm: {name: cobyla");
+  text.replace(text.find("weights: [0, 0.01, 0.1]"), 23, "epsilons: [1.15, 1.3, 1.6]");
+  Problem p(text);
+  const TuneSpec s = p.spec();
+  REQUIRE(s.pareto.epsilon());
+  const TuneSummary r = tune_to(s, p.out("tune.h5"));
+  REQUIRE(r.complete);
+  storage::H5File f = storage::H5File::open_ro(p.out("tune.h5"));
+  const auto err = f.read_array<double>("/pareto/front/error").data, eff = f.read_array<double>("/pareto/front/effort").data;
+  REQUIRE(err.size() >= 2);
+  for (std::size_t i = 0; i < err.size(); ++i)
+    for (std::size_t j = 0; j < err.size(); ++j)
+      if (i != j) CHECK_FALSE(dominates(err[j], eff[j], err[i], eff[i]));
+  CHECK(f.has("/pareto/front/epsilon"));
+  CHECK(without_unit(f).empty());
+  for (std::size_t k = 0; k < 3; ++k) {
+    // Run k's constraint is effort - epsilon_k, and its best feasible candidate keeps it.
+    storage::AppendTable t = storage::AppendTable::open(f, "/pareto/run_" + std::to_string(k));
+    const double eps = s.pareto.epsilons[k];
+    const auto c = t.read_float("constraints/mean_effort_torque_max"), w = t.read_float("stats/mean_effort_torque");
+    const auto e = t.read_float("stats/p95_rms_pos_err");
+    const auto fe = t.read_int("feasible");
+    double best = 1e300;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      CHECK(c[i] == w[i] - eps);
+      if (fe[i]) {
+        CHECK(w[i] <= eps);
+        best = std::min(best, e[i]);
+      }
+    }
+    REQUIRE(best < 1e300);  // the start (mean effort_torque 1.10) meets every bound
+    // The front holds a point at least as good: error <= the run's best within its bound.
+    bool covered = false;
+    for (std::size_t j = 0; j < err.size(); ++j) covered = covered || (eff[j] <= eps && err[j] <= best);
+    CHECK(covered);
+  }
+}
+
 TEST_CASE("an interrupted Pareto sweep resumes to the front of an uninterrupted run", "[tune][pareto][resume]") {
   Problem p(kParetoTune);
   const TuneSpec s = p.spec();
@@ -269,6 +309,9 @@ TEST_CASE("pareto and racing sections are checked", "[tune][spec]") {
   one("algorithm: {name: grid}\npareto: {weights: [0, 1]}\n", "pareto", "NLopt");
   one("pareto: {weights: [0.1]}\n", "pareto.weights", "at least two");
   one("pareto: {weights: [0, -1]}\n", "pareto.weights[1]", ">= 0");
+  one("pareto: {epsilons: [1, 2]}\n", "pareto.epsilons", "cobyla, isres or auglag");
+  one("algorithm: {name: cobyla}\npareto: {epsilons: [1, 2], weights: [0, 1]}\n", "pareto.epsilons", "not both");
+  one("pareto: {max_evaluations: 3}\n", "pareto.weights", "epsilons");
   one("pareto: {weights: [0, 1], effort: {metric: effort_torqe, statistic: mean}}\n", "pareto.effort.metric", "effort_torque");
   one("algorithm: {name: grid}\nracing: {first_trials: 4}\n", "racing.first_trials", "fewer first trials");
   one("algorithm: {name: bobyqa, grid_points: 3}\n", "algorithm.grid_points", "only algorithm.name: grid");
