@@ -175,10 +175,14 @@ def scatter_axes(tables: Dict[str, TrialTable]) -> List[str]:
 
 
 def compare_controllers(tables: Dict[str, TrialTable], metrics: Optional[Sequence[str]] = None,
-                        level: float = 0.95, n_boot: int = 2000, seed: int = 0) -> Dict:
-    """Every controller against the first (the reference): the summary.json block."""
+                        level: float = 0.95, n_boot: int = 2000, seed: int = 0,
+                        reference: Optional[str] = None) -> Dict:
+    """Every controller against the reference (default: the first): the summary.json block."""
     names = list(tables)
-    ref = names[0]
+    if reference is not None and reference not in tables:
+        raise UamcFileError(f"--reference {reference}: not a controller of this file; expected "
+                            f"one of {', '.join(names)}")
+    ref = names[0] if reference is None else reference
     avail = [m for m in (metrics or DEFAULT_METRICS)
              if all(m in t.metrics for t in tables.values())]
     per = {}
@@ -193,7 +197,7 @@ def compare_controllers(tables: Dict[str, TrialTable], metrics: Optional[Sequenc
                                else float("nan")) for m in avail},
                   "sensitivity": {m: sensitivity(t, m) for m in avail[:1]}}
     pairs = []
-    for j, n in enumerate(names[1:]):
+    for j, n in enumerate([n for n in names if n != ref]):
         a, b = tables[ref], tables[n]
         pairs.append({"a": ref, "b": n, "failure": failure_comparison(a, b, level),
                       "metrics": {m: {"difference": paired_differences(
@@ -275,11 +279,12 @@ def ecdf_figure(tables: Dict[str, TrialTable], metrics: List[str], rep,
 
 
 def paired_report(path: str, rep, level: float = 0.95, n_boot: int = 2000, seed: int = 0,
-                  metrics: Optional[Sequence[str]] = None) -> Dict:
+                  metrics: Optional[Sequence[str]] = None, reference: Optional[str] = None) -> Dict:
     """Adds the controller comparison sections to `rep` (analysis/report.py's Report) and
-    its numbers to rep.summary["controllers"]."""
+    its numbers to rep.summary["controllers"]. `reference`: the controller every other is
+    compared with (default: the campaign's first)."""
     tables = load_controllers(path)
-    cmp = compare_controllers(tables, metrics, level, n_boot, seed)
+    cmp = compare_controllers(tables, metrics, level, n_boot, seed, reference)
     rep.summary["controllers"] = cmp
     lvl = int(round(100 * level))
     names, ms = cmp["names"], cmp["metrics"]

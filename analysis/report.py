@@ -45,6 +45,9 @@ def build_report(args) -> Report:
         if k2 != "uamc-campaign":
             raise UamcFileError(f"--compare: {args.compare} is a {k2} file; expected "
                                 f"uamc-campaign")
+    if args.reference is not None and not (kind == "uamc-campaign" and controllers.is_paired(args.file)):
+        raise UamcFileError(f"--reference {args.reference}: {args.file} is not a paired campaign "
+                            f"file (no controllers); expected a file of a campaign with controllers:")
     os.makedirs(args.out, exist_ok=True)
     title = ("Campaign report: " if kind == "uamc-campaign" else "Tuning report: ") + \
         os.path.basename(args.file)
@@ -56,7 +59,8 @@ def build_report(args) -> Report:
     rep.summary["generated_utc"] = _dt.datetime.now(_dt.timezone.utc).strftime(
         "%Y-%m-%dT%H:%M:%SZ")
     if kind == "uamc-campaign" and controllers.is_paired(args.file):
-        controllers.paired_report(args.file, rep, args.level, args.n_boot, args.seed)  # several controllers
+        controllers.paired_report(args.file, rep, args.level, args.n_boot, args.seed,
+                                  reference=args.reference)  # several controllers
     elif kind == "uamc-campaign":
         CampaignReport(args, rep).build()
     elif kind == "uamc-tune":
@@ -81,6 +85,9 @@ def parse_args(argv=None):
     ap.add_argument("--n-worst", type=int, default=10, help="worst trials listed")
     ap.add_argument("--key-metrics", default=",".join(DEFAULT_KEY_METRICS),
                     help="comma-separated metrics for scatter plots and Sobol figures")
+    ap.add_argument("--reference", metavar="NAME",
+                    help="paired campaign: the controller every other is compared with "
+                         "(default: the campaign's first)")
     ap.add_argument("--n-boot", type=int, default=2000, help="bootstrap resamples")
     ap.add_argument("--sobol-boot", type=int, default=1000,
                     help="bootstrap resamples for Sobol indices")

@@ -1,9 +1,10 @@
-# Tuned against tuned, part 2 of 2 (README): the nonadaptive controller of compare_ci.yaml
-# tuned on that campaign's 8 training trials (the same draws for both controllers), k1 and
-# k4 free, 12 evaluations of BOBYQA, held out on 16 other trials (seed 7, the same for both).
-#   uamc tune campaigns/tune_compare_nonadaptive.yaml -o tune_nonadaptive.h5
+# Tuned against tuned, part 2 of 5 (README): the nonadaptive controller of compare_train.yaml
+# tuned on its 8 training trials (the draws of compare_ci.yaml, the same for every tuning),
+# k1 and k4 free, 12 evaluations of BOBYQA, objective p95 rms_pos_err + 10 x failure rate, held
+# out on 16 other trials (seed 7, the same for every tuning; compare_tuned.yaml flies them all).
+#   uamc tune campaigns/tune_compare_nonadaptive.yaml -o tune_compare_nonadaptive.h5
 name: tune_compare_nonadaptive
-campaign: compare_ci.yaml
+campaign: compare_train.yaml
 controller: nonadaptive
 free:
   - {path: controller.k1, lo: 0.1, hi: 4.0, log: true}

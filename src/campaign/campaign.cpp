@@ -512,14 +512,19 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
         if (!sg.IsSequence()) rd.problem(sg, "timeseries.signals", "expected a list of trace signal names");
         else {
           c.timeseries.signals.clear();
-          std::vector<std::string> names;
-          for (const auto& s : trace_signals(c.base.controller)) names.push_back(s.name);
+          // A name of any of the campaign's controllers' traces: each controller's table
+          // stores those it has (engine.h, series_layout).
+          std::vector<std::string> names{kTelemetrySignals};
+          for (std::int64_t k = 0; k < c.n_controllers(); ++k)
+            for (const auto& s : trace_signals(c.base_of(k).controller))
+              if (std::find(names.begin(), names.end(), s.name) == names.end()) names.push_back(s.name);
           for (std::size_t i = 0; i < sg.size(); ++i) {
             const auto s = rd.string(sg[i], "timeseries.signals").value_or("");
             if (std::find(names.begin(), names.end(), s) == names.end()) {
               const std::string m = closest_match(s, names);
               rd.problem(sg[i], "timeseries.signals[" + std::to_string(i) + "]",
-                         "expected a trace signal name (docs/FORMAT.md)" + (m.empty() ? std::string() : "; did you mean '" + m + "'?"));
+                         std::string(c.controllers.empty() ? "expected a trace signal name" : "expected a trace signal name of one of the campaign's controllers") +
+                             " (docs/FORMAT.md, docs/CONTROLLERS.md)" + (m.empty() ? std::string() : "; did you mean '" + m + "'?"));
             } else if (s != "t") c.timeseries.signals.push_back(s);
           }
         }

@@ -42,11 +42,17 @@ struct Dispersion {
   std::uint32_t n_dims() const { return kind == DispersionKind::kInertia ? kInertiaDims : 1; }
 };
 
+/// In `timeseries.signals`: every telemetry signal of each controller's own law
+/// (docs/CONTROLLERS.md), e.g. a_hat, z1 ... for adaptive_backstepping, vel_int ... for px4_cascade.
+inline constexpr const char* kTelemetrySignals = "telemetry";
+
 struct TimeseriesSelection {
   std::int64_t every_nth = 0;  // record trials 0, n, 2n, ... (0 = none, 1 = all)
   std::int64_t worst_k = 0;    // replayed after the run: the k worst by worst_metric
   std::string worst_metric = "rms_pos_err";
   double period = 0.1;         // s
+  // Each controller's table stores those its trace has (engine.h, series_layout): no a_hat
+  // for a law without â.
   std::vector<std::string> signals{"pos_err", "yaw_err", "p", "p_d", "psi", "psi_d", "u", "tau", "a_hat"};
 };
 
@@ -98,6 +104,10 @@ struct Campaign {
   /// Result-file groups of controller k: "/trials" and "/timeseries" for a single-controller
   /// campaign, "/controllers/NAME/trials" and "/controllers/NAME/timeseries" otherwise.
   std::string trials_group(std::int64_t k) const;
+  /// The base scenario that controller k flies: `base`, or `base` with controller k's overrides.
+  const Scenario& base_of(std::int64_t k) const {
+    return controllers.empty() ? base : controllers[static_cast<std::size_t>(k)].base;
+  }
   std::string timeseries_group(std::int64_t k) const;
 
   /// Names of the per-trial parameter columns (scalar paths; an inertia dispersion adds its

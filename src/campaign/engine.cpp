@@ -7,22 +7,34 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 
 namespace uamc {
 
-SeriesLayout series_layout(const Campaign& c) {
+SeriesLayout series_layout(const Campaign& c, std::int64_t controller) {
   SeriesLayout L;
-  const auto sigs = trace_signals(c.base.controller);
-  for (const auto& name : c.timeseries.signals) {
+  const ControllerParams& cp = c.base_of(controller).controller;
+  const auto sigs = trace_signals(cp);
+  auto add = [&](const std::string& name) {
+    for (const auto& s : L.signals)
+      if (s.name == name) return;  // listed twice (or also through `telemetry`): stored once
     int off = 0;
     for (const auto& s : sigs) {
       if (s.name == name) {
+        L.signals.push_back(s);
         L.offsets.push_back(off);
-        L.widths.push_back(s.width);
         L.row_width += s.width;
-        break;
+        return;
       }
       off += s.width;
+    }
+  };
+  for (const auto& name : c.timeseries.signals) {
+    if (name == kTelemetrySignals) {
+      for (const auto& s : make_controller(cp)->telemetry_signals()) add(s.name);
+    } else {
+      add(name);
     }
   }
   const double dt = c.base.physics.dt;
@@ -38,7 +50,15 @@ namespace {
 class DownsampleSink final : public TraceSink {
  public:
   DownsampleSink(const SeriesLayout& L, std::vector<double>& out) : L_(L), out_(out) {}
-  void begin(const std::vector<SignalSpec>&) override {
+  void begin(const std::vector<SignalSpec>& trace) override {
+    // The layout was computed from the controller's kind; the trial's own trace must agree.
+    for (std::size_t s = 0; s < L_.signals.size(); ++s) {
+      int off = 0;
+      std::size_t j = 0;
+      while (j < trace.size() && trace[j].name != L_.signals[s].name) off += trace[j++].width;
+      if (j == trace.size() || off != L_.offsets[s] || trace[j].width != L_.signals[s].width)
+        throw std::logic_error("time-series layout: signal " + L_.signals[s].name + " is not where the layout has it");
+    }
     out_.assign(L_.t.size() * L_.row_width, std::numeric_limits<double>::quiet_NaN());
     k_ = 0;
   }
@@ -46,7 +66,7 @@ class DownsampleSink final : public TraceSink {
     if (k_ >= L_.t.size()) return;
     double* o = out_.data() + k_ * L_.row_width;
     for (std::size_t s = 0; s < L_.offsets.size(); ++s)
-      for (int j = 0; j < L_.widths[s]; ++j) *o++ = row[L_.offsets[s] + j];
+      for (int j = 0; j < L_.signals[s].width; ++j) *o++ = row[L_.offsets[s] + j];
     ++k_;
   }
   void end() override {}
@@ -59,7 +79,9 @@ class DownsampleSink final : public TraceSink {
 
 }  // namespace
 
-TrialWorker::TrialWorker(const Campaign& c) : c_(c), L_(series_layout(c)), factory_(c) {}
+TrialWorker::TrialWorker(const Campaign& c) : c_(c), factory_(c) {
+  for (std::int64_t k = 0; k < c.n_controllers(); ++k) L_.push_back(series_layout(c, k));
+}
 
 bool TrialWorker::run(std::int64_t index, bool series, const std::function<void(Scenario&)>& modify,
                       const std::atomic<bool>* cancel, TrialRecord& rec) {
@@ -70,7 +92,7 @@ bool TrialWorker::run(std::int64_t index, bool series, const std::function<void(
   if (modify) modify(sc);
   if (series) {
     sc.run.log_period = c_.timeseries.period;
-    DownsampleSink ds(L_, rec.series);
+    DownsampleSink ds(L_[static_cast<std::size_t>(c_.job_controller(index))], rec.series);
     rec.result = runner_.run(sc, &ds, cancel);
   } else {
     rec.result = runner_.run(sc, nullptr, cancel);

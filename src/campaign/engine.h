@@ -40,13 +40,19 @@ using TrialExecutor = std::function<void(const Campaign& c, const std::vector<st
                                          const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
                                          const std::atomic<bool>* cancel)>;
 
-/// Time grid and row width of the selected series of a campaign.
+/// Time grid, signals and row width of the selected series of one controller's table.
 struct SeriesLayout {
   std::vector<double> t;
-  std::vector<int> offsets, widths;  // per selected signal: column in a full trace row, width
-  int row_width = 0;                 // sum of widths
+  std::vector<SignalSpec> signals;  // the selected signals this controller's trace has
+  std::vector<int> offsets;         // per signal: its column in this controller's full trace row
+  int row_width = 0;                // sum of the signals' widths
 };
-SeriesLayout series_layout(const Campaign& c);
+/// The layout of controller k's series (k = 0 for a single-controller campaign): the
+/// signals of `timeseries.signals` that controller k's trace has, in that order (`telemetry`
+/// expanded to that controller's telemetry, each signal once), at their
+/// columns in controller k's own trace (sim/trace_sink.h: the trial's signals around that
+/// controller's telemetry). A controller without a signal (a_hat for px4_cascade) stores none.
+SeriesLayout series_layout(const Campaign& c, std::int64_t controller);
 
 /// Runs jobs [given indices] of a campaign in parallel and hands each result to `sink`
 /// (called under a lock, in completion order). Shared by run, tune and replay.
@@ -67,7 +73,7 @@ class TrialWorker {
 
  private:
   const Campaign& c_;
-  SeriesLayout L_;
+  std::vector<SeriesLayout> L_;  // per controller
   TrialFactory factory_;
   TrialRunner runner_;
 };

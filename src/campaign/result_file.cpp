@@ -124,10 +124,10 @@ std::int64_t every_nth_row(const Campaign& c, std::int64_t trial) {
   return n > 0 && trial % n == 0 ? trial / n : -1;
 }
 
-SeriesRows::SeriesRows(storage::H5File& f, const Campaign& c, std::int64_t controller) : L_(series_layout(c)) {
+SeriesRows::SeriesRows(storage::H5File& f, const Campaign& c, std::int64_t controller) : L_(series_layout(c, controller)) {
   const std::string sg = c.timeseries_group(controller);
   if (!f.has(sg)) return;
-  for (const auto& name : c.timeseries.signals) arrays_.push_back(storage::RowArray::open(f, sg + "/" + name));
+  for (const auto& s : L_.signals) arrays_.push_back(storage::RowArray::open(f, sg + "/" + s.name));
   if (f.has(sg + "/row_crc")) crc_.emplace(storage::RowArray::open(f, sg + "/row_crc"));
 }
 
@@ -136,7 +136,7 @@ void SeriesRows::write(std::int64_t row, const std::vector<double>& series) {
   std::size_t col = 0;
   std::uint32_t crc = 0;
   for (std::size_t s = 0; s < arrays_.size(); ++s) {
-    const int w = L_.widths[s];
+    const int w = L_.signals[s].width;
     tmp_.resize(S * w);
     for (std::size_t k = 0; k < S; ++k)
       for (int j = 0; j < w; ++j) tmp_[k * w + j] = series[k * L_.row_width + col + j];
@@ -167,7 +167,8 @@ namespace {
 
 /// One controller's trial table and series arrays (the whole layout of a single-controller
 /// campaign's /trials and /timeseries).
-void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_t k, const SeriesLayout& L) {
+void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_t k) {
+  const SeriesLayout L = series_layout(c, k);
   const std::string tg = c.trials_group(k), sg = c.timeseries_group(k);
   storage::TrialTable::create(f, tg, trial_table_spec(c));
   const std::vector<std::string> dims = c.design_dim_names();
@@ -184,16 +185,12 @@ void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_
   for (std::int64_t r = 0; r < n_every_nth_rows(c); ++r) idx[r] = r * c.timeseries.every_nth;
   f.write_array<std::int64_t>(sg + "/trial_index", idx, {"1", "trial of each row (-1: not yet known)", "", ""});
   f.write_array<double>(sg + "/t", L.t, {"s", "time grid", "", ""});
-  const ControllerParams& cp = c.controllers.empty() ? c.base.controller : c.controllers[static_cast<std::size_t>(k)].base.controller;
-  const auto sigs = trace_signals(cp);
-  for (const auto& name : c.timeseries.signals)
-    for (const auto& s : sigs)
-      if (s.name == name) {
-        storage::Dims shape{static_cast<std::uint64_t>(L.t.size())};
-        if (s.width > 1) shape.push_back(static_cast<std::uint64_t>(s.width));
-        storage::RowArray::create(f, sg + "/" + name, static_cast<std::uint64_t>(K), shape,
-                                  {s.unit, s.description + " (NaN after a failure)", s.frame, s.components});
-      }
+  for (const auto& s : L.signals) {
+    storage::Dims shape{static_cast<std::uint64_t>(L.t.size())};
+    if (s.width > 1) shape.push_back(static_cast<std::uint64_t>(s.width));
+    storage::RowArray::create(f, sg + "/" + s.name, static_cast<std::uint64_t>(K), shape,
+                              {s.unit, s.description + " (NaN after a failure)", s.frame, s.components});
+  }
   storage::RowArray::create(f, sg + "/row_crc", static_cast<std::uint64_t>(K), {1},
                             {"1", "CRC-32 of each row's values of every signal, in signal order (checked on reading)", "", ""});
 }
@@ -201,7 +198,6 @@ void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_
 }  // namespace
 
 void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::string& format, const Shard& shard) {
-  const SeriesLayout L = series_layout(c);
   write_file_header(f, format, command_line());
   f.set_attr("/", "seed", static_cast<std::int64_t>(c.seed));
   f.set_attr("/", "n_trials", static_cast<std::int64_t>(c.n_trials));
@@ -231,7 +227,7 @@ void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::st
     f.set_attr("/", "saltelli_layout", std::string("sample-major: row s*(k+2) is A, s*(k+2)+1+j is AB_j, s*(k+2)+k+1 is B"));
   }
   if (c.controllers.empty()) {
-    create_controller_tables(f, c, 0, L);
+    create_controller_tables(f, c, 0);
   } else {
     std::vector<std::string> names;
     for (const auto& e : c.controllers) names.push_back(e.name);
@@ -245,7 +241,7 @@ void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::st
       f.write_string("/controllers/" + e.name + "/set", set, {"1", "the controller's scenario overrides (path: value)", "", ""});
       f.write_string("/controllers/" + e.name + "/base_scenario", emit_scenario(e.base),
                      {"1", "the resolved base scenario with the controller's overrides", "", ""});
-      create_controller_tables(f, c, k, L);
+      create_controller_tables(f, c, k);
     }
   }
   f.flush();

@@ -27,7 +27,7 @@ class StoredSeries {
  public:
   StoredSeries(const storage::H5File& f, std::string group, bool rows) : f_(f), group_(std::move(group)), rows_(rows) {
     for (const auto& n : f_.list(group_))
-      if (n != "t" && n != "trial_index" && f_.is_dataset(group_ + "/" + n)) names_.push_back(n);
+      if (n != "t" && n != "trial_index" && n != "row_crc" && f_.is_dataset(group_ + "/" + n)) names_.push_back(n);
     t_ = f_.read_array_double(group_ + "/t").data;
   }
 
