@@ -5,6 +5,8 @@
 // per controller.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "campaign/check.h"
@@ -91,6 +93,94 @@ TEST_CASE("a paired campaign's per-controller tables equal the single-controller
   CHECK(fp.get_attr_strings("/", "controllers") == std::vector<std::string>{"table3", "stiff"});
   CHECK_FALSE(fp.has("/trials"));
   fs::remove_all(d);
+}
+
+namespace {
+
+/// `text` with the fixture's timeseries selection given these signals.
+std::string with_signals(std::string text, const std::string& signals) {
+  const std::string at = "period: 0.1}";
+  const std::size_t k = text.find(at);
+  REQUIRE(k != std::string::npos);
+  return text.replace(k, at.size(), "period: 0.1, signals: " + signals + "}");
+}
+
+/// |p - p_d| from the stored p and p_d rows, and the stored pos_err, of one series group.
+void check_pos_err_is_its_own(const storage::H5File& f, const std::string& g) {
+  const auto pe = f.read_array_double(g + "/pos_err").data, p = f.read_array_double(g + "/p").data,
+             pd = f.read_array_double(g + "/p_d").data;
+  REQUIRE(pe.size() > 0);
+  REQUIRE(p.size() == 3 * pe.size());
+  REQUIRE(pd.size() == p.size());
+  std::size_t finite = 0;
+  for (std::size_t i = 0; i < pe.size(); ++i) {
+    if (!std::isfinite(pe[i])) continue;  // NaN after a failure, or a worst-k row not filled
+    ++finite;
+    const double e = std::hypot(p[3 * i] - pd[3 * i], p[3 * i + 1] - pd[3 * i + 1], p[3 * i + 2] - pd[3 * i + 2]);
+    INFO(g << " sample " << i);
+    REQUIRE(pe[i] == Approx(e).epsilon(1e-12).margin(1e-12));
+  }
+  CHECK(finite > pe.size() / 2);
+}
+
+}  // namespace
+
+TEST_CASE("each controller of a paired campaign of different kinds stores its own signals at its own columns",
+          "[campaign][controllers]") {
+  // The layout of a controller's series comes from its own trace (the trial's signals around
+  // that law's telemetry): pos_err is |p - p_d| for every law, px4_cascade stores no a_hat,
+  // `telemetry` stores each law's own telemetry, and each table's series equal those of the
+  // single-controller campaign of that law bit for bit.
+  const std::string sig = "[pos_err, p, p_d, a_hat, telemetry]";
+  const std::string kinds =
+      "  - {name: adaptive}\n"
+      "  - {name: px4, set: {controller.kind: px4_cascade}}\n"
+      "  - {name: gi, set: {controller.kind: geometric_integral}}\n";
+  const Campaign c = load_campaign_from_text(with_signals(campaign_text(6), sig) + "controllers:\n" + kinds, "paired.yaml", kScenario, "s.yaml");
+  const std::string d = temp_dir();
+  REQUIRE(run_to(c, d + "/paired.h5", 2).complete);
+  const storage::H5File f = storage::H5File::open_ro(d + "/paired.h5");
+  const std::vector<std::pair<std::string, std::string>> laws = {
+      {"adaptive", "{}"}, {"px4", "{controller.kind: px4_cascade}"}, {"gi", "{controller.kind: geometric_integral}"}};
+  for (const auto& [name, set] : laws) {
+    const std::string g = "/controllers/" + name + "/timeseries";
+    INFO(name);
+    check_pos_err_is_its_own(f, g);
+    // A single-controller campaign may list only its own law's signals (a_hat is the first
+    // of the adaptive law's telemetry, so the adaptive law stores the same arrays in the same order).
+    const Campaign one = load_campaign_from_text(with_signals(campaign_text(6), "[pos_err, p, p_d, telemetry]") + "set: " + set + "\n",
+                                                 "single.yaml", kScenario, "s.yaml");
+    REQUIRE(run_to(one, d + "/" + name + ".h5", 1).complete);
+    const storage::H5File s1 = storage::H5File::open_ro(d + "/" + name + ".h5");
+    std::vector<std::string> stored, single_stored;
+    for (const auto& n : f.list(g)) stored.push_back(n);
+    for (const auto& n : s1.list("/timeseries")) single_stored.push_back(n);
+    CHECK(stored == single_stored);
+    for (const auto& n : stored) {
+      if (!f.is_dataset(g + "/" + n) || n == "trial_index") continue;
+      INFO(n);
+      const auto a = f.read_array_double(g + "/" + n).data, b = s1.read_array_double("/timeseries/" + n).data;
+      REQUIRE(a.size() == b.size());
+      CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+    }
+  }
+  CHECK(f.has("/controllers/adaptive/timeseries/a_hat"));
+  CHECK(f.has("/controllers/adaptive/timeseries/z1"));  // its telemetry
+  CHECK_FALSE(f.has("/controllers/px4/timeseries/a_hat"));  // a law without â stores none
+  CHECK(f.has("/controllers/px4/timeseries/vel_int"));
+  CHECK_FALSE(f.has("/controllers/px4/timeseries/e_i"));
+  CHECK(f.has("/controllers/gi/timeseries/e_i"));
+  CHECK_FALSE(f.has("/controllers/gi/timeseries/vel_int"));
+  fs::remove_all(d);
+  // A name no controller of the campaign has is bad input, located.
+  const std::string msg = message_of([&] {
+    load_campaign_from_text(with_signals(campaign_text(6), "[pos_err, vel_itn]") + "controllers:\n" + kinds, "paired.yaml", kScenario, "s.yaml");
+  });
+  INFO(msg);
+  CHECK(msg.find("paired.yaml:") != std::string::npos);
+  CHECK(msg.find("timeseries.signals[1]") != std::string::npos);
+  CHECK(msg.find("of one of the campaign's controllers") != std::string::npos);
+  CHECK(msg.find("did you mean 'vel_int'?") != std::string::npos);
 }
 
 TEST_CASE("a failing controller's trials are recorded while the other controllers' trials go on", "[campaign][controllers]") {
