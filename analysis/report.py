@@ -45,9 +45,14 @@ def build_report(args) -> Report:
         if k2 != "uamc-campaign":
             raise UamcFileError(f"--compare: {args.compare} is a {k2} file; expected "
                                 f"uamc-campaign")
-    if args.reference is not None and not (kind == "uamc-campaign" and controllers.is_paired(args.file)):
-        raise UamcFileError(f"--reference {args.reference}: {args.file} is not a paired campaign "
-                            f"file (no controllers); expected a file of a campaign with controllers:")
+    if args.reference is not None:  # checked before anything is written
+        names = controllers.controller_names(args.file) if kind == "uamc-campaign" else []
+        if not names:
+            raise UamcFileError(f"--reference {args.reference}: {args.file} is not a paired campaign "
+                                f"file (no controllers); expected a file of a campaign with controllers:")
+        if args.reference not in names:
+            raise UamcFileError(f"--reference {args.reference}: not a controller of this file; "
+                                f"expected one of {', '.join(names)}")
     os.makedirs(args.out, exist_ok=True)
     title = ("Campaign report: " if kind == "uamc-campaign" else "Tuning report: ") + \
         os.path.basename(args.file)

@@ -141,3 +141,26 @@ def test_report_of_a_paired_campaign_holds_the_files_paired_numbers(paired_file)
         assert text in html
     ids = [f["id"] for f in json.loads((out / "summary.json").read_text())["figures"]]
     assert "controller_failures" in ids and "controller_ecdf" in ids
+
+
+def test_report_reference_names_the_controller_every_other_is_compared_with(paired_file):
+    d, path = paired_file
+    out = d / "report_ref"
+    r = subprocess.run([PY, os.path.join(ROOT, "analysis", "report.py"), str(path), "-o", str(out),
+                        "--n-boot", "300", "--reference", "soft"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())["controllers"]
+    assert s["reference"] == "soft"
+    assert [(p["a"], p["b"]) for p in s["pairs"]] == [("soft", "table3"), ("soft", "broken")]
+    with h5py.File(path) as f:
+        a = f["controllers/soft/trials/metrics/rms_pos_err"][:]
+        b = f["controllers/table3/trials/metrics/rms_pos_err"][:]
+    diff = s["pairs"][0]["metrics"]["rms_pos_err"]["difference"]
+    assert diff["mean_diff"] == pytest.approx(np.mean(b - a), rel=1e-12)  # table3 − soft
+    assert "table3 − soft" in (out / "index.html").read_text()
+    bad = d / "report_bad"
+    r = subprocess.run([PY, os.path.join(ROOT, "analysis", "report.py"), str(path), "-o", str(bad),
+                        "--reference", "sfot"], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "--reference sfot: not a controller of this file" in r.stderr and "soft" in r.stderr
+    assert not bad.exists()
