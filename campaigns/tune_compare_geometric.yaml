@@ -1,7 +1,8 @@
 # Tuned against tuned, part 3 of 5 (README): the geometric controller of compare_train.yaml
 # tuned on its 8 training trials (the draws of compare_ci.yaml, the same for every tuning),
-# k_x and k_v (controller.geometric.*) free, 12 evaluations of BOBYQA, objective p95 rms_pos_err + 10 x failure rate, held
-# out on 16 other trials (seed 7, the same for every tuning; compare_tuned.yaml flies them all).
+# k_x and k_v (controller.geometric.*) free, 12 evaluations of BOBYQA, objective p95
+# rms_pos_err + 10 x failure rate, held out on 16 other trials (seed 7, the same for every
+# tuning; compare_tuned.yaml flies them all).
 #   uamc tune campaigns/tune_compare_geometric.yaml -o tune_compare_geometric.h5
 name: tune_compare_geometric
 campaign: compare_train.yaml
