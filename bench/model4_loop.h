@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/math.h"
+#include "common/rk4.h"
 #include "config/scenario_yaml.h"
 #include "control/adaptive_backstepping.h"
 #include "plant/nominal_plant.h"
@@ -40,8 +41,7 @@ struct Loop {
     const Vec3 p = x.segment<3>(kP), v = x.segment<3>(kV), w = x.segment<3>(kW);
     Mat3 R;
     for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = x(kR + i);
-    AbcState cs = AbcState::unpack(x.data() + kC);
-    cs.a_hat = std::clamp(cs.a_hat, sc.controller.a_min, sc.controller.a_max);
+    const AbcState cs = project_abc_state(sc.controller, AbcState::unpack(x.data() + kC));
     const RefSample r = evaluate_reference(sc.reference, t);
     const AbcEvaluation ev = evaluate_abc(sc.controller, cs, {t, p, v, R, w}, r, nullptr);
     const double u = std::clamp(ev.cmd.u, sc.vehicle.thrust_min, sc.vehicle.thrust_max);
@@ -68,16 +68,25 @@ struct Loop {
         .pack(x.data() + kC);
     return x;
   }
-  void project(Y& x) const { x(kC + 1) = std::clamp(x(kC + 1), sc.controller.a_min, sc.controller.a_max); }
+  /// â onto its interval, by the law's own projection (control/adaptive_backstepping.h).
+  void project(Y& x) const { project_abc_state(sc.controller, AbcState::unpack(x.data() + kC)).pack(x.data() + kC); }
 };
 
-/// Classical RK4 from (t0, x) for n steps of h, with â projected after each step.
+/// The loop's state as a type of this namespace, for common/rk4.h (its vector space by ADL).
+struct LoopState {
+  Y x;
+};
+inline LoopState rk4_axpy(const LoopState& y, double a, const LoopState& k) { return {y.x + a * k.x}; }
+inline LoopState rk4_combine(const LoopState& y, double c, const LoopState& k1, const LoopState& k2, const LoopState& k3,
+                             const LoopState& k4) {
+  return {y.x + c * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x)};
+}
+
+/// Classical RK4 (common/rk4.h) from (t0, x) for n steps of h, with â projected after each step.
 inline Y rk4_steps(Loop& L, Y x, double t0, double h, long n) {
   for (long i = 0; i < n; ++i) {
     const double t = t0 + i * h;
-    const Y k1 = L.f(t, x), k2 = L.f(t + h / 2, x + h / 2 * k1), k3 = L.f(t + h / 2, x + h / 2 * k2),
-            k4 = L.f(t + h, x + h * k3);
-    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    x = rk4_step(LoopState{x}, h, [&](int, double off, const LoopState& y) { return LoopState{L.f(t + off, y.x)}; }).x;
     L.project(x);
   }
   return x;
