@@ -129,8 +129,8 @@ TEST_CASE("each controller of a paired campaign of different kinds stores its ow
           "[campaign][controllers]") {
   // The layout of a controller's series comes from its own trace (the trial's signals around
   // that law's telemetry): pos_err is |p - p_d| for every law, px4_cascade stores no a_hat,
-  // `telemetry` stores each law's own telemetry, and each table's series equal those of the
-  // single-controller campaign of that law bit for bit.
+  // `telemetry` stores each law's own telemetry, and each table (records and series) equals
+  // that of the single-controller campaign of that law bit for bit.
   const std::string sig = "[pos_err, p, p_d, a_hat, telemetry]";
   const std::string kinds =
       "  - {name: adaptive}\n"
@@ -151,6 +151,7 @@ TEST_CASE("each controller of a paired campaign of different kinds stores its ow
     const Campaign one = load_campaign_from_text(with_signals(campaign_text(6), "[pos_err, p, p_d, telemetry]") + "set: " + set + "\n",
                                                  "single.yaml", kScenario, "s.yaml");
     REQUIRE(run_to(one, d + "/" + name + ".h5", 1).complete);
+    CHECK(read_table(d + "/paired.h5", "/controllers/" + name + "/trials") == read_table(d + "/" + name + ".h5"));
     const storage::H5File s1 = storage::H5File::open_ro(d + "/" + name + ".h5");
     std::vector<std::string> stored, single_stored;
     for (const auto& n : f.list(g)) stored.push_back(n);

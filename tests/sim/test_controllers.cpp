@@ -5,12 +5,17 @@
 // as the offset its gains predict.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "capture_sink.h"
 #include "common/math.h"
 #include "config/scenario_yaml.h"
 #include "plant/nominal_plant.h"
+#include "sim/trace_sink.h"
 #include "sim/trial.h"
 
 using namespace uamc;
@@ -152,5 +157,48 @@ TEST_CASE("each controller flies the paper's three scenarios as shipped (model e
                        << ", rms |p - p_d| " << r.metrics[metric_index("rms_pos_err")] << " m");
     CHECK(r.outcome.code == Outcome::kSuccess);
     CHECK(r.outcome.time == Approx(duration));
+  }
+}
+
+TEST_CASE("every controller writes exactly its named telemetry, names its whole state, and its trace names are unique",
+          "[sim][controllers]") {
+  // The trace columns of a law come from telemetry_signals(); evaluate() writes the values in
+  // a separate list (geometric.cpp, px4_cascade.cpp). A value too many or too few would shift
+  // every later column of the trace: evaluate must write exactly the widths' sum, and finite
+  // values, on a flying vehicle.
+  const ControllerKind kind = GENERATE(ControllerKind::kAdaptiveBackstepping, ControllerKind::kBackstepping,
+                                       ControllerKind::kGeometric, ControllerKind::kGeometricIntegral,
+                                       ControllerKind::kPx4Cascade);
+  INFO(name_of(kind));
+  Scenario sc = shipped("fig5_figure8_moving_arm");
+  sc.controller.kind = kind;
+  const std::unique_ptr<Controller> c = make_controller(sc.controller);
+  int state_width = 0;
+  for (const auto& s : c->state_components()) state_width += s.width;
+  CHECK(state_width == c->num_states());
+  CHECK(c->num_states() <= Controller::kMaxStates);
+  int tel_width = 0;
+  for (const auto& s : c->telemetry_signals()) tel_width += s.width;
+  REQUIRE(tel_width > 0);
+  const MeasuredState x{0.7, Vec3(0.1, -0.2, -0.9), Vec3(0.3, 0.1, -0.2), rotation_from_euler_zyx(0.2, -0.1, 0.05),
+                        Vec3(0.05, -0.1, 0.2)};
+  const RefSample r = evaluate_reference(sc.reference, 0.7);
+  std::vector<double> xc(Controller::kMaxStates, 0.0), xc_dot(Controller::kMaxStates, 0.0);
+  c->initial_state(x, r, xc.data());
+  const double sentinel = -1234.5;  // a value no law writes
+  std::vector<double> tel(static_cast<std::size_t>(tel_width) + 8, sentinel);
+  const ControlOutput out = c->evaluate(xc.data(), x, r, xc_dot.data(), tel.data());
+  REQUIRE(out.fault == ControllerFault::kNone);
+  for (int i = 0; i < tel_width; ++i) {
+    INFO("telemetry value " << i);
+    CHECK(std::isfinite(tel[i]));
+    CHECK(tel[i] != sentinel);
+  }
+  for (std::size_t i = tel_width; i < tel.size(); ++i) CHECK(tel[i] == sentinel);  // nothing past its signals
+  std::vector<std::string> names;
+  for (const auto& s : trace_signals(sc.controller)) {
+    INFO(s.name);
+    CHECK(std::find(names.begin(), names.end(), s.name) == names.end());
+    names.push_back(s.name);
   }
 }
