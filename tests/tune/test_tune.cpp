@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -245,6 +246,21 @@ TEST_CASE("every gain path writes the scenario value get_numeric reads", "[tune]
       CHECK(t.path.rfind(diff.front(), 0) == 0);
     }
   }
+}
+
+TEST_CASE("every controller kind's gains are tunable by their scenario paths", "[tune][gains]") {
+  // gain_paths() is derived from the schema: a gain of any law (controller.geometric.*,
+  // controller.px4.*) is free-able as soon as it is a scenario key; vectors resolve per component.
+  const std::vector<std::string> paths = gain_paths();
+  for (const char* p : {"controller.k1", "controller.gamma", "controller.geometric.k_x", "controller.geometric.k_omega",
+                        "controller.geometric.k_i", "controller.px4.xy_p", "controller.px4.xy_vel_p",
+                        "controller.px4.att_p", "controller.px4.rate_p", "joints.kp"}) {
+    INFO(p);
+    CHECK(std::find(paths.begin(), paths.end(), p) != paths.end());
+  }
+  CHECK(resolve_gain_path("controller.px4.att_p").size() == 3);
+  CHECK(resolve_gain_path("controller.px4.att_p[2]").size() == 1);
+  CHECK(std::find(paths.begin(), paths.end(), "controller.kind") == paths.end());  // a word, not a gain
 }
 
 TEST_CASE("normalised coordinates span the bounds and map the start exactly", "[tune][gains]") {

@@ -15,6 +15,8 @@ controllers:
 dispersions:
   - {path: vehicle.mass, distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
   - {path: disturbance.force_w, distribution: uniform, lo: -0.5, hi: 0.5}
-timeseries:            # none: the default signal list names a_hat, which only the adaptive
-  every_nth: 0         # law logs, and a paired file with series then fails (reported, issue 10)
-  worst_k: 0
+timeseries:            # each controller stores its own signals: a_hat for the adaptive law
+  every_nth: 2         # only, and each law's telemetry
+  worst_k: 1
+  period: 0.1
+  signals: [pos_err, p, p_d, u, tau, a_hat, telemetry]
