@@ -39,8 +39,9 @@ Outcome dopri5(Loop& L, double rtol, double T) {
     if (e <= 1.0) {
       t += h;
       x = r.y1;
-      const bool projected = x(kC + 1) != std::clamp(x(kC + 1), L.sc.controller.a_min, L.sc.controller.a_max);
+      const Y before = x;
       L.project(x);
+      const bool projected = x != before;
       k1 = projected ? L.f(t, x) : r.k7;  // first same as last, unless the projection moved â
       ++o.steps;
       h = control.next_after_accept(h, e);

@@ -94,8 +94,8 @@ ControlOutput GeometricController::evaluate(const double* xc, const MeasuredStat
   // Goodarzi et al. (2013): A gains −k_i sat_σ(e_i); the integrator stops where sat_σ does.
   Vec3 e_i = Vec3::Zero(), e_I = Vec3::Zero(), mask = Vec3::Zero();
   if (integral_) {
-    e_i = Vec3(xc[0], xc[1], xc[2]);
-    e_I = Vec3(xc[3], xc[4], xc[5]);
+    e_i = Eigen::Map<const Vec3>(xc + kEi);
+    e_I = Eigen::Map<const Vec3>(xc + kEI);
     for (int j = 0; j < 3; ++j) mask(j) = std::abs(e_i(j)) < g.sigma ? 1.0 : 0.0;
   }
   const Vec3 sat_e_i = e_i.cwiseMax(-g.sigma).cwiseMin(g.sigma);
@@ -155,10 +155,8 @@ ControlOutput GeometricController::evaluate(const double* xc, const MeasuredStat
   if (integral_) {
     const Vec3 di = windup(e_i_dot_raw);
     const Vec3 dI = e_W + g.c2 * e_R;
-    for (int j = 0; j < 3; ++j) {
-      xc_dot[j] = di(j);
-      xc_dot[3 + j] = dI(j);
-    }
+    Eigen::Map<Vec3>(xc_dot + kEi) = di;
+    Eigen::Map<Vec3>(xc_dot + kEI) = dI;
   }
   if (out.fault == ControllerFault::kNone && !(std::isfinite(f) && out.cmd.tau_B.allFinite()))
     out.fault = ControllerFault::kNonFinite;

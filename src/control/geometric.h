@@ -41,7 +41,7 @@ class GeometricController final : public Controller {
  public:
   /// `integral`: the variant of Goodarzi, Lee and Lee (2013) with the states e_i, e_I.
   GeometricController(const ControllerParams& params, bool integral);
-  int num_states() const override { return integral_ ? 6 : 0; }
+  int num_states() const override { return integral_ ? kIntegralStates : 0; }
   const std::vector<SignalSpec>& state_components() const override;
   const std::vector<SignalSpec>& telemetry_signals() const override;
   void initial_state(const MeasuredState& x, const RefSample& r, double* xc) const override;
@@ -49,6 +49,8 @@ class GeometricController final : public Controller {
                          double* telemetry) const override;
 
  private:
+  // x_c of the integral variant, in the order of state_components(): e_i, then e_I.
+  static constexpr int kEi = 0, kEI = 3, kIntegralStates = 6;
   ControllerParams k_;
   bool integral_;
   double m_;   // m̂
