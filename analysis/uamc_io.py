@@ -27,7 +27,7 @@ FORMATS = ("uamc-trace", "uamc-campaign", "uamc-tune")
 DEFAULT_OUTCOME_NAMES = [
     "success", "non_finite_state", "tilt_limit", "position_error_limit",
     "singular_attitude", "singular_thrust", "a_hat_at_bound", "controller_non_finite",
-    "not_run",
+    "not_run", "step_size_underflow",
 ]
 
 #: Per-trial metric names and units (docs/FORMAT.md), in the documented order.

@@ -115,11 +115,15 @@ BENCHMARK(BM_ClosedLoopStepWithTrace)->Arg(10)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   double wp_duration = 100.0;
+  std::string wp_filter;
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     const char* flag = "--work-precision-duration=";
+    const char* filter = "--work-precision-filter=";
     if (std::strncmp(argv[i], flag, std::strlen(flag)) == 0)
       wp_duration = std::atof(argv[i] + std::strlen(flag));
+    else if (std::strncmp(argv[i], filter, std::strlen(filter)) == 0)
+      wp_filter = argv[i] + std::strlen(filter);
     else
       argv[kept++] = argv[i];
   }
@@ -132,7 +136,7 @@ int main(int argc, char** argv) {
   uamc::bench::print_mujoco_bare_step(fig5(10.0), 10.0);
 #endif
   if (wp_duration > 0) {
-    uamc::bench::print_work_precision_table(wp_duration);
+    uamc::bench::print_work_precision_table(wp_duration, wp_filter);
     uamc::bench::print_dopri5_prototype(wp_duration);
   }
   return 0;

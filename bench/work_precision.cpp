@@ -23,7 +23,8 @@ double thread_cpu_seconds() {
 struct Setting {
   std::string label;
   BulletIntegrator integrator;
-  double dt;
+  double dt;           // the step (dopri5: the sample period of metrics)
+  double rtol = 0;     // dopri5 only (atol = rtol)
 };
 
 struct Run {
@@ -35,6 +36,7 @@ Run run(const Scenario& base, const Setting& s) {
   Scenario sc = base;
   sc.physics.integrator = s.integrator;
   sc.physics.dt = sc.controller.dt = s.dt;
+  if (s.integrator == BulletIntegrator::kDopri5) sc.physics.rtol = sc.physics.atol = s.rtol;
   TrialRunner runner;
   const double c0 = thread_cpu_seconds();
   Run r;
@@ -51,29 +53,36 @@ bool is_fraction(int i) {
 
 }  // namespace
 
-void print_work_precision_table(double duration) {
+void print_work_precision_table(double duration, const std::string& filter) {
   const double kDefaultDt = 0.0005;
   const std::vector<Setting> settings = {
       {"RK4 0.25 ms", BulletIntegrator::kRk4, 0.00025}, {"RK4 0.5 ms (default)", BulletIntegrator::kRk4, 0.0005},
       {"RK4 1 ms", BulletIntegrator::kRk4, 0.001},      {"RK4 1.25 ms", BulletIntegrator::kRk4, 0.00125},
       {"RK4 2 ms", BulletIntegrator::kRk4, 0.002},      {"semi-implicit Euler 0.5 ms", BulletIntegrator::kSemiImplicitEuler, 0.0005},
       {"semi-implicit Euler 0.125 ms", BulletIntegrator::kSemiImplicitEuler, 0.000125},
+      {"dopri5 rtol 1e-4, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-4},
+      {"dopri5 rtol 1e-5, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-5},
+      {"dopri5 rtol 1e-6, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-6},
+      {"dopri5 rtol 1e-7, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-7},
+      {"dopri5 rtol 1e-6, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-6},
   };
   std::printf("\nWork-precision table: %g s per run; reference RK4 at dt/8 = %g ms; error = largest |m - m_ref| / |m_ref|\n"
               "over the metrics (time fractions: largest absolute difference).\n\n",
               duration, 1e3 * kDefaultDt / 8);
-  std::printf("| scenario | setting | CPU ms per simulated s | largest relative metric error | (metric) | fractions, abs |\n");
-  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| scenario | setting | CPU ms per simulated s | largest relative metric error | (metric) | fractions, abs | "
+              "dopri5 steps per s (rejected), evaluations per s, step range ms |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
   for (const char* name : {"fig4_figure8_fixed_arm", "fig5_figure8_moving_arm", "fig6_pick_and_place"}) {
     Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/" + name + ".yaml");
     sc.run.duration = duration;
     const Run ref = run(sc, {"reference", BulletIntegrator::kRk4, kDefaultDt / 8});
-    std::printf("| %s | reference RK4 %g ms | %.2f | 0 | | 0 |\n", name, 1e3 * kDefaultDt / 8, ref.cpu_ms_per_s);
+    std::printf("| %s | reference RK4 %g ms | %.2f | 0 | | 0 | |\n", name, 1e3 * kDefaultDt / 8, ref.cpu_ms_per_s);
     for (const Setting& s : settings) {
+      if (s.label.find(filter) == std::string::npos) continue;
       const Run r = run(sc, s);
       if (r.result.outcome.code != Outcome::kSuccess) {
-        std::printf("| %s | %s | %.2f | fails: %s at %.3g s | | |\n", name, s.label.c_str(), r.cpu_ms_per_s,
-                    outcome_name(r.result.outcome.code), r.result.outcome.time);
+        std::printf("| %s | %s | %.2f | fails: %s at %.3g s (%s) | | | |\n", name, s.label.c_str(), r.cpu_ms_per_s,
+                    outcome_name(r.result.outcome.code), r.result.outcome.time, r.result.outcome.reason.c_str());
         continue;
       }
       double worst = 0, worst_frac = 0;
@@ -88,8 +97,14 @@ void print_work_precision_table(double duration) {
           if (e > worst) worst = e, which = i;
         }
       }
-      std::printf("| %s | %s | %.2f | %.3f %% | %s | %.1e |\n", name, s.label.c_str(), r.cpu_ms_per_s, 100 * worst,
+      std::printf("| %s | %s | %.2f | %.3f %% | %s | %.1e |", name, s.label.c_str(), r.cpu_ms_per_s, 100 * worst,
                   kMetricDefs[which].name, worst_frac);
+      const IntegratorStats& st = r.result.stats;
+      if (s.integrator == BulletIntegrator::kDopri5)
+        std::printf(" %.0f (%.0f), %.0f, %.3g-%.3g |\n", st.accepted / duration, st.rejected / duration,
+                    st.evaluations / duration, 1e3 * st.min_step, 1e3 * st.max_step);
+      else
+        std::printf(" |\n");
       std::fflush(stdout);
     }
   }

@@ -3,11 +3,14 @@
 // the largest relative change of any metric against a reference run at dt/8.
 #pragma once
 
+#include <string>
+
 namespace uamc::bench {
 
 /// Runs the three paper scenarios for `duration` simulated seconds with each setting and
 /// prints the table to stdout (Markdown). Cost is thread CPU time of one run (the machine
 /// may be shared: compare rows of one run, not runs of different days).
-void print_work_precision_table(double duration);
+/// `filter`: only the settings whose label contains it (the reference always runs).
+void print_work_precision_table(double duration, const std::string& filter = "");
 
 }  // namespace uamc::bench

@@ -84,6 +84,17 @@ double dopri5_error_norm(const Y& err, const Y& y0, const Y& y1, double rtol, do
   return n > 0 ? std::sqrt(sum / n) : 0.0;
 }
 
+/// The same norm over every component.
+template <class Y>
+double dopri5_error_norm(const Y& err, const Y& y0, const Y& y1, double rtol, double atol) {
+  double sum = 0;
+  for (int i = 0; i < err.size(); ++i) {
+    const double sc = atol + rtol * std::max(std::abs(y0(i)), std::abs(y1(i)));
+    sum += (err(i) / sc) * (err(i) / sc);
+  }
+  return err.size() > 0 ? std::sqrt(sum / static_cast<double>(err.size())) : 0.0;
+}
+
 /// The PI step-size controller of Hairer and Wanner (DOPRI5: β = 0.04, α = 0.2 − 0.75 β,
 /// safety 0.9, factor clamped to [0.2, 10]): the next step after an accepted step of error
 /// norm `err` (≤ 1) when the previous accepted one had `err_prev`, or after a rejection.

@@ -239,8 +239,20 @@ std::vector<Field> build_table() {
         "plant: Bullet multibody (UAV + arm) or the nominal rigid-body model (4)",
         {"bullet", "nominal"});
   b.add("physics.integrator", UAMC_MEMBER(physics.integrator), finite(), "",
-        "Bullet plant integrator", {"semi_implicit_euler", "rk4"});
-  b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s", "physics step");
+        "integrator: Bullet's semi-implicit Euler (Bullet plant only; the nominal plant takes RK4), "
+        "RK4 at physics.dt, or the error-controlled Dormand-Prince 5(4) step of the coupled loop "
+        "(steps chosen by physics.rtol/atol, metrics and logs sampled from its dense output every physics.dt)",
+        {"semi_implicit_euler", "rk4", "dopri5"});
+  b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s",
+        "physics step (integrator dopri5: the sample period of metrics, limits and logs)");
+  b.add("physics.rtol", UAMC_MEMBER(physics.rtol), positive(), "1",
+        "integrator dopri5: relative tolerance of the local error (weighted RMS norm over every state)");
+  b.add("physics.atol", UAMC_MEMBER(physics.atol), positive(), "state units",
+        "integrator dopri5: absolute tolerance of the local error, in each state's own unit");
+  b.add("physics.max_step", UAMC_MEMBER(physics.max_step), positive(), "s",
+        "integrator dopri5: largest step");
+  b.add("physics.min_step", UAMC_MEMBER(physics.min_step), positive(), "s",
+        "integrator dopri5: smallest step; needing a smaller one ends the trial (outcome step_size_underflow)");
   b.add("physics.nominal.lump_arm_mass", UAMC_MEMBER(physics.nominal.lump_arm_mass), finite(), "",
         "nominal plant: m = vehicle.mass + the arm link masses (else vehicle.mass alone)");
   b.add("physics.nominal.use_vehicle_inertia", UAMC_MEMBER(physics.nominal.use_vehicle_inertia),
@@ -643,6 +655,25 @@ std::optional<RuleViolation> exact_needs_nominal(const Scenario& s) {
                        "controller.omega_d_dot"};
 }
 
+std::optional<RuleViolation> dopri5_coupled(const Scenario& s) {
+  if (s.physics.integrator != BulletIntegrator::kDopri5) return std::nullopt;
+  if (s.controller.sampled || std::abs(s.controller.dt - s.physics.dt) > 1e-9 * s.physics.dt)
+    return RuleViolation{"expected controller.sampled: false and controller.dt = physics.dt with physics.integrator: "
+                         "dopri5 (the error-controlled step integrates the continuous-time loop; controller.sampled = " +
+                             std::string(s.controller.sampled ? "true" : "false") + ", controller.dt = " +
+                             fmt(s.controller.dt) + " s, physics.dt = " + fmt(s.physics.dt) + " s)",
+                         "physics.integrator"};
+  if (s.sensors.enabled)
+    return RuleViolation{"expected sensors.enabled: false with physics.integrator: dopri5 (the sensor delay and the "
+                         "held noise live on the fixed physics step); use rk4",
+                         "physics.integrator"};
+  if (!(s.physics.min_step <= s.physics.max_step))
+    return RuleViolation{"expected physics.min_step <= physics.max_step (min_step = " + fmt(s.physics.min_step) +
+                             " s, max_step = " + fmt(s.physics.max_step) + " s)",
+                         "physics.min_step"};
+  return std::nullopt;
+}
+
 std::optional<RuleViolation> metrics_window(const Scenario& s) {
   const auto& m = s.metrics;
   if (!(m.window_start < s.run.duration))
@@ -740,6 +771,11 @@ std::vector<Rule> build_rules() {
        "and d_f).",
        {"controller.omega_d_dot", "physics.plant"},
        exact_needs_nominal},
+      {"When `physics.integrator` is `dopri5`: `controller.sampled` false, `controller.dt` = `physics.dt`, "
+       "`sensors.enabled` false, `physics.min_step` <= `physics.max_step`.",
+       {"physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled",
+        "physics.min_step", "physics.max_step"},
+       dopri5_coupled},
       {"`metrics.window_start` < `run.duration`; `metrics.window_end` < 0 or in "
        "(`window_start`, `run.duration`]; the window is at least `physics.dt` long.",
        {"metrics.window_start", "metrics.window_end", "run.duration", "physics.dt"},

@@ -184,7 +184,9 @@ struct InitialState {
 };
 
 enum class PlantKind { kBullet, kNominal };
-enum class BulletIntegrator { kSemiImplicitEuler, kRk4 };
+// kDopri5: the error-controlled Dormand–Prince 5(4) step of the coupled loop
+// (sim/dopri5_loop.h); physics.dt is then the sample period of metrics, limits and logs.
+enum class BulletIntegrator { kSemiImplicitEuler, kRk4, kDopri5 };
 
 /// Nominal model (4): one rigid body with constant a, J, d_f, d_τ (no arm dynamics).
 /// a = 1 / (vehicle mass + arm link masses), J = `inertia_B` (defaults to the vehicle's),
@@ -199,6 +201,12 @@ struct PhysicsParams {
   PlantKind plant = PlantKind::kBullet;
   BulletIntegrator integrator = BulletIntegrator::kRk4;
   double dt = 0.0005;  // physics step, s (chosen by the convergence study in the README)
+  // integrator = kDopri5 only: the error control (Hairer, Nørsett and Wanner, eq. II.4.11)
+  // and the bounds of the step it chooses.
+  double rtol = 1e-6;       // relative tolerance, 1
+  double atol = 1e-6;       // absolute tolerance, in each state's own unit
+  double max_step = 0.02;   // s
+  double min_step = 1e-9;   // s; a step that must go below it ends the trial (step_size_underflow)
   NominalModelParams nominal;
 };
 

@@ -65,6 +65,23 @@ struct CoupledDeriv {
   Xc x;
 };
 
+// The flat layout of State and Deriv (Plant::get_flat): p, q (x, y, z, w), v, ω_W, α, α̇.
+namespace flat {
+constexpr int kP = 0, kQ = 3, kV = 7, kW = 10, kA = 13, kAd = 15, kSize = 17;
+}
+static_assert(flat::kSize <= Plant::kMaxFlatStates, "the Bullet state fits the flat vector");
+
+State from_flat(const double* y) {
+  State s;
+  s.p = Eigen::Map<const Vec3>(y + flat::kP);
+  s.q = Eigen::Map<const Vec4>(y + flat::kQ);
+  s.v = Eigen::Map<const Vec3>(y + flat::kV);
+  s.w = Eigen::Map<const Vec3>(y + flat::kW);
+  s.a = Eigen::Map<const Vec2>(y + flat::kA);
+  s.ad = Eigen::Map<const Vec2>(y + flat::kAd);
+  return s;
+}
+
 Coupled rk4_axpy(const Coupled& y, double a, const CoupledDeriv& k) { return {add(y.s, a, k.d), rk4_axpy(y.x, a, k.x)}; }
 
 Coupled rk4_combine(const Coupled& y0, double c, const CoupledDeriv& k1, const CoupledDeriv& k2,
@@ -78,6 +95,12 @@ Coupled rk4_combine(const Coupled& y0, double c, const CoupledDeriv& k1, const C
   r.s.ad = y0.s.ad + c * (k1.d.dad + 2.0 * k2.d.dad + 2.0 * k3.d.dad + k4.d.dad);
   r.x = rk4_combine(y0.x, c, k1.x, k2.x, k3.x, k4.x);
   return r;
+}
+
+// dopri5 is not a step of this class: its loop (sim/dopri5_loop.h) steps the flat state.
+void check_fixed_step(BulletIntegrator i) {
+  if (i == BulletIntegrator::kDopri5)
+    throw std::logic_error("BulletPlant::step: dopri5 is stepped by the trial loop through the flat state");
 }
 
 }  // namespace
@@ -232,6 +255,40 @@ struct BulletPlant::Impl {
   Mat3 R_WB() const { return as_quat(y.q).toRotationMatrix() * R_PB; }
 };
 
+int BulletPlant::flat_size() const { return flat::kSize; }
+
+void BulletPlant::get_flat(double* y) const {
+  const State& s = impl_->y;
+  Eigen::Map<Vec3>(y + flat::kP) = s.p;
+  Eigen::Map<Vec4>(y + flat::kQ) = s.q;
+  Eigen::Map<Vec3>(y + flat::kV) = s.v;
+  Eigen::Map<Vec3>(y + flat::kW) = s.w;
+  Eigen::Map<Vec2>(y + flat::kA) = s.a;
+  Eigen::Map<Vec2>(y + flat::kAd) = s.ad;
+}
+
+void BulletPlant::set_flat(const double* y, double t) {
+  Impl& d = *impl_;
+  d.y = from_flat(y);
+  d.y.q.normalize();  // as after an RK4 step
+  d.t = t;
+  d.load(d.y);
+  d.mb->clearForcesAndTorques();
+}
+
+PlantState BulletPlant::flat_view(const double* y, double t) const { return impl_->stage_state(from_flat(y), t); }
+
+void BulletPlant::flat_derivative(const double* y, const PlantInput& in, double* dy) {
+  const State s = from_flat(y);
+  const Deriv k = impl_->eval(s, in);  // the ABA at s (the multibody holds s afterwards)
+  Eigen::Map<Vec3>(dy + flat::kP) = k.dp;
+  Eigen::Map<Vec4>(dy + flat::kQ) = k.dq;
+  Eigen::Map<Vec3>(dy + flat::kV) = k.dv;
+  Eigen::Map<Vec3>(dy + flat::kW) = k.dw;
+  Eigen::Map<Vec2>(dy + flat::kA) = k.da;
+  Eigen::Map<Vec2>(dy + flat::kAd) = k.dad;
+}
+
 BulletPlant::BulletPlant() : impl_(std::make_unique<Impl>()) {
   Scenario s;
   s.vehicle.arm.present = false;
@@ -274,6 +331,7 @@ void BulletPlant::reset(const Scenario& s, const Vec2& alpha0, const Vec2& alpha
 
 void BulletPlant::step(const PlantInput& in, double dt) {
   Impl& d = *impl_;
+  check_fixed_step(d.integrator);
   if (d.integrator == BulletIntegrator::kRk4)
     d.step_rk4(in, dt);
   else
@@ -283,6 +341,7 @@ void BulletPlant::step(const PlantInput& in, double dt) {
 
 void BulletPlant::step_coupled(StageController& c, double* xc, double dt) {
   Impl& d = *impl_;
+  check_fixed_step(d.integrator);
   if (d.integrator == BulletIntegrator::kRk4) {
     d.step_coupled_rk4(c, xc, dt);
   } else {

@@ -27,6 +27,9 @@
 //    linear, norm-preserving ODE): stage quaternions are used unnormalised in this ODE
 //    (normalising them would cost the method its fourth order) and normalised wherever they
 //    define a rotation; the result is renormalised after each step (a change of O(h⁵)).
+//  - kDopri5: not stepped here; the trial loop (sim/dopri5_loop.h) takes Dormand–Prince steps
+//    of the flat state (get_flat/set_flat/flat_derivative: the same stage evaluation as RK4's),
+//    and step()/step_coupled() refuse it.
 //  - kSemiImplicitEuler: Bullet's own scheme, v += h a(q, v) (computeAccelerations with dt),
 //    then q += h v⁺ (stepPositionsMultiDof, base orientation by the exponential map).
 //
@@ -63,6 +66,11 @@ class BulletPlant final : public Plant {
   void set_payload_attached(bool attached) override;
   PlantInvariants invariants() const override;
   void set_gravity(double g) override;
+  int flat_size() const override;
+  void get_flat(double* y) const override;
+  void set_flat(const double* y, double t) override;
+  PlantState flat_view(const double* y, double t) const override;
+  void flat_derivative(const double* y, const PlantInput& in, double* dy) override;
 
   /// Selects the integrator (reset() takes it from PhysicsParams::integrator).
   void set_integrator(BulletIntegrator integrator);

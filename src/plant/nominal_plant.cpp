@@ -156,4 +156,54 @@ PlantInvariants NominalPlant::invariants() const {
 
 void NominalPlant::set_gravity(double g) { g_ = g; }
 
+namespace {
+// The flat layout of State (Plant::get_flat): p, v, R (column-major), ω.
+namespace flat {
+constexpr int kP = 0, kV = 3, kR = 6, kW = 15, kSize = 18;
+}
+static_assert(flat::kSize <= Plant::kMaxFlatStates, "model (4)'s state fits the flat vector");
+
+NominalPlant::State from_flat(const double* y) {
+  NominalPlant::State s;
+  s.p = Eigen::Map<const Vec3>(y + flat::kP);
+  s.v = Eigen::Map<const Vec3>(y + flat::kV);
+  s.R = Eigen::Map<const Mat3>(y + flat::kR);
+  s.w = Eigen::Map<const Vec3>(y + flat::kW);
+  return s;
+}
+
+void to_flat(const NominalPlant::State& s, double* y) {
+  Eigen::Map<Vec3>(y + flat::kP) = s.p;
+  Eigen::Map<Vec3>(y + flat::kV) = s.v;
+  Eigen::Map<Mat3>(y + flat::kR) = s.R;
+  Eigen::Map<Vec3>(y + flat::kW) = s.w;
+}
+}  // namespace
+
+int NominalPlant::flat_size() const { return flat::kSize; }
+
+void NominalPlant::get_flat(double* y) const { to_flat(x_, y); }
+
+void NominalPlant::set_flat(const double* y, double t) {
+  x_ = from_flat(y);
+  x_.R = orthonormalize(x_.R);  // as after an RK4 step
+  t_ = t;
+}
+
+PlantState NominalPlant::flat_view(const double* y, double t) const {
+  const State s = from_flat(y);
+  PlantState ps;  // the stage state as RK4 passes it (R not re-orthonormalised)
+  ps.t = t;
+  ps.p_W = s.p;
+  ps.v_W = s.v;
+  ps.R_WB = s.R;
+  ps.w_B = s.w;
+  ps.alpha = alpha0_;
+  return ps;
+}
+
+void NominalPlant::flat_derivative(const double* y, const PlantInput& in, double* dy) {
+  to_flat(deriv(from_flat(y), in), dy);
+}
+
 }  // namespace uamc

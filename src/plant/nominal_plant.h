@@ -52,6 +52,11 @@ class NominalPlant final : public Plant {
   void set_payload_attached(bool attached) override;
   PlantInvariants invariants() const override;
   void set_gravity(double g) override;
+  int flat_size() const override;
+  void get_flat(double* y) const override;
+  void set_flat(const double* y, double t) override;
+  PlantState flat_view(const double* y, double t) const override;
+  void flat_derivative(const double* y, const PlantInput& in, double* dy) override;
 
   /// a and J as currently used (d_f, d_τ set from the scenario's DisturbanceParams).
   const TrueModelConstants& constants() const { return constants_; }

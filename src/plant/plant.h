@@ -74,6 +74,21 @@ class Plant {
   virtual PlantInvariants invariants() const = 0;
   /// Gravity magnitude used (9.81 by default; tests may set 0).
   virtual void set_gravity(double g) = 0;
+
+  // The integrated state as a flat vector, for an integrator outside the plant (the
+  // error-controlled step of sim/dopri5_loop.h). The layout is the plant's own: callers only
+  // copy, combine, weigh and store it. A rejected step is undone by not calling set_flat.
+  static constexpr int kMaxFlatStates = 18;
+  virtual int flat_size() const = 0;
+  virtual void get_flat(double* y) const = 0;
+  /// Makes y the state at time t (the rotation re-normalised): the end of an accepted step.
+  virtual void set_flat(const double* y, double t) = 0;
+  /// The PlantState of the flat state y at time t (rotation normalised where the plant's own
+  /// stages normalise it), for evaluating the inputs at a stage or an interpolated instant.
+  virtual PlantState flat_view(const double* y, double t) const = 0;
+  /// dy/dt at the flat state y under the inputs `in` (the current payload and gravity).
+  /// Leaves state() unchanged; the Bullet plant's multibody holds y afterwards until set_flat.
+  virtual void flat_derivative(const double* y, const PlantInput& in, double* dy) = 0;
 };
 
 std::unique_ptr<Plant> make_plant(PlantKind kind);

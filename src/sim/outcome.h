@@ -17,12 +17,13 @@ enum class Outcome : int {
   kAHatAtBound = 6,
   kControllerNonFinite = 7,
   kNotRun = 8,
+  kStepSizeUnderflow = 9,  // physics.integrator dopri5: the error control needed a step below physics.min_step
 };
 
-inline constexpr std::array<const char*, 9> kOutcomeNames = {
+inline constexpr std::array<const char*, 10> kOutcomeNames = {
     "success",          "non_finite_state",  "tilt_limit",
     "position_error_limit", "singular_attitude", "singular_thrust",
-    "a_hat_at_bound",   "controller_non_finite", "not_run"};
+    "a_hat_at_bound",   "controller_non_finite", "not_run", "step_size_underflow"};
 
 inline const char* outcome_name(Outcome o) { return kOutcomeNames[static_cast<int>(o)]; }
 

@@ -15,9 +15,17 @@
 
 namespace uamc {
 
+/// Work done by the error-controlled loop (physics.integrator: dopri5; zero otherwise). Not
+/// recorded: for benchmarks and tests.
+struct IntegratorStats {
+  long accepted = 0, rejected = 0, evaluations = 0;  // steps, and plant + loop evaluations
+  double min_step = 0, max_step = 0;                 // s, over accepted steps not cut by an event
+};
+
 struct TrialResult {
   TrialOutcome outcome;
   TrialMetrics metrics;
+  IntegratorStats stats;
   bool cancelled = false;  // stopped early by the cancel flag: not a result, do not record
 };
 

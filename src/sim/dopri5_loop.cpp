@@ -1,0 +1,199 @@
+#include "sim/dopri5_loop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "common/dopri5.h"
+#include "reference/reference.h"
+
+namespace uamc {
+
+namespace {
+
+/// The integrated vector: the plant's flat state, then the loop's states. Bounded size, so
+/// no heap allocation in a step.
+constexpr int kMaxN = Plant::kMaxFlatStates + StageController::kMaxStates;
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxN, 1>;
+
+std::string step_reason(double t, double h, double min_step, double err) {
+  std::ostringstream os;
+  os << "step_size_underflow at t = " << t << " s: the error control asks for a step of " << h
+     << " s < physics.min_step = " << min_step << " s (error norm " << err << " of the last attempt)";
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<double> dopri5_breakpoints(const Scenario& sc, double end) {
+  std::vector<double> b;
+  const auto add = [&b](std::initializer_list<double> xs) {  // (not b.insert: GCC 12's -Wstringop-overflow)
+    for (const double x : xs) b.push_back(x);
+  };
+  const ReferenceParams& ref = sc.reference;
+  const PickPlaceParams& q = ref.pick_place;
+  if (ref.kind == ReferenceKind::kPickPlace)
+    add({q.t_dip1, q.t_dip1 + q.dip_duration, q.t_transfer, q.t_arrive2, q.t_dip2,
+                       q.t_dip2 + q.dip_duration, q.t_final, q.t_grasp, q.t_release});
+  if (sc.arm_motion.kind == ArmMotionKind::kPickPlace)
+    add({0.5 * (q.t_extend1 + q.t_retract_arm1), 0.5 * (q.t_retract_arm1 + q.t_extend2),
+                       0.5 * (q.t_extend2 + q.t_retract_arm2)});
+  if (ref.kind == ReferenceKind::kPointToPoint)
+    add({ref.point_to_point.t0, ref.point_to_point.t0 + ref.point_to_point.duration});
+  const DisturbanceParams& d = sc.disturbance;
+  if (!d.step_force_W.isZero() || !d.step_torque_B.isZero()) b.push_back(d.step_time);
+  const GustParams& g = sc.wind.gust;
+  if (g.duration > 0) add({g.onset, g.onset + g.duration});
+  const DrydenParams& w = sc.wind.dryden;
+  if (w.enabled && w.sample_period > 0)
+    for (long k = 1; k * w.sample_period < end; ++k) b.push_back(k * w.sample_period);
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  b.erase(std::remove_if(b.begin(), b.end(), [&](double x) { return !(x > 0 && x < end); }), b.end());
+  return b;
+}
+
+double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
+  const Scenario& sc = tr.sc;
+  const PhysicsParams& ph = sc.physics;
+  Plant& plant = tr.plant;
+  CoupledLoop& loop = tr.loop;
+  const double dt = ph.dt;  // the sample period
+  const long n_samples = std::lround(sc.run.duration / dt);
+  const double t_end = static_cast<double>(n_samples) * dt;  // the last sample, as in the fixed-step loop
+  const double eps = 1e-9 * dt;                                // sample times within eps coincide
+  const long log_every = sc.run.log_period <= 0 ? 1 : std::max(1L, std::lround(sc.run.log_period / dt));
+  const int np = plant.flat_size(), n = np + loop.num_states();
+  IntegratorStats& stats = res.stats;
+
+  Vec y = Vec::Zero(n);
+  plant.get_flat(y.data());
+  double* xc = y.data() + np;
+  {
+    const PlantState s0 = plant.state();
+    tr.ctrl.initial_state({0.0, s0.p_W, s0.v_W, s0.R_WB, s0.w_B}, evaluate_reference(sc.reference, 0.0), xc);
+    if (tr.side.num_states() > 0) {  // the motors start in steady state for the first command
+      loop.prepare(0.0, s0, xc, nullptr);
+      tr.side.initial_states(loop.out0.cmd, xc + loop.motor_offset());
+    }
+  }
+  bool attached = payload_attached(sc.reference, 0.0);
+
+  // The closed loop's right-hand side at (t, y): the loop's inputs at the stage state, then
+  // the plant's derivative under them (stage index 1: CoupledLoop neither caches nor records).
+  const auto f = [&](double t, const Vec& yy) {
+    Vec dy(n);
+    const PlantState s = plant.flat_view(yy.data(), t);
+    const PlantInput in = loop.evaluate(1, t, s, yy.data() + np, dy.data() + np);
+    plant.flat_derivative(yy.data(), in, dy.data());
+    ++stats.evaluations;
+    return dy;
+  };
+
+  // One sample at t_k (k = 0..n_samples) from the state yk: what the fixed-step loop does at
+  // its step k before stepping. False when the trial ends there.
+  const auto sample = [&](long k, double tk, const Vec& yk) {
+    if (!yk.allFinite()) {
+      fail_trial(res, Outcome::kNonFiniteState, tk, "plant state is not finite at t = " + std::to_string(tk) + " s");
+      return false;
+    }
+    const PlantState st = plant.flat_view(yk.data(), tk);
+    const bool log_now = tr.obs.logging() && k % log_every == 0;
+    loop.fault = ControllerFault::kNone;
+    const PlantInput in = loop.prepare(tk, st, yk.data() + np, log_now ? tr.obs.telemetry() : nullptr);
+    if (loop.fault != ControllerFault::kNone) {
+      fail_controller_fault(res, tr.ctrl, loop.fault, tk, yk.data() + np, st.R_WB);
+      return false;
+    }
+    const bool last = k == n_samples;
+    return tr.obs.observe({tk, st, loop.r0, loop.ar0, in, loop.out0, loop.act0, attached}, log_now, last, dt, res) &&
+           !last;
+  };
+
+  std::vector<double> stops = dopri5_breakpoints(sc, t_end);
+  stops.push_back(t_end);
+  std::size_t next_stop = 0;
+  double t = 0;
+  long k = 0;  // the next sample
+  if (!sample(k++, 0.0, y)) return 0.0;
+  Vec k1 = f(0.0, y);
+  double h = std::min(ph.max_step, dt);
+  Dopri5StepControl control;
+  while (true) {
+    const double t_stop = stops[next_stop];
+    const bool land = t + h >= t_stop - eps;  // this step ends on the stop
+    const double hh = land ? t_stop - t : h;
+    loop.fault = ControllerFault::kNone;
+    const Dopri5Result<Vec> r = dopri5_step(t, y, k1, hh, f);
+    const bool faulted = loop.fault != ControllerFault::kNone;
+    const double err = faulted ? std::numeric_limits<double>::infinity()
+                               : dopri5_error_norm(r.err, y, r.y1, ph.rtol, ph.atol);
+    if (!(err <= 1.0)) {  // rejected (also a NaN norm): the plant's state is unchanged
+      ++stats.rejected;
+      h = std::isfinite(err) ? Dopri5StepControl::next_after_reject(hh, err) : 0.25 * hh;
+      if (h >= ph.min_step) continue;
+      const PlantState st = plant.flat_view(y.data(), t);
+      if (faulted)
+        fail_controller_fault(res, tr.ctrl, loop.fault, loop.fault_time, xc, st.R_WB);
+      else if (std::isnan(err) || !r.y1.allFinite())
+        fail_trial(res, Outcome::kNonFiniteState, t,
+                   "the closed loop's derivative is not finite for every step down to physics.min_step at t = " +
+                       std::to_string(t) + " s");
+      else
+        fail_trial(res, Outcome::kStepSizeUnderflow, t, step_reason(t, h, ph.min_step, err));
+      return t;
+    }
+    const double t1 = land ? t_stop : t + hh;
+    for (; k <= n_samples && static_cast<double>(k) * dt < t1 - eps; ++k) {  // samples inside the step
+      const double tk = static_cast<double>(k) * dt;
+      if (!sample(k, tk, dopri5_dense(r, (tk - t) / hh))) return tk;
+    }
+    ++stats.accepted;
+    if (!land) {
+      stats.min_step = stats.accepted == 1 ? hh : std::min(stats.min_step, hh);
+      stats.max_step = std::max(stats.max_step, hh);
+    }
+    y = r.y1;
+    t = t1;
+    Vec projected = y;
+    tr.ctrl.project(projected.data() + np);
+    bool moved = projected != y;  // â held at its bound: the last stage is not f(t, y)
+    plant.set_flat(projected.data(), t);  // the plant normalises its rotation
+    plant.get_flat(projected.data());
+    y = projected;
+    if (land) {
+      ++next_stop;
+      const bool now_attached = payload_attached(sc.reference, t);
+      if (now_attached != attached) {  // the grasp or release: the mass distribution changes here
+        attached = now_attached;
+        plant.set_payload_attached(attached);
+        tr.ctrl.set_truth(scenario_truth(sc, attached));
+        moved = true;
+      }
+    }
+    if (k <= n_samples && std::abs(static_cast<double>(k) * dt - t) <= eps) {
+      if (!sample(k, t, y)) return t;
+      ++k;
+    }
+    if (t >= t_end - eps) return t;
+    // First same as last, unless the projection or an event changed the right-hand side.
+    k1 = moved ? f(t, y) : r.k7;
+    const double h_next = std::min(control.next_after_accept(hh, err), ph.max_step);
+    h = land && hh < h ? std::max(h_next, h) : h_next;  // a step cut by a stop does not shrink the next
+    if (h < ph.min_step) {
+      fail_trial(res, Outcome::kStepSizeUnderflow, t, step_reason(t, h, ph.min_step, err));
+      return t;
+    }
+    if (tr.cancel && stats.accepted % 64 == 0 && tr.cancel->load(std::memory_order_relaxed)) {
+      res.cancelled = true;
+      return t;
+    }
+  }
+}
+
+}  // namespace uamc

@@ -1,0 +1,60 @@
+// The coupled closed loop under an error-controlled Dormand–Prince 5(4) step
+// (physics.integrator: dopri5; common/dopri5.h: Dormand and Prince 1980; Hairer, Nørsett and
+// Wanner, Solving ODEs I, Sec. II.4–II.6: Table 4.6, the error norm (4.11), the PI step
+// control of DOPRI5 and its dense output).
+//
+// The integrated vector is [plant flat state (Plant::get_flat); x_c, the joint-loop
+// integrals, the motor speeds (CoupledLoop)], so the controller state is integrated with the
+// plant under one error control. Every stage evaluates the CoupledLoop at the stage state and
+// the plant's derivative there (Plant::flat_derivative: Bullet's ABA at a set q, q̇); the
+// plant's own state changes only when a step is accepted (Plant::set_flat), so a rejected step
+// leaves it where it was.
+//
+//  - Samples: metrics, failure limits and trace rows are taken on the grid t_k = k · physics.dt
+//    from the step's continuous extension (order 4), exactly as the fixed-step loop takes them
+//    at its steps (sim/trial_observer.h), so they do not depend on where the steps fall.
+//  - Events: steps end exactly at the breakpoints of dopri5_breakpoints (payload grasp and
+//    release, reference segment ends, disturbance steps, gust edges, the turbulence grid) and
+//    at the run's end; the payload switches there and k1 is evaluated afresh.
+//  - After each accepted step x_c is projected (Controller::project) and the plant normalises
+//    its rotation (set_flat); k1 of the next step is the last stage (first same as last) unless
+//    the projection or an event moved the state.
+//  - A stage with a controller fault or a non-finite value rejects the step. When the step
+//    must fall below physics.min_step the trial ends with the fault, non_finite_state or
+//    step_size_underflow outcome, with the reason.
+#pragma once
+
+#include <atomic>
+#include <vector>
+
+#include "control/controller.h"
+#include "model/scenario.h"
+#include "plant/plant.h"
+#include "sim/coupled_loop.h"
+#include "sim/plant_side.h"
+#include "sim/trial.h"
+#include "sim/trial_observer.h"
+
+namespace uamc {
+
+/// What the loop drives (set up by TrialRunner::run).
+struct Dopri5Trial {
+  const Scenario& sc;
+  Plant& plant;
+  Controller& ctrl;
+  const PlantSide& side;
+  CoupledLoop& loop;
+  TrialObserver& obs;
+  const std::atomic<bool>* cancel;
+};
+
+/// Runs the trial from the plant's current state at t = 0; returns the time reached.
+double run_dopri5_loop(const Dopri5Trial& trial, TrialResult& res);
+
+/// The instants in (0, end) where the right-hand side may jump or kink and a step must end:
+/// the pick-and-place reference's segment ends, grasp and release and arm-transition switches;
+/// a point-to-point transition's ends; the disturbance step; the gust's edges; the turbulence
+/// grid (linear between samples). Sorted, without duplicates.
+std::vector<double> dopri5_breakpoints(const Scenario& sc, double end);
+
+}  // namespace uamc
