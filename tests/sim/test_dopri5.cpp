@@ -1,0 +1,210 @@
+// The error-controlled loop (physics.integrator: dopri5, sim/dopri5_loop.h): it agrees with
+// the fixed-step reference, its records are reproducible bit for bit, its samples lie on the
+// physics.dt grid whatever its steps, and a step it cannot take is a recorded outcome.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "capture_sink.h"
+#include "config/scenario_yaml.h"
+#include "plant/bullet_plant.h"
+#include "sim/dopri5_loop.h"
+#include "sim/trial.h"
+
+using namespace uamc;
+using namespace uamc::testing;
+using Catch::Matchers::Contains;
+
+namespace {
+
+Scenario paper(const char* name, double duration) {
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/" + name + ".yaml");
+  sc.run.duration = duration;
+  return sc;
+}
+
+/// Pick and place with the grasp moved into the first 2 s (the payload event inside the
+/// start-up transient, where the steps are small and changing).
+Scenario early_grasp() {
+  Scenario sc = paper("fig6_pick_and_place", 2.0);
+  sc.reference.pick_place.t_dip1 = 0.5;
+  sc.reference.pick_place.t_grasp = 1.0;
+  return sc;
+}
+
+Scenario with_dopri5(Scenario sc, double sample_dt, double rtol = 1e-6) {
+  sc.physics.integrator = BulletIntegrator::kDopri5;
+  sc.physics.dt = sc.controller.dt = sample_dt;
+  sc.physics.rtol = sc.physics.atol = rtol;
+  return sc;
+}
+
+Scenario with_rk4(Scenario sc, double dt) {
+  sc.physics.integrator = BulletIntegrator::kRk4;
+  sc.physics.dt = sc.controller.dt = dt;
+  return sc;
+}
+
+/// The work-precision table's error (bench/work_precision.cpp): the largest relative
+/// difference over the metrics, the time fractions by absolute difference.
+double largest_metric_error(const TrialMetrics& a, const TrialMetrics& ref, std::string& which) {
+  double worst = 0;
+  for (int i = 0; i < kNumMetrics; ++i) {
+    const std::string n = kMetricDefs[i].name;
+    if (n == "sim_time") continue;
+    const bool fraction = n == "thrust_limit_fraction" || n == "a_hat_bound_fraction";
+    const double e = fraction ? std::abs(a[i] - ref[i]) : std::abs(a[i] - ref[i]) / std::max(std::abs(ref[i]), 1e-300);
+    if (e > worst) worst = e, which = n;
+  }
+  return worst;
+}
+
+bool same_bits(const TrialMetrics& a, const TrialMetrics& b) {
+  return std::memcmp(a.values.data(), b.values.data(), sizeof(double) * kNumMetrics) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("dopri5 metrics agree with RK4 at dt/8 on the paper's three scenarios (2 s)", "[sim][dopri5]") {
+  // Reference: RK4 at 0.0625 ms, the work-precision table's. Two bounds:
+  //  - samples on the reference's own grid (0.0625 ms): the difference is the integration
+  //    error alone. The local error is held to rtol = atol = 1e-6; over 10 and 100 s the
+  //    table measured at most 0.008 %; 0.1 % leaves a factor over 10.
+  //  - samples every 0.5 ms (the default grid): the metrics' rectangle rule on the coarser
+  //    grid adds its O(dt) quadrature error (0.56 % on Fig. 4's torque effort, the same as
+  //    RK4 at 0.5 ms); the acceptance bound is 1 %.
+  for (const Scenario& base : {paper("fig4_figure8_fixed_arm", 2.0), paper("fig5_figure8_moving_arm", 2.0), early_grasp()}) {
+    INFO(base.name);
+    TrialRunner runner;
+    const TrialResult ref = runner.run(with_rk4(base, 0.0000625));
+    REQUIRE(ref.outcome.code == Outcome::kSuccess);
+    const TrialResult fine = runner.run(with_dopri5(base, 0.0000625));
+    const TrialResult coarse = runner.run(with_dopri5(base, 0.0005));
+    REQUIRE(fine.outcome.code == Outcome::kSuccess);
+    REQUIRE(coarse.outcome.code == Outcome::kSuccess);
+    std::string which;
+    const double e_fine = largest_metric_error(fine.metrics, ref.metrics, which);
+    INFO("same grid: " << 100 * e_fine << " % (" << which << ")");
+    CHECK(e_fine < 1e-3);
+    const double e_coarse = largest_metric_error(coarse.metrics, ref.metrics, which);
+    INFO("0.5 ms grid: " << 100 * e_coarse << " % (" << which << ")");
+    CHECK(e_coarse < 1e-2);
+    // The point of the method: far fewer evaluations than RK4's 4 per 0.5 ms step.
+    CHECK(coarse.stats.evaluations < 4 * std::lround(base.run.duration / 0.0005));
+  }
+}
+
+TEST_CASE("a dopri5 trial is reproducible bit for bit, with or without its trace and after another trial",
+          "[sim][dopri5]") {
+  const Scenario sc = with_dopri5(early_grasp(), 0.0005);
+  TrialRunner a, b;
+  CaptureSink sa, sb;
+  const TrialResult ra = a.run(sc, &sa);
+  b.run(with_dopri5(paper("fig4_figure8_fixed_arm", 0.5), 0.0005));  // the runner's plant and buffers reused
+  const TrialResult rb = b.run(sc, &sb);
+  const TrialResult rc = b.run(sc);  // no sink: the controller writes no telemetry
+  REQUIRE(ra.outcome.code == Outcome::kSuccess);
+  CHECK(same_bits(ra.metrics, rb.metrics));
+  CHECK(same_bits(ra.metrics, rc.metrics));
+  CHECK(ra.stats.accepted == rc.stats.accepted);
+  REQUIRE(sa.rows.size() == sb.rows.size());
+  for (std::size_t i = 0; i < sa.rows.size(); ++i)
+    CHECK(std::memcmp(sa.rows[i].data(), sb.rows[i].data(), sizeof(double) * sa.rows[i].size()) == 0);
+}
+
+TEST_CASE("dopri5 trace rows lie on the log grid and the payload flag switches at the grasp sample", "[sim][dopri5]") {
+  const Scenario sc = with_dopri5(early_grasp(), 0.0005);
+  TrialRunner runner;
+  CaptureSink sink;
+  const TrialResult r = runner.run(sc, &sink);
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  REQUIRE(sink.rows.size() == 201);  // 2 s at the 10 ms log period, both ends
+  const int attached = sink.column("payload_attached");
+  const long every = std::lround(sc.run.log_period / sc.physics.dt);
+  for (std::size_t k = 0; k < sink.rows.size(); ++k) {
+    const double t = sink.rows[k][0];
+    CHECK(t == static_cast<double>(every * static_cast<long>(k)) * sc.physics.dt);  // the sample grid t_k = k dt, not the steps
+    CHECK(sink.rows[k][attached] == (t >= sc.reference.pick_place.t_grasp ? 1.0 : 0.0));
+  }
+  // The steps themselves are not on that grid: larger than a sample period somewhere.
+  CHECK(r.stats.max_step > sc.physics.dt);
+}
+
+TEST_CASE("dopri5 breakpoints hold the payload events and stay inside the run", "[sim][dopri5]") {
+  const Scenario sc = paper("fig6_pick_and_place", 100.0);
+  const std::vector<double> b = dopri5_breakpoints(sc, 50.0);
+  const auto has = [&](double x) { return std::find(b.begin(), b.end(), x) != b.end(); };
+  CHECK(has(sc.reference.pick_place.t_grasp));
+  CHECK_FALSE(has(sc.reference.pick_place.t_release));  // 70 s: after the end given
+  CHECK(std::is_sorted(b.begin(), b.end()));
+  CHECK(std::adjacent_find(b.begin(), b.end()) == b.end());
+  for (double x : b) CHECK((x > 0 && x < 50.0));
+  CHECK(dopri5_breakpoints(paper("fig5_figure8_moving_arm", 10.0), 10.0).empty());  // smooth: no stops
+}
+
+TEST_CASE("a dopri5 step below physics.min_step ends the trial with step_size_underflow and its reason",
+          "[sim][dopri5]") {
+  Scenario sc = with_dopri5(paper("fig5_figure8_moving_arm", 1.0), 0.0005, 1e-13);
+  sc.physics.min_step = 1e-4;  // the start-up transient needs steps of a few microseconds at this tolerance
+  TrialRunner runner;
+  const TrialResult r = runner.run(sc);
+  CHECK(r.outcome.code == Outcome::kStepSizeUnderflow);
+  CHECK_THAT(r.outcome.reason, Contains("physics.min_step"));
+  CHECK(r.outcome.time < 0.1);
+  for (double m : r.metrics.values) CHECK_FALSE(std::isinf(m));
+}
+
+TEST_CASE("a diverging dopri5 trial is recorded with its failure reason and time", "[sim][dopri5]") {
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/nominal_figure8.yaml");
+  sc.run.duration = 5;
+  sc.controller.project_a_hat = false;  // ERRATA.md: â crosses zero within milliseconds
+  sc = with_dopri5(sc, sc.physics.dt);
+  TrialRunner runner;
+  const TrialResult r = runner.run(sc);
+  CHECK(r.outcome.code != Outcome::kSuccess);
+  CHECK(r.outcome.time < 1.0);
+  CHECK_FALSE(r.outcome.reason.empty());
+  for (double m : r.metrics.values) CHECK_FALSE(std::isinf(m));
+}
+
+TEST_CASE("the plant's flat state round-trips and its derivative leaves the state alone", "[sim][dopri5]") {
+  Scenario sc = paper("fig5_figure8_moving_arm", 1.0);
+  BulletPlant plant;
+  plant.reset(sc, Vec2(0.3, -0.2), Vec2(0.1, 0.5));
+  double y[Plant::kMaxFlatStates] = {}, y2[Plant::kMaxFlatStates] = {}, dy[Plant::kMaxFlatStates] = {};
+  plant.get_flat(y);
+  const PlantState before = plant.state();
+  PlantInput in;
+  in.u = 20;
+  in.tau_B = Vec3(0.1, -0.2, 0.05);
+  plant.flat_derivative(y, in, dy);
+  const PlantState after = plant.state();
+  CHECK(before.p_W == after.p_W);
+  CHECK(before.R_WB == after.R_WB);
+  CHECK(before.alpha == after.alpha);
+  plant.set_flat(y, 0.0);
+  plant.get_flat(y2);
+  for (int i = 0; i < plant.flat_size(); ++i) CHECK(y2[i] == Approx(y[i]).margin(1e-15));
+  // The derivative is the one RK4 takes: one explicit Euler step of the flat state and one
+  // plant.step() of RK4 agree to O(h²).
+  const double h = 1e-4;
+  for (int i = 0; i < plant.flat_size(); ++i) y2[i] = y[i] + h * dy[i];
+  plant.step(in, h);
+  const PlantState rk = plant.state(), eu = plant.flat_view(y2, h);
+  CHECK((rk.p_W - eu.p_W).norm() < 1e-6);
+  CHECK((rk.v_W - eu.v_W).norm() < 1e-5);
+  CHECK((rk.alpha_dot - eu.alpha_dot).norm() < 1e-3);
+}
+
+TEST_CASE("physics.integrator dopri5 is refused with a sampled controller or sensors", "[sim][dopri5][config]") {
+  const std::string path = std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml";
+  CHECK_NOTHROW(load_scenario_file(path, {"physics.integrator=dopri5"}));
+  CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=dopri5", "controller.sampled=true"}),
+                    Contains("controller.sampled: false"));
+  CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=dopri5", "sensors.enabled=true"}),
+                    Contains("sensors.enabled: false"));
+  CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=dopri5", "physics.min_step=0.1"}),
+                    Contains("physics.min_step <= physics.max_step"));
+}
