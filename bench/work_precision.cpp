@@ -61,9 +61,10 @@ void print_work_precision_table(double duration, const std::string& filter) {
       {"RK4 2 ms", BulletIntegrator::kRk4, 0.002},      {"semi-implicit Euler 0.5 ms", BulletIntegrator::kSemiImplicitEuler, 0.0005},
       {"semi-implicit Euler 0.125 ms", BulletIntegrator::kSemiImplicitEuler, 0.000125},
       {"dopri5 rtol 1e-4, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-4},
-      {"dopri5 rtol 1e-5, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-5},
+      {"dopri5 rtol 1e-5 (its default), samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-5},
       {"dopri5 rtol 1e-6, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-6},
       {"dopri5 rtol 1e-7, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-7},
+      {"dopri5 rtol 1e-5, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-5},
       {"dopri5 rtol 1e-6, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-6},
   };
   std::printf("\nWork-precision table: %g s per run; reference RK4 at dt/8 = %g ms; error = largest |m - m_ref| / |m_ref|\n"

@@ -203,8 +203,8 @@ struct PhysicsParams {
   double dt = 0.0005;  // physics step, s (chosen by the convergence study in the README)
   // integrator = kDopri5 only: the error control (Hairer, Nørsett and Wanner, eq. II.4.11)
   // and the bounds of the step it chooses.
-  double rtol = 1e-6;       // relative tolerance, 1
-  double atol = 1e-6;       // absolute tolerance, in each state's own unit
+  double rtol = 1e-5;       // relative tolerance, 1 (README, "Choosing the physics step")
+  double atol = 1e-5;       // absolute tolerance, in each state's own unit
   double max_step = 0.02;   // s
   double min_step = 1e-9;   // s; a step that must go below it ends the trial (step_size_underflow)
   NominalModelParams nominal;
