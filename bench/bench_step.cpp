@@ -9,6 +9,7 @@
 // The ratios are the figure of merit (the machine is shared and noisy).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
 #endif
   if (wp_duration > 0) {
     uamc::bench::print_work_precision_table(wp_duration, wp_filter);
+    uamc::bench::print_dopri5_step_limits(std::min(wp_duration, 20.0));
     uamc::bench::print_dopri5_prototype(wp_duration);
   }
   return 0;

@@ -111,4 +111,33 @@ void print_work_precision_table(double duration, const std::string& filter) {
   }
 }
 
+void print_dopri5_step_limits(double duration) {
+  std::printf("\nWhat bounds the dopri5 step on Fig. 4 (rtol 1e-5, %g s): accepted steps per simulated s, largest step.\n\n",
+              duration);
+  std::printf("| variant | steps per s (rejected) | largest step, ms |\n|---|---|---|\n");
+  Scenario base = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig4_figure8_fixed_arm.yaml");
+  base.run.duration = duration;
+  base.physics.integrator = BulletIntegrator::kDopri5;
+  base.physics.rtol = base.physics.atol = 1e-5;
+  Scenario soft = base;
+  soft.joints.kp /= 10;
+  soft.joints.kd /= 10;
+  Scenario nominal = base;
+  nominal.physics.plant = PlantKind::kNominal;
+  Scenario moving = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml");
+  moving.run.duration = duration;
+  moving.physics.integrator = BulletIntegrator::kDopri5;
+  moving.physics.rtol = moving.physics.atol = 1e-5;
+  for (const auto& [label, sc] : {std::pair<const char*, const Scenario&>{"Fig. 4 as shipped", base},
+                                  {"Fig. 4, joint gains kp, kd / 10", soft},
+                                  {"Fig. 4 on the nominal plant (no arm dynamics)", nominal},
+                                  {"Fig. 5 (arm moving)", moving}}) {
+    TrialRunner runner;
+    const TrialResult r = runner.run(sc);
+    std::printf("| %s | %.0f (%.0f) | %.3g |\n", label, r.stats.accepted / duration, r.stats.rejected / duration,
+                1e3 * r.stats.max_step);
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace uamc::bench

@@ -13,4 +13,8 @@ namespace uamc::bench {
 /// `filter`: only the settings whose label contains it (the reference always runs).
 void print_work_precision_table(double duration, const std::string& filter = "");
 
+/// The dopri5 step on Fig. 4 with the arm's joint loop softened and on the nominal plant: what
+/// bounds it (README, "What was tried for issue 13").
+void print_dopri5_step_limits(double duration);
+
 }  // namespace uamc::bench
