@@ -4,8 +4,9 @@
 // A controller is a pure function of its own integrated state x_c, the measurement and the
 // reference: evaluate() gives the command and dx_c/dt. It never integrates itself; the trial
 // loop does (sim/trial.cpp), in one of two modes that drive the same object:
-//  - coupled: evaluate() at every stage of the plant's RK4 step, x_c integrated with the
-//    plant's state (the continuous-time closed loop of the paper's theorems);
+//  - coupled: evaluate() at every stage of the plant's RK4 step (or of the Dormand–Prince
+//    step of sim/dopri5_loop.h), x_c integrated with the plant's state (the continuous-time
+//    closed loop of the paper's theorems);
 //  - sampled: evaluate() once per controller period, the command held (zero-order hold),
 //    x_c advanced by one RK4 step (common/rk4.h) with the measurement held.
 // After each step the loop calls project() (â onto its interval, for instance).

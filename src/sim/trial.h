@@ -46,7 +46,7 @@ class TrialRunner {
   TrialRunner();
   ~TrialRunner();
   /// Runs the scenario to its end or its first failure. `sink` may be null (no logging).
-  /// `cancel`, when given, is polled every 1000 steps; a cancelled trial returns with
+  /// `cancel`, when given, is polled every 1000 steps (dopri5: every 64 accepted steps); a cancelled trial returns with
   /// `cancelled` set (an interrupted campaign abandons its trials in flight).
   TrialResult run(const Scenario& sc, TraceSink* sink = nullptr, const std::atomic<bool>* cancel = nullptr);
 
