@@ -47,6 +47,7 @@ std::vector<double> dopri5_breakpoints(const Scenario& sc, double end) {
     add({ref.point_to_point.t0, ref.point_to_point.t0 + ref.point_to_point.duration});
   const DisturbanceParams& d = sc.disturbance;
   if (!d.step_force_W.isZero() || !d.step_torque_B.isZero()) b.push_back(d.step_time);
+  if (sc.actuators.enabled && sc.actuators.loe.rotor != RotorId::kNone) b.push_back(sc.actuators.loe.time);
   const GustParams& g = sc.wind.gust;
   if (g.duration > 0) add({g.onset, g.onset + g.duration});
   const DrydenParams& w = sc.wind.dryden;

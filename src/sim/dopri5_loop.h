@@ -14,7 +14,8 @@
 //    from the step's continuous extension (order 4), exactly as the fixed-step loop takes them
 //    at its steps (sim/trial_observer.h), so they do not depend on where the steps fall.
 //  - Events: steps end exactly at the breakpoints of dopri5_breakpoints (payload grasp and
-//    release, reference segment ends, disturbance steps, gust edges, the turbulence grid) and
+//    release, reference segment ends, disturbance steps, a rotor fault's onset, gust edges,
+//    the turbulence grid) and
 //    at the run's end; the payload switches there and k1 is evaluated afresh.
 //  - After each accepted step x_c is projected (Controller::project) and the plant normalises
 //    its rotation (set_flat); k1 of the next step is the last stage (first same as last) unless
@@ -53,8 +54,8 @@ double run_dopri5_loop(const Dopri5Trial& trial, TrialResult& res);
 
 /// The instants in (0, end) where the right-hand side may jump or kink and a step must end:
 /// the pick-and-place reference's segment ends, grasp and release and arm-transition switches;
-/// a point-to-point transition's ends; the disturbance step; the gust's edges; the turbulence
-/// grid (linear between samples). Sorted, without duplicates.
+/// a point-to-point transition's ends; the disturbance step; a rotor's loss of effectiveness;
+/// the gust's edges; the turbulence grid (linear between samples). Sorted, without duplicates.
 std::vector<double> dopri5_breakpoints(const Scenario& sc, double end);
 
 }  // namespace uamc

@@ -48,13 +48,17 @@ Scenario with_rk4(Scenario sc, double dt) {
 }
 
 /// The work-precision table's error (bench/work_precision.cpp): the largest relative
-/// difference over the metrics, the time fractions by absolute difference.
+/// difference over the metrics, the time fractions by absolute difference. So are metrics at
+/// rounding level in both runs (below 1e-9), which are zero in exact arithmetic: with the
+/// actuators on and no rotor saturated in thrust, rms_alloc_err_thrust is about 6e-15 N.
 double largest_metric_error(const TrialMetrics& a, const TrialMetrics& ref, std::string& which) {
   double worst = 0;
   for (int i = 0; i < kNumMetrics; ++i) {
     const std::string n = kMetricDefs[i].name;
     if (n == "sim_time") continue;
-    const bool fraction = n == "thrust_limit_fraction" || n == "a_hat_bound_fraction";
+    const bool fraction = n == "thrust_limit_fraction" || n == "a_hat_bound_fraction" ||
+                          n.find("saturation_fraction") != std::string::npos ||
+                          std::max(std::abs(a[i]), std::abs(ref[i])) < 1e-9;
     const double e = fraction ? std::abs(a[i] - ref[i]) : std::abs(a[i] - ref[i]) / std::max(std::abs(ref[i]), 1e-300);
     if (e > worst) worst = e, which = n;
   }
@@ -93,6 +97,36 @@ TEST_CASE("dopri5 metrics agree with RK4 at dt/8 on the paper's three scenarios 
     CHECK(e_coarse < 1e-2);
     // The point of the method: far fewer evaluations than RK4's 4 per 0.5 ms step.
     CHECK(coarse.stats.evaluations < 4 * std::lround(base.run.duration / 0.0005));
+  }
+}
+
+TEST_CASE("dopri5 agrees with RK4 at dt/8 with the plant-side models on and on the nominal plant", "[sim][dopri5]") {
+  // Motor lag (the motor speeds are loop states under the error control), a rotor fault at
+  // 1 s and a step force at 1.5 s (both breakpoints: jumps of the right-hand side), Dryden
+  // turbulence with rotor drag (kinks on its 10 ms grid); and model (4), whose flat state
+  // holds R. Samples on the reference's grid: the bound of the first test case, 0.1 %.
+  Scenario realism = paper("fig5_figure8_moving_arm", 2.0);
+  realism.actuators.enabled = true;
+  realism.actuators.loe.rotor = RotorId::k1;
+  realism.actuators.loe.fraction = 0.2;
+  realism.actuators.loe.time = 1.0;
+  realism.disturbance.step_force_W = Vec3(0.5, 0, 0);
+  realism.disturbance.step_time = 1.5;
+  realism.wind.dryden.enabled = true;
+  realism.aero.drag = Vec3(0.1, 0.1, 0.05);
+  Scenario nominal = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/nominal_figure8.yaml");
+  nominal.run.duration = 2.0;
+  for (const Scenario& base : {realism, nominal}) {
+    INFO(base.name);
+    TrialRunner runner;
+    const TrialResult ref = runner.run(with_rk4(base, 0.0000625));
+    const TrialResult dp = runner.run(with_dopri5(base, 0.0000625));
+    REQUIRE(ref.outcome.code == Outcome::kSuccess);
+    REQUIRE(dp.outcome.code == Outcome::kSuccess);
+    std::string which;
+    const double e = largest_metric_error(dp.metrics, ref.metrics, which);
+    INFO(100 * e << " % (" << which << ")");
+    CHECK(e < 1e-3);
   }
 }
 
@@ -142,6 +176,11 @@ TEST_CASE("dopri5 breakpoints hold the payload events and stay inside the run", 
   CHECK(std::adjacent_find(b.begin(), b.end()) == b.end());
   for (double x : b) CHECK((x > 0 && x < 50.0));
   CHECK(dopri5_breakpoints(paper("fig5_figure8_moving_arm", 10.0), 10.0).empty());  // smooth: no stops
+  Scenario fault = paper("fig5_figure8_moving_arm", 10.0);
+  fault.actuators.enabled = true;
+  fault.actuators.loe.rotor = RotorId::k2;
+  fault.actuators.loe.time = 3.0;
+  CHECK(dopri5_breakpoints(fault, 10.0) == std::vector<double>{3.0});
 }
 
 TEST_CASE("a dopri5 step below physics.min_step ends the trial with step_size_underflow and its reason",
