@@ -3,11 +3,18 @@
 // the largest relative change of any metric against a reference run at dt/8.
 #pragma once
 
+#include <string>
+
 namespace uamc::bench {
 
 /// Runs the three paper scenarios for `duration` simulated seconds with each setting and
 /// prints the table to stdout (Markdown). Cost is thread CPU time of one run (the machine
 /// may be shared: compare rows of one run, not runs of different days).
-void print_work_precision_table(double duration);
+/// `filter`: only the settings whose label contains it (the reference always runs).
+void print_work_precision_table(double duration, const std::string& filter = "");
+
+/// The dopri5 step on Fig. 4 with the arm's joint loop softened and on the nominal plant: what
+/// bounds it (README, "What was tried for issue 13").
+void print_dopri5_step_limits(double duration);
 
 }  // namespace uamc::bench

@@ -15,9 +15,17 @@
 
 namespace uamc {
 
+/// Work done by the error-controlled loop (physics.integrator: dopri5; zero otherwise). Not
+/// recorded: for benchmarks and tests.
+struct IntegratorStats {
+  long accepted = 0, rejected = 0, evaluations = 0;  // steps, and plant + loop evaluations
+  double min_step = 0, max_step = 0;                 // s, over accepted steps not cut by an event
+};
+
 struct TrialResult {
   TrialOutcome outcome;
   TrialMetrics metrics;
+  IntegratorStats stats;
   bool cancelled = false;  // stopped early by the cancel flag: not a result, do not record
 };
 
@@ -38,7 +46,7 @@ class TrialRunner {
   TrialRunner();
   ~TrialRunner();
   /// Runs the scenario to its end or its first failure. `sink` may be null (no logging).
-  /// `cancel`, when given, is polled every 1000 steps; a cancelled trial returns with
+  /// `cancel`, when given, is polled every 1000 steps (dopri5: every 64 accepted steps); a cancelled trial returns with
   /// `cancelled` set (an interrupted campaign abandons its trials in flight).
   TrialResult run(const Scenario& sc, TraceSink* sink = nullptr, const std::atomic<bool>* cancel = nullptr);
 
