@@ -254,17 +254,19 @@ void AppendTable::append(const std::vector<double>& float_values, const std::vec
 std::vector<double> AppendTable::read_float(const std::string& column) const {
   init_thread();
   const std::size_t c = impl_->find(relative_name(column, impl_->fname(), impl_->group), ColumnType::float64);
-  auto v = read_1d<double>(impl_->dsets[c].get(), impl_->fname(), impl_->path(impl_->columns[c].name));
-  v.resize(static_cast<std::size_t>(impl_->rows));
-  return v;
+  // The committed rows only: an uncommitted row's chunk may lie past the file's stored
+  // end-of-allocation (h5file.cpp: open_rw), and a reader must not touch it.
+  return read_1d_prefix<double>(impl_->dsets[c].get(), static_cast<std::uint64_t>(impl_->rows), impl_->fname(),
+                              impl_->path(impl_->columns[c].name));
 }
 
 std::vector<std::int64_t> AppendTable::read_int(const std::string& column) const {
   init_thread();
   const std::size_t c = impl_->find(relative_name(column, impl_->fname(), impl_->group), ColumnType::int64);
-  auto v = read_1d<std::int64_t>(impl_->dsets[c].get(), impl_->fname(), impl_->path(impl_->columns[c].name));
-  v.resize(static_cast<std::size_t>(impl_->rows));
-  return v;
+  // The committed rows only: an uncommitted row's chunk may lie past the file's stored
+  // end-of-allocation (h5file.cpp: open_rw), and a reader must not touch it.
+  return read_1d_prefix<std::int64_t>(impl_->dsets[c].get(), static_cast<std::uint64_t>(impl_->rows), impl_->fname(),
+                              impl_->path(impl_->columns[c].name));
 }
 
 }  // namespace uamc::storage

@@ -138,6 +138,26 @@ herr_t collect_attr_name(hid_t, const char* name, const H5A_info_t*, void* clien
   return 0;
 }
 
+// A flush writes the superblock, which holds the file's end-of-allocation (EOA), last: HDF5
+// flushes raw data, then the metadata cache ring by ring, the superblock's ring at the end. A
+// kill inside a flush that allocated file space (an append's new chunk) can therefore leave
+// the chunk and the metadata pointing at it on disk, past the EOA the old superblock still
+// holds; every later access to that chunk fails with "addr overflow ... eoa" (the
+// AppendTable crash-test flake). Nothing that was committed lies there (a row is committed by
+// a later flush, which wrote the superblock), but the next append rewrites that chunk. So a
+// file opened for writing whose size exceeds its EOA gets the EOA moved to its end
+// (H5Fincrement_filesize(0): EOA = max(EOA, EOF), what `h5clear --increment=0` does): the
+// space of the interrupted flush is then allocated (at worst unused), and new allocations go
+// after it. A cleanly closed file has EOF == EOA (HDF5 truncates to the EOA): no change.
+// Readers are safe without it: the tables read committed rows only (append_table.h).
+void cover_interrupted_allocation(hid_t id, const std::string& path) {
+  haddr_t eoa = 0;
+  check(H5Fget_eoa(id, &eoa), "cannot read the end of allocation", path, "");
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > eoa) check(H5Fincrement_filesize(id, 0), "cannot extend the end of allocation", path, "");
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------- lifecycle
@@ -168,7 +188,9 @@ H5File H5File::open_rw(const std::string& path) {
   Hid fapl = writable_fapl(path);
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
   if (id < 0) fail("cannot open the file for writing", path, "");
-  return H5File(id, path, true);
+  H5File file(id, path, true);
+  cover_interrupted_allocation(id, path);
+  return file;
 }
 
 H5File H5File::open_ro(const std::string& path) {

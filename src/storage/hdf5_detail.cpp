@@ -364,6 +364,28 @@ std::vector<T> read_1d(hid_t dset, const std::string& file_name, const std::stri
   return out;
 }
 
+template <class T>
+std::vector<T> read_1d_prefix(hid_t dset, std::uint64_t n, const std::string& file_name, const std::string& obj_path) {
+  const auto dims = extent(dset, file_name, obj_path);
+  if (dims.size() != 1) throw StorageError("expected a 1-D dataset", file_name, obj_path);
+  if (n > dims[0])
+    throw StorageError("has " + std::to_string(dims[0]) + " rows, fewer than the " + std::to_string(n) + " to read", file_name,
+                       obj_path);
+  std::vector<T> out(n);
+  if (n == 0) return out;
+  const hsize_t start = 0, count = n;
+  Hid fspace = checked(H5Dget_space(dset), H5Sclose, "cannot read dataset shape", file_name, obj_path);
+  check(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr), "cannot select rows", file_name,
+        obj_path);
+  Hid mspace = checked(H5Screate_simple(1, &count, nullptr), H5Sclose, "cannot create dataspace", file_name, obj_path);
+  check(H5Dread(dset, mem_type<T>(), mspace.get(), fspace.get(), H5P_DEFAULT, out.data()), "cannot read dataset", file_name,
+        obj_path);
+  return out;
+}
+
+template std::vector<double> read_1d_prefix<double>(hid_t, std::uint64_t, const std::string&, const std::string&);
+template std::vector<std::int64_t> read_1d_prefix<std::int64_t>(hid_t, std::uint64_t, const std::string&, const std::string&);
+
 template std::vector<double> read_1d<double>(hid_t, const std::string&, const std::string&);
 template std::vector<std::int64_t> read_1d<std::int64_t>(hid_t, const std::string&, const std::string&);
 template std::vector<std::int32_t> read_1d<std::int32_t>(hid_t, const std::string&, const std::string&);

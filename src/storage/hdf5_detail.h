@@ -147,8 +147,11 @@ template <> inline hid_t file_type<std::int64_t>() { return H5T_STD_I64LE; }
 template <> inline hid_t file_type<std::int32_t>() { return H5T_STD_I32LE; }
 template <> inline hid_t file_type<std::int8_t>() { return H5T_STD_I8LE; }
 
-/// Reads a 1-D dataset (or its first `n` elements, n <= extent) converting to T.
+/// Reads a 1-D dataset converting to T.
 template <class T>
 std::vector<T> read_1d(hid_t dset, const std::string& file_name, const std::string& obj_path);
+/// Reads the first `n` elements of a 1-D dataset (n <= extent), touching no storage past them.
+template <class T>
+std::vector<T> read_1d_prefix(hid_t dset, std::uint64_t n, const std::string& file_name, const std::string& obj_path);
 
 }  // namespace uamc::storage::detail

@@ -4,6 +4,7 @@
 // Determinism: the child writes one byte to a pipe after each committed batch (after
 // write_rows / append returned), the parent kills after receiving k of them plus a delay.
 // The properties checked hold wherever the kill lands; k and the delays only vary where.
+#include <hdf5.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -12,6 +13,8 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <random>
 
@@ -286,4 +289,60 @@ TEST_CASE("After SIGKILL during appends the AppendTable reopens with every ackno
     REQUIRE(t.read_int("index").back() == rows + 19);
     REQUIRE(same_bits(t.read_float("objective").back(), value(rows + 19, 2)));
   }
+}
+
+// The state the flake above (1 run in ~70 under load) left, made deterministic: HDF5 writes
+// the superblock, which holds the end-of-allocation (EOA), last in a flush, so a kill inside
+// the flush of an append that allocated a chunk leaves the chunk and the metadata pointing at
+// it on disk, past the EOA of the old superblock. Here the file after the append is copied
+// and its superblock replaced by the one from before the append (the only other difference a
+// superblock of this format could hold, the root group's address, does not change).
+TEST_CASE("A file whose last flush was cut before the superblock's end of allocation reopens for appends with its rows intact",
+          "[storage][crash]") {
+  const std::vector<AppendColumn> cols = {{"index", ColumnType::int64, {}}, {"objective", ColumnType::float64, {}}};
+  const std::string path = temp_file("eoa_cut_live"), cut = temp_file("eoa_cut");
+  std::vector<char> old_superblock;
+  {
+    H5File f = H5File::create(path, true);
+    AppendTable t = AppendTable::create(f, "/evaluations", cols, 16);
+    H5F_info2_t info;
+    REQUIRE(H5Fget_info2(static_cast<hid_t>(f.native_id()), &info) >= 0);
+    REQUIRE(info.super.super_size > 0);
+    old_superblock.resize(static_cast<std::size_t>(info.super.super_size));
+    std::ifstream in(path, std::ios::binary);
+    REQUIRE(in.read(old_superblock.data(), static_cast<std::streamsize>(old_superblock.size())));
+    t.append({0.5}, {0});  // allocates the first chunk of each column, flushes
+    std::filesystem::copy_file(path, cut, std::filesystem::copy_options::overwrite_existing);
+  }
+  {
+    std::fstream io(cut, std::ios::binary | std::ios::in | std::ios::out);
+    io.write(old_superblock.data(), static_cast<std::streamsize>(old_superblock.size()));
+    REQUIRE(io);
+  }
+  {  // the state of the flake: the stored EOA ends before data the metadata refers to
+    const hid_t id = H5Fopen(cut.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    REQUIRE(id >= 0);
+    haddr_t eoa = 0;
+    REQUIRE(H5Fget_eoa(id, &eoa) >= 0);
+    H5Fclose(id);
+    REQUIRE(eoa < std::filesystem::file_size(cut));
+  }
+  {
+    H5File f = H5File::open_rw(cut);
+    AppendTable t = AppendTable::open(f, "/evaluations", cols);
+    REQUIRE(t.rows() == 1);
+    REQUIRE(t.read_int("index") == std::vector<std::int64_t>{0});
+    for (std::int64_t i = 1; i < 40; ++i) t.append({0.5 + static_cast<double>(i)}, {i});  // rewrites chunk 0, adds chunks
+  }
+  H5File f = H5File::open_ro(cut);
+  AppendTable t = AppendTable::open(f, "/evaluations");
+  REQUIRE(t.rows() == 40);
+  const auto idx = t.read_int("index");
+  const auto obj = t.read_float("objective");
+  for (std::int64_t i = 0; i < 40; ++i) {
+    REQUIRE(idx[static_cast<std::size_t>(i)] == i);
+    REQUIRE(same_bits(obj[static_cast<std::size_t>(i)], 0.5 + static_cast<double>(i)));
+  }
+  std::string out;
+  REQUIRE(uamc::storage::test::h5dump_header(cut, out) == 0);
 }
