@@ -106,4 +106,11 @@ void run_trials(const Campaign& c, const std::vector<std::int64_t>& indices, int
   if (error) std::rethrow_exception(error);
 }
 
+void execute(const TrialExecutor& exec, const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
+             const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink, const std::atomic<bool>* cancel,
+             const ScenarioChange& change) {
+  if (exec) exec(c, indices, threads, series_for, sink, cancel, change);
+  else run_trials(c, indices, threads, series_for, sink, cancel, change.apply);
+}
+
 }  // namespace uamc

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "campaign/campaign.h"
@@ -33,12 +34,26 @@ struct TrialRecord {
 };
 using RecordSink = std::function<void(TrialRecord&&)>;
 
+/// How every job's scenario is changed before it runs (e.g. a tuning candidate's gains):
+/// `apply` in this process, and `payload`, the same change as bytes from which the other MPI
+/// ranks rebuild it (mpi_runner.h: JobDecoder; unused in one process). Empty: no change.
+struct ScenarioChange {
+  std::function<void(Scenario&)> apply;
+  std::string payload;
+};
+
 /// Runs jobs [given indices] of a campaign and hands each result to `sink` (called under a
 /// lock, in completion order). `run_trials` below is the single-process one; the MPI engine
-/// (mpi_runner.h) provides a distributed one with the same contract.
+/// (mpi_runner.h: Cluster::executor) distributes the same contract over MPI ranks. Every
+/// caller (run, worst-k replay, sequential stopping, tune, held-out) goes through one.
 using TrialExecutor = std::function<void(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
                                          const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
-                                         const std::atomic<bool>* cancel)>;
+                                         const std::atomic<bool>* cancel, const ScenarioChange& change)>;
+
+/// Runs the jobs with `exec`, or with run_trials in this process when `exec` is empty.
+void execute(const TrialExecutor& exec, const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
+             const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink, const std::atomic<bool>* cancel,
+             const ScenarioChange& change = {});
 
 /// Time grid and row width of the selected series of a campaign.
 struct SeriesLayout {

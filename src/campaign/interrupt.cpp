@@ -4,6 +4,9 @@
 
 namespace uamc {
 
+// The one piece of process-wide mutable state of the program, by necessity: a POSIX signal
+// handler can reach nothing but static storage. Everything below the CLI receives it as an
+// explicit cancel flag (RunOptions::cancel, run_trials' `cancel`).
 std::atomic<bool>& interrupt_flag() {
   static std::atomic<bool> flag{false};
   return flag;

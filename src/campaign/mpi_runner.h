@@ -6,7 +6,7 @@
 // trial record to the single-process run of the same campaign.
 //
 // Protocol (master/worker, rank 0 computing too; only each rank's main thread calls MPI,
-// MPI_THREAD_FUNNELED). For each *job* (one call of run_trials_distributed on rank 0):
+// MPI_THREAD_FUNNELED). For each *job* (one call of Cluster::executor() on rank 0):
 //   rank 0 -> worker   CTL   "J" + job payload (workers rebuild the campaign and the
 //                            scenario modification from it, see JobDecoder), or "E": end
 //   worker -> rank 0   REQ   {threads, idle threads, items wanted}
@@ -24,51 +24,45 @@
 // failed trial ends early) balance; a worker that leaves a job early (its own signal) has
 // its unfinished indices handed to the others. Rank 0 gives each received record to the
 // job's sink, under the same lock as its own threads' records: run_campaign writes them
-// through its usual batching and flushing path (RunOptions::executor).
+// through its usual batching and flushing path (RunOptions::executor), so the MPI file is
+// written by the single-process writer (runner.cpp, result_file.cpp, output_file.cpp), and
+// the tuner's evaluations and held-out trials likewise (TuneOptions::executor).
 //
-// In the non-MPI build every function below is a single-process inline stand-in (rank 0 of
-// 1), so callers need no #ifdef; no MPI code is compiled.
+// The pieces (MPI build): mpi_comm.h (the communicator and byte messages), mpi_protocol.h
+// (message layouts; rank 0's side of a job in mpi_root.cpp, a serving rank's in
+// mpi_worker.cpp), mpi_stats.h (statistics), mpi_runner.cpp (Cluster). No global state: the
+// communicator, whether the serving ranks were released and the last job's statistics belong
+// to the Cluster that main() creates and passes to the commands.
+//
+// In the non-MPI build Cluster is this process alone (cluster_local.cpp: rank 0 of 1, an
+// empty executor, i.e. run_trials), so callers need no #ifdef; no MPI code is compiled.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
-#include <cstdlib>
-#include <cstring>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "campaign/engine.h"
+#include "campaign/mpi_stats.h"
 #include "campaign/runner.h"
 
 namespace uamc {
 
 /// What a serving rank needs to run a job's trials: the campaign and the modification of
-/// each trial's scenario (the `modify` argument of run_trials).
+/// each trial's scenario (ScenarioChange::apply of the job rank 0 runs).
 struct DistributedJob {
   const Campaign* campaign = nullptr;
   std::function<void(Scenario&)> modify;
 };
-/// Rebuilds a job on a serving rank from the payload rank 0 sent with it.
+/// Rebuilds a job on a serving rank from the payload rank 0 sent with it
+/// (ScenarioChange::payload).
 using JobDecoder = std::function<DistributedJob(const std::string& payload)>;
-
-/// Communication statistics of the last job on rank 0 (UAMC_MPI_STATS=1 prints them).
-struct DistributedStats {
-  std::int64_t trials_root = 0, trials_workers = 0;  // records computed on rank 0 / received
-  std::int64_t record_messages = 0, record_bytes = 0;
-  std::int64_t series_records = 0, series_bytes = 0;  // those of them carrying time series
-  std::int64_t work_requests = 0, work_bytes = 0;    // REQ + WORK messages and their bytes
-  double worker_send_s = 0;       // summed over workers: time in MPI_Isend of records
-  double worker_wait_s = 0;       // summed over workers: request round trips (REQ -> WORK)
-  double worker_compute_s = 0;    // summed over worker threads: time running trials
-  double root_recv_s = 0;         // rank 0: receiving and decoding records
-  double root_sink_s = 0;         // rank 0: the sink (writing) for received records
-  double worker_comm_cpu_s = 0;   // summed over workers: CPU time of their communication threads
-  double root_comm_cpu_s = 0;     // rank 0: CPU time of its communication thread
-  double wall_s = 0;
-};
 
 /// Thrown on ranks that must exit with `code` without printing (another rank reports).
 struct SilentExit : std::runtime_error {
@@ -76,103 +70,54 @@ struct SilentExit : std::runtime_error {
   int code;
 };
 
-#ifdef UAMC_WITH_MPI
-
-/// MPI_Init_thread(MPI_THREAD_FUNNELED) ... MPI_Finalize, for main().
-class MpiEnvironment {
+/// The processes a command runs on: MPI's world in the MPI build (a singleton without
+/// mpirun), this process alone otherwise. Created once, in main(), and passed to the
+/// commands that distribute their trials (run, tune).
+class Cluster {
  public:
-  MpiEnvironment(int& argc, char**& argv);
-  ~MpiEnvironment();
-  MpiEnvironment(const MpiEnvironment&) = delete;
-  MpiEnvironment& operator=(const MpiEnvironment&) = delete;
+  /// MPI build: MPI_Init_thread(MPI_THREAD_FUNNELED) and the engine's communicator;
+  /// MPI_Finalize at destruction. Otherwise nothing.
+  Cluster(int& argc, char**& argv);
+  ~Cluster();
+  Cluster(const Cluster&) = delete;
+  Cluster& operator=(const Cluster&) = delete;
+
+  int rank() const;
+  int size() const;
+  bool is_root() const { return rank() == 0; }
+
+  /// Refuses (InputError) a launch of several processes by mpirun/mpiexec that do not form
+  /// one MPI world of that size: a build without MPI, or an MPI library other than the
+  /// launcher's. Each process would otherwise run the whole campaign into the same output.
+  void refuse_unconnected_launch() const;
+
+  /// Collective agreement after a step every rank does (e.g. loading the campaign): returns
+  /// when no rank failed; otherwise one rank rethrows its error (rank 0's if it failed) and
+  /// the others throw SilentExit(2).
+  void agree_or_throw(std::exception_ptr local_error) const;
+
+  /// Rank 0: the executor that distributes a job's trials over every rank (the other ranks
+  /// must be in serve(), whose decoder rebuilds ScenarioChange::apply from its payload); with
+  /// one rank, empty (run_trials in this process). Valid while this Cluster lives.
+  TrialExecutor executor();
+  /// Ranks other than 0: runs the jobs rank 0 sends until it calls end().
+  void serve(const JobDecoder& decode, int threads, const std::atomic<bool>* cancel);
+  /// Rank 0: releases the serving ranks (idempotent; a no-op with one rank). No job after it.
+  void end();
+  /// Communication statistics of the last distributed job on rank 0.
+  const DistributedStats& last_stats() const;
+
+  /// Collective: rank 0 calls `body` with `opt` whose executor distributes the trials over
+  /// all ranks (any number of campaign runs of `c`: e.g. the stages of sequential stopping),
+  /// then releases the others; they serve jobs of `c` until then.
+  void run(const Campaign& c, const RunOptions& opt, const std::function<void(const RunOptions&)>& body);
+  /// Collective: rank 0 runs run_campaign with the trials distributed; the other ranks serve.
+  /// The summary is meaningful on rank 0 only.
+  RunSummary run_campaign(const Campaign& c, const RunOptions& opt);
+
+ private:
+  struct State;  // MPI build: the communicator, whether end() was called, the last statistics
+  std::unique_ptr<State> state_;
 };
-
-int mpi_rank();  // 0 when MPI is not initialised
-int mpi_size();  // 1 when MPI is not initialised
-inline bool is_root_process() { return mpi_rank() == 0; }
-
-/// Collective over all ranks: the same contract as run_trials, with the trials distributed.
-/// On rank 0: hands out `indices` (series flags from `series_for`) and calls `sink` for every
-/// record, its own threads' and the other ranks' (under one lock, completion order); the
-/// other ranks must be in serve_distributed, which rebuilds campaign and modification from
-/// `job` (so `modify` must be the one the decoder rebuilds). With one rank: run_trials.
-void run_trials_distributed(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
-                            const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
-                            const std::atomic<bool>* cancel, const std::function<void(Scenario&)>& modify = {},
-                            const std::string& job = {});
-/// Ranks other than 0: runs the jobs rank 0 sends until it calls end_distributed().
-void serve_distributed(const JobDecoder& decode, int threads, const std::atomic<bool>* cancel);
-/// Rank 0: releases the serving ranks (idempotent; a no-op with one rank).
-void end_distributed();
-const DistributedStats& last_distributed_stats();
-
-/// Collective: rank 0 calls `body` with `opt` whose executor distributes the trials over
-/// all ranks (any number of campaign runs of `c`: e.g. the stages of sequential stopping);
-/// the other ranks serve them until `body` returns.
-void run_distributed(const Campaign& c, const RunOptions& opt, const std::function<void(const RunOptions&)>& body);
-
-/// Collective: rank 0 runs run_campaign with the trials distributed; the other ranks serve.
-/// The summary is meaningful on rank 0 only.
-RunSummary run_campaign_distributed(const Campaign& c, const RunOptions& opt);
-
-/// Collective agreement after a step every rank does (e.g. loading the campaign): returns
-/// when no rank failed; otherwise one rank rethrows its error (rank 0's if it failed) and the
-/// others throw SilentExit(2).
-void agree_or_throw(std::exception_ptr local_error);
-
-#else  // single process
-
-inline int mpi_rank() { return 0; }
-inline int mpi_size() { return 1; }
-inline bool is_root_process() { return true; }
-inline void run_trials_distributed(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
-                                   const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
-                                   const std::atomic<bool>* cancel, const std::function<void(Scenario&)>& modify = {},
-                                   const std::string& /*job*/ = {}) {
-  run_trials(c, indices, threads, series_for, sink, cancel, modify);
-}
-inline void serve_distributed(const JobDecoder&, int, const std::atomic<bool>*) {}
-inline void end_distributed() {}
-inline void run_distributed(const Campaign&, const RunOptions& opt, const std::function<void(const RunOptions&)>& body) {
-  body(opt);
-}
-inline RunSummary run_campaign_distributed(const Campaign& c, const RunOptions& opt) { return run_campaign(c, opt); }
-inline void agree_or_throw(std::exception_ptr local_error) {
-  if (local_error) std::rethrow_exception(local_error);
-}
-
-#endif
-
-/// Refuses (InputError) a launch of several processes by mpirun/mpiexec that do not form one
-/// MPI world of that size: a build without MPI, or an MPI library other than the launcher's.
-/// Each process would otherwise run the whole campaign into the same output file.
-inline void refuse_unconnected_launch() {
-  long launched = 1;
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
-    if (const char* e = std::getenv(v)) launched = std::max(launched, std::strtol(e, nullptr, 10));
-  if (launched > 1 && mpi_size() != launched)
-    throw InputError(InputProblem{{"mpirun", 0, 0}, "", std::to_string(launched) + " processes",
-                                  mpi_size() == 1 ? "this uamc runs without MPI (it would run the whole campaign in each "
-                                                    "process): build it with -DUAMC_WITH_MPI=ON (cmake --preset mpi) to run "
-                                                    "under mpirun"
-                                                  : "one MPI world of that size (is uamc built with the launcher's MPI?)"});
-}
-
-/// Payload helpers for jobs: a kind and a vector of doubles (e.g. which campaign of a
-/// tuning and the candidate's gains), bit-exact.
-inline std::string encode_job(std::int32_t kind, const std::vector<double>& values) {
-  std::string s(sizeof kind + values.size() * sizeof(double), '\0');
-  std::memcpy(s.data(), &kind, sizeof kind);
-  if (!values.empty()) std::memcpy(s.data() + sizeof kind, values.data(), values.size() * sizeof(double));
-  return s;
-}
-inline void decode_job(const std::string& payload, std::int32_t& kind, std::vector<double>& values) {
-  kind = -1;
-  values.clear();
-  if (payload.size() < sizeof kind) return;
-  std::memcpy(&kind, payload.data(), sizeof kind);
-  values.resize((payload.size() - sizeof kind) / sizeof(double));
-  if (!values.empty()) std::memcpy(values.data(), payload.data() + sizeof kind, values.size() * sizeof(double));
-}
 
 }  // namespace uamc

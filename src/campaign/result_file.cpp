@@ -284,8 +284,7 @@ bool replay_worst_k_of(storage::H5File& f, const Campaign& c, std::int64_t contr
     series.write(rows_for[c.job_trial(rec.index)], rec.series);
     ++written;
   };
-  if (executor) executor(c, jobs, threads, all, sink, cancel);
-  else run_trials(c, jobs, threads, all, sink, cancel);
+  execute(executor, c, jobs, threads, all, sink, cancel);
   if (written != order.size()) return false;
   for (std::size_t r = 0; r < order.size(); ++r) idx.data[base_row + r] = order[r];
   f.overwrite_array(sg + "/trial_index", idx.data);  // in place: nothing allocated

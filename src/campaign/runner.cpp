@@ -17,12 +17,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-void run_in_process(const Campaign& c, const std::vector<std::int64_t>& indices, int threads,
-                    const std::function<bool(std::int64_t)>& series_for, const RecordSink& sink,
-                    const std::atomic<bool>* cancel) {
-  run_trials(c, indices, threads, series_for, sink, cancel);
-}
-
 /// Refuses a damaged file, a file of other records or of another shard (resume).
 void require_resumable(storage::H5File& f, const Campaign& c, const Shard& shard) {
   verify_result_file(f);
@@ -150,9 +144,8 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   // Batches bounded by the thread count keep memory independent of the number of trials.
   const std::size_t max_batch = static_cast<std::size_t>(std::max(8, 4 * threads));
-  const TrialExecutor exec = opt.executor ? opt.executor : TrialExecutor(run_in_process);
-  exec(
-      c, todo, threads,
+  execute(
+      opt.executor, c, todo, threads,
       [&](std::int64_t job) { return !series[c.job_controller(job)].empty() && every_nth_row(c, c.job_trial(job)) >= 0; },
       [&](TrialRecord&& rec) {
         const std::int64_t k = c.job_controller(rec.index);
@@ -180,7 +173,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
 
   // Unsharded: replay the worst k now (a merge of shards does it after merging). A replay
   // interrupted before every row was written leaves the file incomplete; resume redoes it.
-  if (sum.complete && opt.shard.count == 1 && !replay_worst_k(f, c, threads, &stop, exec)) {
+  if (sum.complete && opt.shard.count == 1 && !replay_worst_k(f, c, threads, &stop, opt.executor)) {
     sum.complete = false;
     sum.interrupted = true;
   }

@@ -48,7 +48,7 @@ class Parser {
     r.text = s_;
     r.term = term();
     skip();
-    static const char* ops[] = {"<=", ">=", "==", "!=", "<", ">"};
+    static constexpr const char* ops[] = {"<=", ">=", "==", "!=", "<", ">"};
     for (const char* op : ops)
       if (s_.compare(i_, std::string(op).size(), op) == 0) {
         r.op = op;

@@ -102,7 +102,7 @@ void add_sim(CLI::App& app, Actions& actions) {
   };
 }
 
-void add_run(CLI::App& app, Actions& actions) {
+void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
     std::string campaign, out, shard, trials, seed, threads;
     bool overwrite = false, resume = false, quiet = false;
@@ -125,8 +125,8 @@ void add_run(CLI::App& app, Actions& actions) {
                 "all must hold); --trials is then the maximum");
   c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints (default 100)")->check(CLI::PositiveNumber);
   c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint (default: --check-every)")->check(CLI::PositiveNumber);
-  actions[c] = [o]() {
-    refuse_unconnected_launch();
+  actions[c] = [o, &cluster]() {
+    cluster.refuse_unconnected_launch();
     if (o->until.empty() && (o->min_trials > 0 || o->check_every != 100))
       throw InputError(InputProblem{{"--check-every", 0, 0}, "", "", "--check-every and --min-trials need --until"});
     StoppingRule rule;
@@ -152,34 +152,34 @@ void add_run(CLI::App& app, Actions& actions) {
     } catch (...) {
       err = std::current_exception();
     }
-    agree_or_throw(err);
+    cluster.agree_or_throw(err);
     const Campaign& camp = *loaded;
-    if (is_root_process()) warn_assumptions(camp.base, o->campaign + " (base scenario)");
+    if (cluster.is_root()) warn_assumptions(camp.base, o->campaign + " (base scenario)");
     RunOptions opt;
     opt.output = o->out;
     opt.overwrite = o->overwrite;
     opt.resume = o->resume;
     opt.threads = o->threads.empty() ? 0 : static_cast<int>(option_integer("--threads", o->threads, 0, kMaxThreads));
-    opt.progress = !o->quiet && is_root_process();
+    opt.progress = !o->quiet && cluster.is_root();
     if (!o->shard.empty()) opt.shard = parse_shard(o->shard);
     install_interrupt_handlers();
     opt.cancel = &interrupt_flag();
     RunSummary s;
     SequentialSummary seq;
     if (rule.until.empty()) {
-      s = run_campaign_distributed(camp, opt);  // run_campaign without MPI
+      s = cluster.run_campaign(camp, opt);  // run_campaign in one process
     } else {
       std::exception_ptr bad;
       try {
-        if (is_root_process()) validate_sequential(camp, opt, rule);
+        if (cluster.is_root()) validate_sequential(camp, opt, rule);
       } catch (...) {
         bad = std::current_exception();
       }
-      agree_or_throw(bad);
-      run_distributed(camp, opt, [&](const RunOptions& ro) { seq = run_campaign_until(camp, ro, rule); });
+      cluster.agree_or_throw(bad);
+      cluster.run(camp, opt, [&](const RunOptions& ro) { seq = run_campaign_until(camp, ro, rule); });
       s = seq.run;
     }
-    if (!is_root_process()) return 0;
+    if (!cluster.is_root()) return 0;
     if (s.already_complete) {
       std::cout << s.final_path << " is complete (" << s.done << " trials, " << s.failures << " failed): nothing to do\n";
       return 0;
@@ -199,7 +199,7 @@ void add_run(CLI::App& app, Actions& actions) {
     if (o->min_trials > 0) until_args += " --min-trials " + std::to_string(o->min_trials);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted; the " << s.done << " completed trials are in " << s.final_path
-                << ". Resume with:\n  " << (mpi_size() > 1 ? "mpirun -np " + std::to_string(mpi_size()) + " " : "")
+                << ". Resume with:\n  " << (cluster.size() > 1 ? "mpirun -np " + std::to_string(cluster.size()) + " " : "")
                 << "uamc run " << o->campaign << " -o " << o->out << (o->shard.empty() ? "" : " --shard " + o->shard)
                 << (o->trials.empty() ? "" : " --trials " + o->trials)
                 << (o->seed.empty() ? "" : " --seed " + o->seed) << until_args << " --resume\n";
@@ -312,7 +312,7 @@ void add_check(CLI::App& app, Actions& actions) {
   };
 }
 
-void add_tune(CLI::App& app, Actions& actions) {
+void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
     std::string file, out, scenario_out;
     bool overwrite = false, resume = false, quiet = false;
@@ -328,8 +328,8 @@ void add_tune(CLI::App& app, Actions& actions) {
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   c->add_option("--export-scenario", o->scenario_out,
                 "write the tuned gains, set into the held-out campaign's base scenario, as a scenario file `uamc sim` runs");
-  actions[c] = [o]() {
-    refuse_unconnected_launch();
+  actions[c] = [o, &cluster]() {
+    cluster.refuse_unconnected_launch();
     // Under mpirun every rank loads the tuning; rank 0 tunes and the others run the trials
     // it distributes (tune/mpi_tune.h) until it is done.
     std::optional<tune::TuneSpec> loaded;
@@ -343,20 +343,21 @@ void add_tune(CLI::App& app, Actions& actions) {
     } catch (...) {
       err = std::current_exception();
     }
-    agree_or_throw(err);
+    cluster.agree_or_throw(err);
     const tune::TuneSpec& spec = *loaded;
-    if (!is_root_process()) {
-      tune::serve_tune(spec, o->threads);
+    if (!cluster.is_root()) {
+      tune::serve_tune(cluster, spec, o->threads);
       return 0;
     }
     struct End {  // releases the serving ranks however rank 0 leaves
+      Cluster& cluster;
       ~End() {
         try {
-          end_distributed();
+          cluster.end();
         } catch (...) {
         }
       }
-    } end;
+    } end{cluster};
     // An existing export is refused before any tuning (replaced with --overwrite or --resume).
     std::optional<AtomicOutput> exported;
     if (!o->scenario_out.empty()) exported.emplace(o->scenario_out, o->overwrite || o->resume);
@@ -366,6 +367,7 @@ void add_tune(CLI::App& app, Actions& actions) {
     opt.resume = o->resume;
     opt.threads = o->threads;
     opt.progress = !o->quiet;
+    opt.executor = cluster.executor();  // over every rank under mpirun; empty: run_trials here
     const tune::TuneSummary s = tune::run_tune(spec, opt);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted after " << s.evaluations.size() << " evaluations; they are in " << s.final_path
@@ -491,14 +493,14 @@ void add_rare(CLI::App& app, Actions& actions) {
 
 }  // namespace
 
-Actions register_commands(CLI::App& app) {
+Actions register_commands(CLI::App& app, Cluster& cluster) {
   Actions actions;
   add_sim(app, actions);
-  add_run(app, actions);
+  add_run(app, actions, cluster);
   add_replay(app, actions);
   add_merge(app, actions);
   add_check(app, actions);
-  add_tune(app, actions);
+  add_tune(app, actions, cluster);
   add_worst(app, actions);
   add_rare(app, actions);
   add_report(app, actions);

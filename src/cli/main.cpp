@@ -17,29 +17,25 @@
 #include "storage/h5file.h"
 
 int main(int argc, char** argv) {
-#ifdef UAMC_WITH_MPI
-  // The MPI build: every process is an MPI process (a singleton without mpirun).
-  uamc::MpiEnvironment mpi(argc, argv);
-#endif
+  // The processes of this command: in the MPI build every process is an MPI process (a
+  // singleton without mpirun); otherwise this process alone.
+  uamc::Cluster cluster(argc, argv);
   CLI::App app{"uamc: how robust is this aerial manipulator controller, and which gains make it better?"};
   app.set_version_flag("--version", std::string(uamc::kVersion) + " (" + uamc::kGitRevision + ")");
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "on errors, print the whole HDF5 error stack");
   app.fallthrough();  // --verbose after the subcommand too
-  const uamc::cli::Actions actions = uamc::cli::register_commands(app);
+  const uamc::cli::Actions actions = uamc::cli::register_commands(app, cluster);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-#ifdef UAMC_WITH_MPI
   // Under mpirun only `run` and `tune` are distributed; any other command runs on rank 0
   // alone (the other ranks must not write files or print).
-  if (uamc::mpi_size() > 1 && uamc::mpi_rank() != 0 && !app.got_subcommand("run") && !app.got_subcommand("tune"))
-    return 0;
-#endif
+  if (!cluster.is_root() && !app.got_subcommand("run") && !app.got_subcommand("tune")) return 0;
   try {
     return uamc::cli::run_selected(actions);
   } catch (const uamc::SilentExit& e) {

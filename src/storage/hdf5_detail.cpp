@@ -8,13 +8,13 @@
 
 namespace uamc::storage::detail {
 
+// HDF5's automatic error printing is a per-thread setting of the library: asked of HDF5
+// each time (two cheap calls), so this layer keeps no state of its own.
 void init_thread() {
-  thread_local bool silenced = false;
-  if (!silenced) {
-    H5open();
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    silenced = true;
-  }
+  H5open();
+  H5E_auto2_t func = nullptr;
+  void* data = nullptr;
+  if (H5Eget_auto2(H5E_DEFAULT, &func, &data) < 0 || func != nullptr) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
 namespace {

@@ -66,8 +66,8 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
   if (!todo.empty() && !stop.load()) {
     if (opt.progress) std::fprintf(stderr, "tune: held-out %s gains: %zu trials to run\n", label.c_str(), todo.size());
     auto last_print = Clock::now();
-    run_trials_distributed(  // over every MPI rank (mpi_tune.h); run_trials without MPI
-        c, todo, threads, {},
+    execute(  // over every MPI rank under mpirun (mpi_tune.h: the payload), else run_trials
+        opt.executor, c, todo, threads, {},
         [&](TrialRecord&& r) {
           storage::TrialRow row;
           row.index = r.index;
@@ -84,7 +84,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
             last_print = Clock::now();
           }
         },
-        &stop, [&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains));
+        &stop, {[&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains)});
     flush();
   }
   if (t.n_done() != c.n_trials) return std::nullopt;

@@ -15,7 +15,8 @@
 
 namespace uamc::tune::detail {
 
-std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads) {
+std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads,
+                                const TrialExecutor& executor) {
   const auto n = static_cast<std::size_t>(c.n_trials);
   TrialSet ts;
   ts.outcome.assign(n, static_cast<std::int32_t>(Outcome::kNotRun));
@@ -26,14 +27,14 @@ std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const s
   std::atomic<bool>& stop = interrupt_flag();
   if (stop.load()) return std::nullopt;
   require_valid_gains(spec.free, gains, c.base, c.base_origins, spec.file);
-  run_trials_distributed(  // over every MPI rank (mpi_tune.h); run_trials without MPI
-      c, idx, threads, {},
+  execute(  // over every MPI rank under mpirun (mpi_tune.h: the payload), else run_trials
+      executor, c, idx, threads, {},
       [&](TrialRecord&& r) {
         ts.outcome[r.index] = static_cast<std::int32_t>(r.result.outcome.code);
         ts.metrics[r.index] = r.result.metrics.values;
         ++got;
       },
-      &stop, [&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains));
+      &stop, {[&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains)});
   if (got != n) return std::nullopt;
   return ts;
 }
@@ -174,7 +175,7 @@ const Evaluation* Search::evaluate(const std::vector<double>& x) {
     e.x = x;
     e.gains = spec_.gains_of(x);
     const auto t0 = Clock::now();
-    auto ts = run_set(spec_.campaign, spec_, e.gains, threads_);
+    auto ts = run_set(spec_.campaign, spec_, e.gains, threads_, opt_.executor);
     if (!ts) {
       sum_.interrupted = true;
       stop_all_ = true;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign/engine.h"
 #include "tune/compare.h"
 #include "tune/evaluation.h"
 #include "tune/tune_spec.h"
@@ -30,6 +31,10 @@ struct TuneOptions {
   /// Called after each evaluation is stored or reused (its sequence number). Tests use it to
   /// interrupt (set interrupt_flag()).
   std::function<void(std::int64_t)> on_evaluation;
+  /// How each candidate's trials, and the held-out trials, are run (empty: run_trials in this
+  /// process). Under mpirun the CLI passes Cluster::executor (campaign/mpi_runner.h), which
+  /// distributes them over every rank with the payload of tune/mpi_tune.h.
+  TrialExecutor executor;
 };
 
 /// One candidate evaluated on the evaluation trials.

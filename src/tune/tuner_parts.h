@@ -34,7 +34,8 @@ void create_layout(storage::H5File& f, const TuneSpec& spec, const std::string& 
 
 // ---- search.cpp
 /// Runs every trial of `c` with the gains; nullopt when interrupted.
-std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads);
+std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads,
+                                const TrialExecutor& executor);
 /// The search: fills sum.evaluations, best, ran, reused, start_results, stop_reason,
 /// interrupted; evaluations stored in the file (`stored`) are taken instead of simulated.
 void run_search(const TuneSpec& spec, const TuneOptions& opt, storage::AppendTable& table, std::vector<Evaluation> stored,

@@ -1,0 +1,470 @@
+// Reading a campaign file (campaign.h: load_campaign, load_campaign_from_text; format:
+// docs/CAMPAIGN.md): keys, distributions and their support, `set:` maps, controllers and the
+// time-series selection, every problem located in the campaign file, then the dry run that
+// builds every trial's scenario.
+#include "campaign/campaign.h"
+
+#include <cctype>
+#include <cmath>
+#include <functional>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "campaign/output_file.h"
+#include "campaign/support_check.h"
+#include "config/scenario_yaml.h"
+#include "config/yaml_reader.h"
+#include "sim/metrics.h"
+#include "sim/trace_sink.h"
+
+namespace uamc {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kTopKeys = {"name", "scenario", "trials", "seed", "design", "set", "dispersions", "timeseries", "controllers"};
+const std::vector<std::string> kControllerKeys = {"name", "set"};
+const std::vector<std::string> kDistKeys = {"path", "distribution", "relative", "value", "lo", "hi", "mean", "sd",
+                                            "values", "weights", "scale", "max_angle_deg"};
+const std::vector<std::string> kTsKeys = {"every_nth", "worst_k", "worst_metric", "period", "signals"};
+
+std::optional<Distribution> read_distribution(Reader& rd, const YAML::Node& n, const std::string& key) {
+  const YAML::Node dn = n["distribution"];
+  if (!dn) {
+    rd.problem(n, key + ".distribution", "missing; expected one of constant, uniform, normal, truncated_normal, log_uniform, choice");
+    return std::nullopt;
+  }
+  const auto name = rd.string(dn, key + ".distribution");
+  if (!name) return std::nullopt;
+  const auto kind = distribution_kind_from_string(*name);
+  if (!kind) {
+    rd.problem(dn, key + ".distribution", "expected one of constant, uniform, normal, truncated_normal, log_uniform, choice" +
+                                              std::string(n["path"] ? " (or inertia for a tensor)" : ""));
+    return std::nullopt;
+  }
+  Distribution d;
+  d.kind = *kind;
+  bool ok = true;
+  if (n["relative"]) {
+    if (auto b = rd.boolean(n["relative"], key + ".relative")) d.relative = *b;
+    else ok = false;
+  }
+  auto need = [&](const char* k, double& out) {
+    const YAML::Node v = n[k];
+    if (!v) {
+      rd.problem(n, key + "." + k, std::string("missing; required by distribution ") + *name);
+      ok = false;
+      return;
+    }
+    if (auto x = rd.number(v, key + "." + k)) out = *x;
+    else ok = false;
+  };
+  auto forbid_others = [&](std::initializer_list<const char*> used) {
+    for (const char* k : {"value", "lo", "hi", "mean", "sd", "values", "weights"}) {
+      if (!n[k]) continue;
+      bool allowed = false;
+      for (const char* u : used) allowed |= std::string(u) == k;
+      if (!allowed) {
+        rd.problem(n[k], key + "." + k, std::string("not a parameter of distribution ") + *name);
+        ok = false;
+      }
+    }
+  };
+  switch (d.kind) {
+    case DistributionKind::kConstant: need("value", d.value); forbid_others({"value"}); break;
+    case DistributionKind::kUniform:
+    case DistributionKind::kLogUniform: need("lo", d.lo); need("hi", d.hi); forbid_others({"lo", "hi"}); break;
+    case DistributionKind::kNormal: need("mean", d.mean); need("sd", d.sd); forbid_others({"mean", "sd"}); break;
+    case DistributionKind::kTruncatedNormal:
+      need("mean", d.mean); need("sd", d.sd); need("lo", d.lo); need("hi", d.hi);
+      forbid_others({"mean", "sd", "lo", "hi"});
+      break;
+    case DistributionKind::kChoice: {
+      forbid_others({"values", "weights"});
+      auto list = [&](const char* k, std::vector<double>& out, bool required) {
+        const YAML::Node v = n[k];
+        if (!v) {
+          if (required) {
+            rd.problem(n, key + "." + k, "missing; expected a list of numbers");
+            ok = false;
+          }
+          return;
+        }
+        if (!v.IsSequence() || v.size() == 0) {
+          rd.problem(v, key + "." + k, "expected a non-empty list of numbers");
+          ok = false;
+          return;
+        }
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          if (auto x = rd.number(v[i], key + "." + k + "[" + std::to_string(i) + "]")) out.push_back(*x);
+          else ok = false;
+        }
+      };
+      list("values", d.values, true);
+      list("weights", d.weights, false);
+      if (ok && !d.weights.empty() && d.weights.size() != d.values.size()) {
+        rd.problem(n["weights"], key + ".weights", "expected as many weights as values (" + std::to_string(d.values.size()) + ")");
+        ok = false;
+      }
+      break;
+    }
+  }
+  if (!ok) return std::nullopt;
+  if (auto p = validate_distribution(d)) {
+    const YAML::Node at = n[p->field] ? n[p->field] : n;
+    rd.problem(at, key + "." + p->field, p->message);
+    return std::nullopt;
+  }
+  return d;
+}
+
+std::vector<std::string> component_paths(const std::string& path) {
+  std::vector<std::string> out;
+  for (const auto& p : numeric_paths())
+    if (p.size() > path.size() && p.compare(0, path.size(), path) == 0 && p[path.size()] == '[') out.push_back(p);
+  return out;
+}
+
+bool is_matrix_path(const std::string& path) {
+  for (const auto& p : matrix_paths())
+    if (p == path) return true;
+  return false;
+}
+
+/// Applies a `set:` map to a scenario: each value read exactly as the scenario file would
+/// read it for that key (set_value), its origin recorded for validation. Appends (path, value
+/// text) to `applied` when given. `allowed` filters the paths (a problem text, or nullopt).
+void apply_set_map(Reader& rd, const YAML::Node& set, const std::string& key, Scenario& s, schema::Origins& origins,
+                   std::vector<std::pair<std::string, std::string>>* applied,
+                   const std::function<std::optional<std::string>(const std::string&)>& allowed = {}) {
+  if (!set.IsMap()) {
+    rd.problem(set, key, "expected a map of scenario paths to values, e.g. run.duration: 30");
+    return;
+  }
+  for (auto it = set.begin(); it != set.end(); ++it) {
+    if (!it->first.IsScalar()) {
+      rd.problem(it->first, key, "expected a scenario path such as run.duration");
+      continue;
+    }
+    const std::string path = it->first.Scalar();
+    const std::string k = key + "." + path;
+    std::string why;
+    if (!schema::resolve(path, false, &why)) {
+      rd.problems.push_back({rd.at(it->first), k, path, why});
+      continue;
+    }
+    if (allowed)
+      if (auto bad = allowed(path)) {
+        rd.problems.push_back({rd.at(it->first), k, path, *bad});
+        continue;
+      }
+    const std::size_t before = rd.problems.size();
+    for (auto p : set_value(s, path, it->second, rd.at(it->second), origins)) {
+      p.key = key + "." + p.key;
+      rd.problems.push_back(std::move(p));
+    }
+    if (applied && rd.problems.size() == before)
+      applied->emplace_back(path, it->second.IsScalar() ? it->second.Scalar() : YAML::Dump(it->second));
+  }
+}
+
+bool valid_controller_name(const std::string& n) {
+  if (n.empty()) return false;
+  for (char ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') return false;
+  return true;
+}
+
+}  // namespace
+
+Campaign load_campaign_from_text(const std::string& campaign_text, const std::string& campaign_file,
+                                 const std::string& scenario_text, const std::string& scenario_file,
+                                 const CampaignOverrides& ov, bool dry_run) {
+  Campaign c;
+  c.file = campaign_file;
+  c.source = campaign_text;
+  c.scenario_file = scenario_file;
+  c.scenario_source = scenario_text;
+  Reader rd{campaign_file, {}};
+  const YAML::Node root = load_yaml_text(campaign_text, campaign_file);
+  if (!root.IsMap()) throw InputError(InputProblem{rd.at(root), "", "", "expected a campaign (a YAML map with keys scenario, trials, seed, dispersions, ...)"});
+  rd.check_keys(root, "", kTopKeys);
+
+  c.name = root["name"] ? rd.string(root["name"], "name").value_or("") : fs::path(campaign_file).stem().string();
+  c.n_trials = 100;
+  if (root["trials"])
+    if (auto v = rd.integer(root["trials"], "trials", 1, kMaxTrials)) c.n_trials = *v;
+  if (ov.trials) c.n_trials = *ov.trials;
+  if (root["seed"])
+    if (auto v = rd.integer(root["seed"], "seed", 0)) c.seed = static_cast<std::uint64_t>(*v);
+  if (ov.seed) c.seed = *ov.seed;
+  if (root["design"]) {
+    const auto s = rd.string(root["design"], "design").value_or("");
+    if (s == "random") c.design = CampaignDesign::kRandom;
+    else if (s == "latin_hypercube") c.design = CampaignDesign::kLatinHypercube;
+    else if (s == "sobol") c.design = CampaignDesign::kSobol;
+    else if (s == "saltelli") c.design = CampaignDesign::kSaltelli;
+    else rd.problem(root["design"], "design", "expected one of random, latin_hypercube, sobol, saltelli");
+  }
+
+  // Base scenario and the fixed overrides of `set` (each value read as the scenario file
+  // would read it for that key), validated once; a problem names where its value came from.
+  const YAML::Node base_root = load_yaml_text(scenario_text, scenario_file);
+  ScenarioReading base = read_scenario(base_root, scenario_file);
+  if (base_root.IsDefined() && !base_root.IsNull() && !base_root.IsMap()) throw InputError(base.problems);
+  if (const YAML::Node set = root["set"]) apply_set_map(rd, set, "set", base.scenario, base.origins, nullptr);
+  if (!rd.problems.empty()) throw InputError(rd.problems);
+  c.base = validated(std::move(base), &c.base_origins);
+
+  // Dispersions.
+  std::set<std::string> seen;
+  if (const YAML::Node ds = root["dispersions"]) {
+    if (!ds.IsSequence()) rd.problem(ds, "dispersions", "expected a list of dispersions (- path: ..., distribution: ...)");
+    else
+      for (std::size_t i = 0; i < ds.size(); ++i) {
+        const YAML::Node n = ds[i];
+        const std::string key = "dispersions[" + std::to_string(i) + "]";
+        if (!n.IsMap()) {
+          rd.problem(n, key, "expected a map with path and distribution");
+          continue;
+        }
+        rd.check_keys(n, key, kDistKeys);
+        if (!n["path"]) {
+          rd.problem(n, key + ".path", "missing; expected a scenario path such as vehicle.mass");
+          continue;
+        }
+        const std::string path = rd.string(n["path"], key + ".path").value_or("");
+        const bool inertia = n["distribution"] && n["distribution"].IsScalar() && n["distribution"].Scalar() == "inertia";
+        Dispersion d;
+        d.where = rd.at(n);
+        d.key = key;
+        if (inertia) {
+          if (!is_matrix_path(path)) {
+            rd.problem(n["path"], key + ".path", "distribution inertia needs a tensor path; tensor paths:" + [] {
+              std::string s;
+              for (const auto& p : matrix_paths()) s += " " + p;
+              return s;
+            }());
+            continue;
+          }
+          for (const char* k : {"value", "lo", "hi", "mean", "sd", "values", "weights", "relative"})
+            if (n[k]) rd.problem(n[k], key + "." + k, "not a parameter of distribution inertia (use scale: {...} and max_angle_deg)");
+          d.kind = DispersionKind::kInertia;
+          d.path = path;
+          if (const YAML::Node s = n["scale"]) {
+            if (!s.IsMap()) rd.problem(s, key + ".scale", "expected a distribution map for the principal-moment scale, e.g. {distribution: uniform, lo: -0.4, hi: 0.4}");
+            else {
+              rd.check_keys(s, key + ".scale", {"distribution", "relative", "value", "lo", "hi", "mean", "sd", "values", "weights"});
+              if (auto dist = read_distribution(rd, s, key + ".scale")) {
+                d.inertia.scale = *dist;
+                d.inertia.scale.relative = true;  // always relative: J_i = J_i0 (1 + x)
+              }
+            }
+          }
+          if (n["max_angle_deg"])
+            if (auto a = rd.number(n["max_angle_deg"], key + ".max_angle_deg", " (degrees, 0 to 180)")) {
+              if (*a < 0 || *a > 180) rd.problem(n["max_angle_deg"], key + ".max_angle_deg", "expected an angle in [0, 180] degrees");
+              d.inertia.max_angle = *a * kPi / 180.0;
+            }
+          if (auto p = validate_inertia_dispersion(d.inertia, *get_matrix(c.base, path)))
+            rd.problem(n, key + "." + p->field, p->message);
+          if (!seen.insert(path).second) rd.problem(n["path"], key + ".path", "dispersed twice");
+          c.dispersions.push_back(d);
+          continue;
+        }
+        if (is_matrix_path(path)) {
+          rd.problem(n["path"], key + ".path",
+                     "is a tensor: use distribution: inertia (principal moments and rotation, always physical), or address one entry as " + path + "[i][j]");
+          continue;
+        }
+        std::vector<std::string> targets;
+        if (auto bad = check_path(path)) {
+          targets = component_paths(path);
+          if (targets.empty()) {
+            rd.problem(n["path"], key + ".path", *bad);
+            continue;
+          }
+        } else {
+          targets = {path};
+        }
+        const auto dist = read_distribution(rd, n, key);
+        if (!dist) continue;
+        for (const auto& t : targets) {
+          if (!seen.insert(t).second) {
+            rd.problem(n["path"], key + ".path", "parameter " + t + " is dispersed twice");
+            continue;
+          }
+          Dispersion e = d;
+          e.path = t;
+          e.dist = *dist;
+          c.dispersions.push_back(e);
+        }
+      }
+  }
+  std::uint32_t dim = 0;
+  for (auto& d : c.dispersions) {
+    d.first_dim = dim;
+    dim += d.n_dims();
+  }
+  c.n_dims = dim;
+  if (c.design == CampaignDesign::kSaltelli) {
+    c.n_base = c.n_trials;
+    const std::int64_t per_base = static_cast<std::int64_t>(c.n_dims) + 2;
+    if (c.n_base > kMaxTrials / per_base) {
+      rd.problem(root["trials"] ? root["trials"] : root, "trials",
+                 "expected at most " + std::to_string(kMaxTrials / per_base) + " base samples: saltelli runs N (k + 2) = N * " +
+                     std::to_string(per_base) + " trials, at most " + std::to_string(kMaxTrials));
+      c.n_base = 1;
+    }
+    c.n_trials = c.n_base * per_base;
+    if (c.n_dims == 0) rd.problem(root["design"], "design", "saltelli needs at least one dispersion");
+  }
+
+  // Controllers: named overrides of controller.* and joints.*, none of a dispersed path.
+  if (const YAML::Node cs = root["controllers"]) {
+    if (!cs.IsSequence() || cs.size() == 0)
+      rd.problem(cs, "controllers", "expected a non-empty list of controllers, e.g. - {name: adaptive, set: {controller.k4: 12}}");
+    else
+      for (std::size_t i = 0; i < cs.size(); ++i) {
+        const YAML::Node n = cs[i];
+        const std::string key = "controllers[" + std::to_string(i) + "]";
+        if (!n.IsMap()) {
+          rd.problem(n, key, "expected a map with name and set");
+          continue;
+        }
+        rd.check_keys(n, key, kControllerKeys);
+        ControllerEntry e;
+        e.where = rd.at(n);
+        if (!n["name"]) {
+          rd.problem(n, key + ".name", "missing; expected a controller name (letters, digits, _ and -)");
+          continue;
+        }
+        e.name = rd.string(n["name"], key + ".name").value_or("");
+        if (!valid_controller_name(e.name)) rd.problem(n["name"], key + ".name", "expected a name of letters, digits, _ and - only");
+        else if (c.controller_index(e.name) >= 0) rd.problem(n["name"], key + ".name", "controller named twice");
+        e.base = c.base;
+        e.origins = c.base_origins;
+        if (const YAML::Node set = n["set"]) {
+          const auto allowed = [&](const std::string& path) -> std::optional<std::string> {
+            if (path.rfind("controller.", 0) != 0 && path.rfind("joints.", 0) != 0)
+              return "a controller sets controller.* and joints.* paths only (the trials are common to all controllers)";
+            for (const auto& d : c.dispersions)
+              if (d.path == path) return "dispersed by " + d.key + ": every controller flies the same drawn value";
+            return std::nullopt;
+          };
+          apply_set_map(rd, set, key + ".set", e.base, e.origins, &e.set, allowed);
+        }
+        c.controllers.push_back(std::move(e));
+      }
+    if (rd.problems.empty())
+      for (auto& e : c.controllers)
+        for (auto p : schema::validate(e.base, e.origins)) rd.problems.push_back(std::move(p));
+  }
+
+  // Time series selection.
+  if (const YAML::Node ts = root["timeseries"]) {
+    if (!ts.IsMap()) rd.problem(ts, "timeseries", "expected a map with every_nth, worst_k, worst_metric, period, signals");
+    else {
+      rd.check_keys(ts, "timeseries", kTsKeys);
+      if (ts["every_nth"])
+        if (auto v = rd.integer(ts["every_nth"], "timeseries.every_nth", 0)) c.timeseries.every_nth = *v;
+      if (ts["worst_k"])
+        if (auto v = rd.integer(ts["worst_k"], "timeseries.worst_k", 0)) c.timeseries.worst_k = *v;
+      if (ts["worst_metric"]) {
+        const auto m = rd.string(ts["worst_metric"], "timeseries.worst_metric").value_or("");
+        if (metric_index(m) < 0) {
+          std::vector<std::string> names;
+          for (const auto& md : kMetricDefs) names.push_back(md.name);
+          const std::string s = closest_match(m, names);
+          rd.problem(ts["worst_metric"], "timeseries.worst_metric", "expected a metric name" + (s.empty() ? std::string() : "; did you mean '" + s + "'?"));
+        } else c.timeseries.worst_metric = m;
+      }
+      if (ts["period"])
+        if (auto v = rd.number(ts["period"], "timeseries.period", " (s)")) {
+          if (!(*v > 0) || !std::isfinite(*v)) rd.problem(ts["period"], "timeseries.period", "expected a positive time step in s");
+          else c.timeseries.period = *v;
+        }
+      if (const YAML::Node sg = ts["signals"]) {
+        if (!sg.IsSequence()) rd.problem(sg, "timeseries.signals", "expected a list of trace signal names");
+        else {
+          c.timeseries.signals.clear();
+          std::vector<std::string> names;
+          for (const auto& s : trace_signals(c.base.controller)) names.push_back(s.name);
+          for (std::size_t i = 0; i < sg.size(); ++i) {
+            const auto s = rd.string(sg[i], "timeseries.signals").value_or("");
+            if (std::find(names.begin(), names.end(), s) == names.end()) {
+              const std::string m = closest_match(s, names);
+              rd.problem(sg[i], "timeseries.signals[" + std::to_string(i) + "]",
+                         "expected a trace signal name (docs/FORMAT.md)" + (m.empty() ? std::string() : "; did you mean '" + m + "'?"));
+            } else if (s != "t") c.timeseries.signals.push_back(s);
+          }
+        }
+      }
+      if (c.timeseries.period < c.base.physics.dt)
+        rd.problem(ts["period"] ? ts["period"] : ts, "timeseries.period", "expected at least the physics step " + format_double(c.base.physics.dt) + " s");
+    }
+  }
+  if (!rd.problems.empty()) throw InputError(rd.problems);
+  if (auto bad = c.design == CampaignDesign::kSaltelli
+                     ? validate_saltelli({DesignKind::kSobol, c.seed, static_cast<std::uint64_t>(c.n_base), c.n_dims, {}})
+                     : validate_design({DesignKind::kRandom, c.seed, static_cast<std::uint64_t>(c.n_trials), c.n_dims}))
+    throw InputError(InputProblem{rd.at(root), "design", design_name(c.design), *bad});
+
+  // The dispersions against the scenario's constraints, analytically and at the corners of
+  // their ranges (support_check.h): independent of the number of trials.
+  if (auto ps = check_dispersion_support(c); !ps.empty()) throw InputError(ps);
+  // A bounded dry run of the first trials as well, for the two rules the corners do not
+  // decide (support_check.h). A problem names the dispersion entry, the trial and the value.
+  if (dry_run) {
+    constexpr std::int64_t kDryRunTrials = 256;
+    TrialFactory f(c);
+    std::vector<InputProblem> problems;
+    for (std::int64_t j = 0; j < std::min(c.n_jobs(), kDryRunTrials * c.n_controllers()) && problems.size() < 5; ++j) {
+      const std::int64_t i = c.job_trial(j);
+      try {
+        (void)f.make(i, nullptr, c.job_controller(j));
+      } catch (const InputError& e) {
+        for (const auto& p : e.problems()) {
+          const Dispersion* by = nullptr;
+          for (const auto& d : c.dispersions)
+            if (p.key.rfind(d.path.substr(0, d.path.find('[')), 0) == 0) by = &d;
+          InputProblem q;
+          q.where = by ? by->where : rd.at(root);
+          q.key = by ? by->key + " (" + p.key + ")" : p.key;
+          q.value = p.value;
+          q.expected = "trial " + std::to_string(i) +
+                       (c.controllers.empty() ? std::string() : " of controller " + c.controllers[c.job_controller(j)].name) + " draws a value the scenario rejects: " + p.expected +
+                       "; narrow or truncate the distribution";
+          problems.push_back(q);
+        }
+      }
+    }
+    if (!problems.empty()) throw InputError(problems);
+  }
+  return c;
+}
+
+Campaign load_campaign(const std::string& path, const CampaignOverrides& ov) {
+  const std::string text = read_input_file(path);
+  // The scenario path is relative to the campaign file's folder.
+  const YAML::Node root = load_yaml_text(text, path);
+  if (!root.IsMap() || !root["scenario"] || !root["scenario"].IsScalar()) {
+    throw InputError(InputProblem{node_location(path, root), "scenario", "",
+                                  "missing; expected the path of the base scenario file (relative to the campaign file)"});
+  }
+  const YAML::Node sn = root["scenario"];
+  const fs::path sp = fs::path(path).parent_path() / sn.Scalar();
+  std::string scenario_text;
+  try {
+    scenario_text = read_input_file(sp.string());
+  } catch (const InputError& e) {
+    throw InputError(InputProblem{node_location(path, sn), "scenario", sn.Scalar(),
+                                  "cannot read the scenario file " + sp.string() + ": " + e.problems().front().expected});
+  }
+  return load_campaign_from_text(text, path, scenario_text, sp.lexically_normal().string(), ov);
+}
+
+}  // namespace uamc
