@@ -28,7 +28,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from uamc_io import UamcFileError, load_campaign  # noqa: E402
+from uamc_io import DamagedFileError, UamcFileError, load_campaign  # noqa: E402
 
 
 def fit_logistic(x: np.ndarray, y: np.ndarray, iters: int = 100):
@@ -149,7 +149,7 @@ def main(argv=None) -> int:
         c = load_campaign(a.results)
     except UamcFileError as e:
         print(f"error: {e}", file=sys.stderr)
-        return 2
+        return 1 if isinstance(e, DamagedFileError) else 2
     t = c.trials
     if a.factor not in t.params:
         print(f"error: {a.results}: no parameter column '{a.factor}'; the file has: "

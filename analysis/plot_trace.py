@@ -29,7 +29,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import plotstyle as ps  # noqa: E402  (sets the Agg backend)
 from plotstyle import plt  # noqa: E402
-from uamc_io import UamcFileError, load_trace, scenario_facts  # noqa: E402
+from uamc_io import DamagedFileError, UamcFileError, load_trace, scenario_facts  # noqa: E402
 
 AX = ("x", "y", "z")
 
@@ -364,7 +364,7 @@ def main(argv=None) -> int:
         files = plot_trace(args.trace, args.out, args.t_max, args.dpi)
     except UamcFileError as exc:
         print(f"plot_trace.py: error: {exc}", file=sys.stderr)
-        return 2
+        return 1 if isinstance(exc, DamagedFileError) else 2
     for f in files:
         print(f)
     return 0

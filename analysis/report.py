@@ -30,7 +30,7 @@ import controllers  # noqa: E402
 from report_campaign import CampaignReport  # noqa: E402
 from report_page import Report, clean, fmt, ordered_metrics  # noqa: E402,F401 (re-exported)
 from report_tune import TuneReport  # noqa: E402
-from uamc_io import UamcFileError, file_kind  # noqa: E402
+from uamc_io import DamagedFileError, UamcFileError, file_kind  # noqa: E402
 
 DEFAULT_KEY_METRICS = ("rms_pos_err", "max_pos_err", "rms_yaw_err", "settling_time",
                        "max_tilt")
@@ -118,7 +118,7 @@ def main(argv=None) -> int:
         rep = build_report(args)
     except UamcFileError as exc:
         print(f"report.py: error: {exc}", file=sys.stderr)
-        return 2
+        return 1 if isinstance(exc, DamagedFileError) else 2
     print(os.path.join(args.out, "index.html"))
     print(os.path.join(args.out, "summary.json"))
     print(f"built in {rep.summary.get('build_time_s', float('nan')):.1f} s "

@@ -10,6 +10,7 @@
 #include "campaign/output_file.h"
 #include "campaign/replay.h"
 #include "campaign/result_file.h"
+#include "storage/file_header.h"
 #include "storage/row_array.h"
 #include "storage/trial_table.h"
 
@@ -213,6 +214,7 @@ MergeSummary merge_shards(const MergeOptions& opt) {
     f.set_attr("/", "ranks", ranks);
     f.set_attr("/", "merged_shards", N);
     f.set_attr("/", "complete", std::int8_t{1});
+    storage::seal_root_attributes(f);
     f.flush();
     f.close();
   }

@@ -1,4 +1,5 @@
 #include "campaign/result_file.h"
+#include "storage/file_header.h"
 
 #include <algorithm>
 #include <cmath>
@@ -248,6 +249,7 @@ void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::st
       create_controller_tables(f, c, k, L);
     }
   }
+  storage::seal_root_attributes(f);  // creates attrs_crc32: later seals rewrite it in place
   f.flush();
 }
 
@@ -354,6 +356,7 @@ void walk(storage::H5File& f, const std::string& g, std::vector<std::string>& da
 
 void verify_result_file(storage::H5File& f) {
   std::vector<std::string> damage;
+  if (!storage::root_attributes_intact(f)) damage.push_back("the root attributes (attrs_crc32: seed, n_trials, complete, ...)");
   walk(f, "/", damage);
   if (damage.empty()) return;
   std::string list;

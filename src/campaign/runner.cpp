@@ -1,4 +1,5 @@
 #include "campaign/runner.h"
+#include "storage/file_header.h"
 
 #include <omp.h>
 #include <unistd.h>
@@ -186,6 +187,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   f.set_attr("/", "threads", static_cast<std::int64_t>(threads));
   f.set_attr("/", "ranks", static_cast<std::int64_t>(opt.ranks));
   f.set_attr("/", "complete", static_cast<std::int8_t>(sum.complete ? 1 : 0));
+  storage::seal_root_attributes(f);
   f.flush();
   f.close();
   // Destroy the objects holding the file before renaming it.

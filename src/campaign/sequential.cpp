@@ -1,4 +1,5 @@
 #include "campaign/sequential.h"
+#include "storage/file_header.h"
 
 #include <chrono>
 #include <cmath>
@@ -30,6 +31,7 @@ void write_rule_attrs(storage::H5File& f, const StoppingRule& rule, std::int64_t
   f.set_attr("/", "until_check_every", rule.check_every);
   f.set_attr("/", "until_min_trials", first_check(rule));
   f.set_attr("/", "until_max_trials", max_trials);
+  storage::seal_root_attributes(f);
 }
 
 /// Refuses to resume an in-progress file written under another stopping rule.
@@ -97,6 +99,7 @@ bool write_prefix_file(const Campaign& c, const RunOptions& opt, const std::stri
     f.set_attr("/", "until_met", std::int8_t{1});
     f.set_attr("/", "until_values", lines);
     f.set_attr("/", "complete", std::int8_t{1});
+    storage::seal_root_attributes(f);
     f.flush();
     f.close();
     sum.wall_time += own;
@@ -219,6 +222,7 @@ SequentialSummary run_campaign_until(const Campaign& c, const RunOptions& opt, c
       f.set_attr("/", "until_stopped_at", n);
       f.set_attr("/", "until_met", static_cast<std::int8_t>(met));
       f.set_attr("/", "until_values", s.lines);
+      storage::seal_root_attributes(f);
       s.met = met;
       s.stopped_at = n;
       s.run.total = n;

@@ -113,10 +113,11 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   CLI::App* c = app.add_subcommand("run", "Run a Monte Carlo campaign and write its result file (HDF5)");
   c->add_option("campaign", o->campaign, "campaign file (YAML)")->required();
   c->add_option("-o,--output", o->out, "result file to write (HDF5)")->required();
-  c->add_option("--trials", o->trials, "number of trials (overrides the file)");
-  c->add_option("--seed", o->seed, "campaign seed, 0 to 2^64-1 (overrides the file)");
-  c->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
-  c->add_option("--shard", o->shard, "run shard I of N (trials with index % N == I), e.g. 0/4");
+  // Whether an option was given, not whether its text is empty: `--seed ''` is refused.
+  const CLI::Option* trials_opt = c->add_option("--trials", o->trials, "number of trials (overrides the file)");
+  const CLI::Option* seed_opt = c->add_option("--seed", o->seed, "campaign seed, 0 to 2^64-1 (overrides the file)");
+  const CLI::Option* threads_opt = c->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
+  const CLI::Option* shard_opt = c->add_option("--shard", o->shard, "run shard I of N (trials with index % N == I), e.g. 0/4");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "complete an interrupted run: run only the missing trials");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
@@ -125,7 +126,7 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
                 "all must hold); --trials is then the maximum");
   c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints (default 100)")->check(CLI::PositiveNumber);
   c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint (default: --check-every)")->check(CLI::PositiveNumber);
-  actions[c] = [o, &cluster]() {
+  actions[c] = [o, &cluster, trials_opt, seed_opt, threads_opt, shard_opt]() {
     cluster.refuse_unconnected_launch();
     if (o->until.empty() && (o->min_trials > 0 || o->check_every != 100))
       throw InputError(InputProblem{{"--check-every", 0, 0}, "", "", "--check-every and --min-trials need --until"});
@@ -138,14 +139,14 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     std::exception_ptr err;
     try {
       CampaignOverrides ov;
-      if (!o->trials.empty()) ov.trials = option_integer("--trials", o->trials, 1, kMaxTrials);
-      if (!o->seed.empty()) {
+      if (trials_opt->count() > 0) ov.trials = option_integer("--trials", o->trials, 1, kMaxTrials);
+      if (seed_opt->count() > 0) {
         std::string why;
         ov.seed = config::parse_unsigned(o->seed, &why);
         if (!ov.seed) throw InputError(InputProblem{{"--seed", 0, 0}, "", o->seed, why});
       }
-      if (!o->shard.empty()) (void)parse_shard(o->shard);
-      if (!o->threads.empty()) (void)option_integer("--threads", o->threads, 0, kMaxThreads);
+      if (shard_opt->count() > 0) (void)parse_shard(o->shard);
+      if (threads_opt->count() > 0) (void)option_integer("--threads", o->threads, 0, kMaxThreads);
       check_output_path(o->out, {o->campaign});
       loaded.emplace(load_campaign(o->campaign, ov));
       check_output_path(o->out, {o->campaign, loaded->scenario_file});

@@ -140,6 +140,7 @@ void create_layout(storage::H5File& f, const TuneSpec& spec, const std::string& 
   f.set_attr("/", "n_evaluations", std::int64_t{0});
   f.set_attr("/", "best_evaluation", std::int64_t{-1});
   f.set_attr("/", "complete", std::int8_t{0});
+  storage::seal_root_attributes(f);  // creates attrs_crc32: later seals rewrite it in place
   f.write_string("/tune_source", spec.source, {"1", "the tuning file as given", "", ""});
   f.write_string("/tune_file", spec.file, {"1", "path of the tuning file as given", "", ""});
   f.write_string("/tune_resolved", resolved, {"1", "the resolved tuning (all defaults, both campaigns resolved)", "", ""});

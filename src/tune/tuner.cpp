@@ -1,4 +1,5 @@
 #include "tune/tuner.h"
+#include "storage/file_header.h"
 
 #include <omp.h>
 
@@ -62,6 +63,7 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   f.set_attr("/", "n_evaluations", static_cast<std::int64_t>(sum.evaluations.size()));
   f.set_attr("/", "best_evaluation", sum.best);
   f.set_attr("/", "stop_reason", sum.stop_reason);
+  storage::seal_root_attributes(f);
   f.flush();
 
   bool complete = !sum.interrupted && sum.best >= 0;
@@ -81,6 +83,7 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
     f.set_attr("/", "best_gains", sum.evaluations[sum.best].gains);
     f.set_attr("/", "start_gains", sum.evaluations.front().gains);
   }
+  storage::seal_root_attributes(f);
   f.flush();
   { storage::AppendTable drop = std::move(table); }
   f.close();

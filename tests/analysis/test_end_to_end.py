@@ -100,3 +100,65 @@ def test_plot_trace_on_a_real_replayed_trial(campaign):
     assert "b_position_error.png" in pngs and "c_df_a.png" in pngs
     for p in out.glob("*.png"):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_python_readers_refuse_a_file_changed_after_uamc_wrote_it(campaign, tmp_path):
+    """The readers check the checksums as uamc does, so a script run directly on a damaged
+    file (not through `uamc report`, which checks first) refuses it, naming what changed."""
+    import shutil
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    import uamc_io
+
+    _, a, _ = campaign
+    assert uamc_io.damaged_records(h5py.File(a, "r")) == []  # intact: nothing named
+    uamc_io.load_campaign(str(a))
+
+    def damaged(edit):
+        p = tmp_path / f"d{len(list(tmp_path.iterdir()))}.h5"
+        shutil.copy(a, p)
+        with h5py.File(p, "r+") as f:
+            edit(f)
+        with pytest.raises(uamc_io.DamagedFileError) as e:
+            uamc_io.load_campaign(str(p))
+        return str(e.value), p
+
+    def metric(f):
+        d = f["trials/metrics/rms_pos_err"]
+        v = d[()]
+        v[3] += 1e-9
+        d[...] = v
+    msg, _ = damaged(metric)
+    assert "trial 3 of /trials" in msg
+
+    def outcome(f):
+        d = f["trials/outcome"]
+        v = d[()]
+        v[7] = 1 - v[7] if v[7] in (0, 1) else 0
+        d[...] = v
+    msg, _ = damaged(outcome)
+    assert "trial 7 of /trials" in msg
+
+    def series(f):
+        ti = f["timeseries/trial_index"][()]
+        d = f["timeseries/pos_err"]
+        v = d[()]
+        v[0, 1] += 1.0
+        d[...] = v
+        series.trial = int(ti[0])
+    msg, p = damaged(series)
+    assert f"the time series of trial {series.trial} in /timeseries" in msg
+
+    def text(f):
+        d = f["campaign_source"]
+        d[()] = d[()].replace(b"trials: 24", b"trials: 25")
+    msg, p = damaged(text)
+    assert "the stored text /campaign_source" in msg
+
+    def seed(f):
+        f.attrs["seed"] = np.int64(int(f.attrs["seed"]) + 1)
+    msg, _ = damaged(seed)
+    assert "the root attributes" in msg
+    # The scripts exit 1 for a damaged file, as uamc does (2 stays for bad input).
+    r = subprocess.run([PY, os.path.join(ROOT, "analysis", "margin.py"), str(p), "--factor", "vehicle.mass", "-o",
+                        str(tmp_path / "m")], capture_output=True, text=True)
+    assert r.returncode == 1 and "damaged records" in r.stderr

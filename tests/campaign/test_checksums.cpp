@@ -164,6 +164,31 @@ TEST_CASE("a byte changed in the stored campaign or scenario text is found and n
                    "the stored text /campaign_source");
 }
 
+/// A copy of the partial file with the int64 root attribute `name` changed to `value` in
+/// place by HDF5 itself (as an edit with any HDF5 tool would: nothing else changes).
+std::string attr_changed_copy(const std::string& name, std::int64_t value) {
+  const std::string out = fs::path(partial_file()).parent_path() / ("attr_" + name + ".h5.part");
+  fs::copy_file(partial_file(), out, fs::copy_options::overwrite_existing);
+  const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  const hid_t a = H5Aopen(f, name.c_str(), H5P_DEFAULT);
+  REQUIRE(a >= 0);
+  std::int64_t before = 0;
+  REQUIRE(H5Aread(a, H5T_NATIVE_INT64, &before) >= 0);
+  REQUIRE(before != value);
+  REQUIRE(H5Awrite(a, H5T_NATIVE_INT64, &value) >= 0);
+  H5Aclose(a);
+  H5Fclose(f);
+  return out;
+}
+
+TEST_CASE("a changed end-of-run or seed attribute (complete, seed, n_trials) is found by the root attributes' checksum",
+          "[integrity][checksums]") {
+  require_detected(attr_changed_copy("complete", 1), "the root attributes");  // a partial file claiming to be complete
+  require_detected(attr_changed_copy("seed", 8), "the root attributes");
+  require_detected(attr_changed_copy("n_trials", 11), "the root attributes");
+}
+
 TEST_CASE("merge refuses a shard with a changed byte and names its damaged trial", "[integrity][checksums]") {
   const std::string d = temp_dir();
   const Campaign c = small();

@@ -172,6 +172,28 @@ printf '#!/bin/sh\nmkdir -p "$4"\nexit 3\n' > "$T/failing_python"; chmod +x "$T/
 expect 3 "a report that fails" -- "$UAMC" report "$T/ci.h5" -o "$T/failed_report" --python "$T/failing_python"
 no_file "$T/failed_report" "a failed report leaves no folder"
 
+# Command-line numbers are parsed strictly (issue 11): refused with a short message, nothing
+# run or written.
+short() { [ "$(wc -c < "$T/err.txt")" -lt 300 ] && echo "ok: short message" || { echo "FAIL: long message"; cat "$T/err.txt"; fail=1; }; }
+for bad in 18446744073709551616 -1 1.5 0x10 ''; do
+  expect 2 "--seed '$bad'" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/num.h5" --seed "$bad" -q
+  has "--seed"
+done
+for bad in 0/2/3 1x/2 2/2 -1/2 /2 0/ 0 ''; do
+  expect 2 "--shard '$bad'" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/num.h5" --shard "$bad" -q
+  has "--shard"
+done
+for bad in 1e15 0 -3 1.5 '' "$(printf '9%.0s' $(seq 300))"; do
+  expect 2 "--trials '${bad:0:20}'" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/num.h5" --trials "$bad" -q
+  has "--trials"
+  short
+done
+for bad in -0.01 nan .nan inf 1x; do
+  expect 2 "--log-period '$bad'" -- "$UAMC" sim "$SRC/campaigns/scenarios/nominal_figure8.yaml" -o "$T/num.h5" --log-period "$bad"
+  has "--log-period"
+done
+no_file "$T/num.h5" "no output for a refused number"
+
 expect 0 "--resume of a complete file" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/ci.h5" --trials 4 -q --resume
 grep -q "nothing to do" "$T/out.txt" && echo "ok: nothing to do" || { echo "FAIL: resume of a complete file"; cat "$T/out.txt"; fail=1; }
 
