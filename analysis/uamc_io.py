@@ -215,6 +215,29 @@ def _damaged_series_trials(f, g) -> List[int]:
     return bad
 
 
+def _damaged_append_rows(g) -> List[int]:
+    """Committed rows of an append table (a tuning's ``/evaluations``) whose ``crc`` (CRC-32
+    of each column's 8 little-endian bytes, in the order of the column names) does not match."""
+    rows = int(g.attrs["rows"])
+    cols = {}
+
+    def visit(name, obj):
+        if isinstance(obj, h5py.Dataset) and name != "crc":
+            cols[name] = obj
+    g.visititems(visit)
+    names = sorted(cols)
+    parts = [np.asarray(cols[n][:rows], dtype="<i8" if cols[n].dtype.kind in "iu" else "<f8") for n in names]
+    crc = np.asarray(g["crc"][:rows], dtype=np.int64)
+    bad = []
+    for r in range(rows):
+        c = 0
+        for a in parts:
+            c = zlib.crc32(a[r:r + 1].tobytes(), c)
+        if c != crc[r]:
+            bad.append(r)
+    return bad
+
+
 def _text_damaged(ds) -> bool:
     v = ds[()]
     if isinstance(v, str):
@@ -257,7 +280,7 @@ def _root_attributes_intact(f) -> bool:
 
 def damaged_records(f) -> List[str]:
     """What in an open uamc file fails its checksums: the sealed root attributes, trial rows,
-    time-series rows and stored texts, each named as ``uamc check`` names them; empty when
+    rows of append tables (a tuning's evaluations), time-series rows and stored texts, each named as ``uamc check`` names them; empty when
     intact. Files written
     before checksums existed (no ``crc`` column) have nothing to check."""
     damage: List[str] = []
@@ -272,6 +295,10 @@ def damaged_records(f) -> List[str]:
                     bad = _damaged_trial_rows(obj)
                     if bad:
                         damage.append(f"trial{'s' if len(bad) > 1 else ''} {_list_of(bad)} of {obj.name}")
+                elif "rows" in obj.attrs and "crc" in obj:
+                    bad = _damaged_append_rows(obj)
+                    if bad:
+                        damage.append(f"row{'s' if len(bad) > 1 else ''} {_list_of(bad)} of {obj.name}")
                 elif "row_crc" in obj:
                     bad = _damaged_series_trials(f, obj)
                     if bad:

@@ -1,4 +1,5 @@
 #include "campaign/result_file.h"
+#include "storage/append_table.h"
 #include "storage/file_header.h"
 
 #include <algorithm>
@@ -337,6 +338,9 @@ void walk(storage::H5File& f, const std::string& g, std::vector<std::string>& da
       if (is_table(f, p)) {
         const auto bad = storage::TrialTable::open(f, p).damaged_rows();
         if (!bad.empty()) damage.push_back("trial" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " of " + p);
+      } else if (f.has_attr(p, "rows") && f.has(p + "/crc")) {  // an AppendTable (a tuning's /evaluations)
+        const auto bad = storage::AppendTable::open(f, p).damaged_rows();
+        if (!bad.empty()) damage.push_back("row" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " of " + p);
       } else if (f.has(p + "/row_crc")) {
         check_series(f, p, damage);
       } else {

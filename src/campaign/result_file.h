@@ -88,10 +88,11 @@ struct DamagedFile : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Checks every checksum of a result file (campaign, paired or tuning): the CRC-32 of each
-/// trial row marked done (and that its status is 0 or 1), of each stored text, and of each
-/// time-series row of a done trial. Throws DamagedFile naming every damaged trial, series
-/// row and text. Called on resume, merge, check and report.
+/// Checks every checksum of a result file (campaign, paired or tuning): the sealed root
+/// attributes (attrs_crc32), the CRC-32 of each trial row marked done (and that its status
+/// is 0 or 1), of each committed row of an append table (a tuning's /evaluations), of each
+/// stored text, and of each time-series row of a done trial. Throws DamagedFile naming every damaged trial, series
+/// row and text. Called on resume (run and tune), merge, check and report.
 void verify_result_file(storage::H5File& f);
 
 /// Replays the worst_k trials of a complete, unsharded campaign file (the k worst by

@@ -1,5 +1,4 @@
 #include "campaign/runner.h"
-#include "storage/file_header.h"
 
 #include <omp.h>
 #include <unistd.h>
@@ -9,6 +8,7 @@
 #include <filesystem>
 
 #include "campaign/progress.h"
+#include "storage/file_header.h"
 #include "storage/trial_table.h"
 
 namespace uamc {

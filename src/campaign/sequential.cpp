@@ -1,5 +1,4 @@
 #include "campaign/sequential.h"
-#include "storage/file_header.h"
 
 #include <chrono>
 #include <cmath>
@@ -8,6 +7,7 @@
 
 #include "campaign/intervals.h"
 #include "campaign/output_file.h"
+#include "storage/file_header.h"
 #include "storage/row_array.h"
 #include "storage/trial_table.h"
 

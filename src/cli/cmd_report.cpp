@@ -47,7 +47,8 @@ void add_report(CLI::App& app, Actions& actions) {
     if (!std::filesystem::exists(script))
       throw InputError(InputProblem{{script, 0, 0}, "", "", "analysis/report.py not found; set UAMC_ANALYSIS_DIR to the analysis folder"});
     check_output_path(o->out, {o->file, o->compare}, "-o", /*folder=*/true);
-    // The report reads the file with h5py: check every record's checksum here first.
+    // Every record's checksum, checked before Python starts (analysis/uamc_io.py checks them
+    // too, for scripts run directly): the same message and exit code 1 as check and merge.
     for (const auto& file : {o->file, o->compare})
       if (!file.empty()) {
         storage::H5File f = storage::H5File::open_ro(file);

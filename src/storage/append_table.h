@@ -2,7 +2,8 @@
 // docs/FORMAT.md). Columns are named float64 or int64 1-D datasets under one group; a name
 // may contain '/' to place the column in a subgroup ("gains/k_p", "stats/failure_rate").
 // Each column is chunked (no filters) and extendible; every `append` extends all columns by
-// one row, writes the row, and flushes.
+// one row, writes the row and its CRC-32 (the table's own `crc` column, not one of its
+// columns(): a column may not be named crc), and flushes. damaged_rows() checks them.
 //
 // Crash tolerance (weaker than TrialTable's, because appending changes metadata): the
 // metadata cache of writable files never evicts between flushes (h5file.cpp), so a kill
@@ -59,6 +60,12 @@ class AppendTable {
   /// columns, each in column order. Flushes.
   void append(const std::vector<double>& float_values, const std::vector<std::int64_t>& int_values,
               Durability durability = Durability::process_crash);
+
+  /// Whether the table has its `crc` column (tables written before it existed do not).
+  bool has_checksums() const;
+  /// The committed rows whose CRC-32 (the `crc` column: each column's 8 bytes in the order of
+  /// the column names) does not match; empty without checksums.
+  std::vector<std::int64_t> damaged_rows() const;
 
   std::vector<double> read_float(const std::string& column) const;         // rows() values
   std::vector<std::int64_t> read_int(const std::string& column) const;     // rows() values

@@ -1,5 +1,4 @@
 #include "tune/tuner.h"
-#include "storage/file_header.h"
 
 #include <omp.h>
 
@@ -9,7 +8,9 @@
 
 #include "campaign/interrupt.h"
 #include "campaign/output_file.h"
+#include "campaign/result_file.h"
 #include "config/scenario_yaml.h"
+#include "storage/file_header.h"
 #include "tune/tuner_parts.h"
 
 namespace uamc::tune {
@@ -50,6 +51,7 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   else {
     const std::string fmt = f.has_attr("/", "format") ? f.get_attr_string("/", "format") : "";
     if (fmt != "uamc-tune") throw InputError(InputProblem{{path, 0, 0}, "format", fmt, "cannot resume: not a uamc-tune file"});
+    verify_result_file(f);  // evaluations, held-out trials, texts, root attributes: DamagedFile (exit 1)
     if (f.read_string("/tune_resolved") != resolved || f.read_string("/base_scenario") != emit_scenario(spec.campaign.base))
       throw InputError(InputProblem{{path, 0, 0}, "", "",
                                     "cannot resume: this file was written by a different tuning (its resolved tuning file, campaign or "

@@ -162,3 +162,32 @@ def test_python_readers_refuse_a_file_changed_after_uamc_wrote_it(campaign, tmp_
     r = subprocess.run([PY, os.path.join(ROOT, "analysis", "margin.py"), str(p), "--factor", "vehicle.mass", "-o",
                         str(tmp_path / "m")], capture_output=True, text=True)
     assert r.returncode == 1 and "damaged records" in r.stderr
+
+
+def test_a_tuning_file_with_a_changed_evaluation_is_refused_by_python_check_and_resume(tmp_path):
+    """The evaluations of a tuning file carry a CRC-32 per row (an AppendTable's crc column):
+    a changed objective is named by the Python readers and by uamc check, and a resume of the
+    damaged .part refuses it (exit 1) instead of continuing the search from a wrong value."""
+    import shutil
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    import uamc_io
+
+    tuning = os.path.join(ROOT, "tests", "campaign", "data", "mpi_tune.yaml")
+    good = tmp_path / "t.h5"
+    run(UAMC, "tune", tuning, "-o", str(good), "-q")
+    assert uamc_io.damaged_records(h5py.File(good, "r")) == []
+    uamc_io.load_tune(str(good))
+    part = tmp_path / "r.h5.part"
+    shutil.copy(good, part)
+    with h5py.File(part, "r+") as f:
+        d = f["evaluations/objective"]
+        v = d[()]
+        v[2] += 1e-9
+        d[...] = v
+    with pytest.raises(uamc_io.DamagedFileError) as e:
+        uamc_io.load_tune(str(part))
+    assert "row 2 of /evaluations" in str(e.value)
+    r = subprocess.run([UAMC, "check", str(part), "--require", "trials == 4"], capture_output=True, text=True)
+    assert r.returncode == 1 and "row 2 of /evaluations" in r.stderr
+    r = subprocess.run([UAMC, "tune", tuning, "-o", str(tmp_path / "r.h5"), "--resume", "-q"], capture_output=True, text=True)
+    assert r.returncode == 1 and "damaged records" in r.stderr and "row 2 of /evaluations" in r.stderr

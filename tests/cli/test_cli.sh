@@ -194,6 +194,20 @@ for bad in -0.01 nan .nan inf 1x; do
 done
 no_file "$T/num.h5" "no output for a refused number"
 
+# SIGINT and SIGTERM: exit 130 with the command that resumes, the completed trials in the .part.
+for sig in INT TERM; do
+  "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/sig$sig.h5" --trials 400 --threads 1 -q > /dev/null 2> "$T/err.txt" &
+  pid=$!
+  for _ in $(seq 1 200); do [ -e "$T/sig$sig.h5.part" ] && break; sleep 0.05; done
+  sleep 1
+  kill -$sig $pid
+  wait $pid
+  code=$?
+  [ "$code" = 130 ] && echo "ok: SIG$sig exits 130" || { echo "FAIL: SIG$sig exited $code"; cat "$T/err.txt"; fail=1; }
+  has "Resume with"
+  [ -e "$T/sig$sig.h5.part" ] && echo "ok: SIG$sig left the .part" || { echo "FAIL: no .part after SIG$sig"; fail=1; }
+done
+
 expect 0 "--resume of a complete file" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/ci.h5" --trials 4 -q --resume
 grep -q "nothing to do" "$T/out.txt" && echo "ok: nothing to do" || { echo "FAIL: resume of a complete file"; cat "$T/out.txt"; fail=1; }
 

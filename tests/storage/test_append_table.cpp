@@ -99,3 +99,51 @@ TEST_CASE("AppendTable counts rows by its shortest column and trims the others o
   REQUIRE(t.read_int("b") == std::vector<std::int64_t>{1, 3});
   REQUIRE(f.dims("/e/a") == Dims{2});
 }
+
+namespace {
+/// Sets element `row` of a float64 column of a closed file through HDF5 itself (as any
+/// HDF5 tool would edit it): the table's checksum is not updated.
+void edit_value(const std::string& path, const std::string& dataset, hsize_t row, double value) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  REQUIRE(d >= 0);
+  const hid_t fs = H5Dget_space(d);
+  const hsize_t one = 1;
+  REQUIRE(H5Sselect_hyperslab(fs, H5S_SELECT_SET, &row, nullptr, &one, nullptr) >= 0);
+  const hid_t ms = H5Screate_simple(1, &one, nullptr);
+  REQUIRE(H5Dwrite(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, &value) >= 0);
+  H5Sclose(ms);
+  H5Sclose(fs);
+  H5Dclose(d);
+  H5Fclose(f);
+}
+}  // namespace
+
+TEST_CASE("AppendTable rows carry a CRC-32: a value changed after writing is found and its row named", "[storage][append]") {
+  const std::string path = temp_file("append_crc");
+  {
+    H5File f = H5File::create(path, true);
+    AppendTable t = AppendTable::create(f, "/evaluations", evaluation_columns(), 4);
+    for (std::int64_t i = 0; i < 6; ++i) t.append(floats_of(i), {100 + i});
+    REQUIRE(t.has_checksums());
+    REQUIRE(t.damaged_rows().empty());
+  }
+  {  // the checksum column is the table's own: not among the discovered columns
+    H5File f = H5File::open_ro(path);
+    AppendTable t = AppendTable::open(f, "/evaluations");
+    REQUIRE(t.columns().size() == evaluation_columns().size());
+    check_rows(t, 6);
+    REQUIRE(t.damaged_rows().empty());
+  }
+  edit_value(path, "/evaluations/gains/k_d", 2, floats_of(2)[1] + 1e-12);
+  edit_value(path, "/evaluations/objective", 5, 0.0);
+  H5File f = H5File::open_ro(path);
+  const AppendTable t = AppendTable::open(f, "/evaluations", evaluation_columns());
+  REQUIRE(t.damaged_rows() == std::vector<std::int64_t>{2, 5});
+}
+
+TEST_CASE("AppendTable refuses a column named crc (its checksum column)", "[storage][append]") {
+  H5File f = H5File::create(temp_file("append_crc_name"), true);
+  REQUIRE_THROWS_AS(AppendTable::create(f, "/e", {{"crc", ColumnType::int64, {}}}), StorageError);
+}
