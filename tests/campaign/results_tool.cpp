@@ -4,7 +4,7 @@
 //       the differing datasets and exits 1;
 //   uamc_results_tool compare-tune A.h5 B.h5
 //       the same for two tuning files (every dataset of /evaluations and /heldout but the
-//       wall times, and the best evaluation);
+//       wall times and the evaluation rows' CRCs, which cover them, and the best evaluation);
 //   uamc_results_tool compare-controllers A.h5 B.h5
 //       the same for two paired campaign files: every dataset below /controllers (each
 //       controller's overrides, scenario and trial table), bit for bit;
@@ -34,7 +34,10 @@ int main(int argc, char** argv) {
       for (const char* g : {"/evaluations", "/heldout"})
         if (fa.has(g) || fb.has(g)) {
           if (!fa.has(g) || !fb.has(g)) d.push_back(g);
-          else uamc::testing::compare_tree(fa, fb, g, {"wall_time_s"}, d);
+          // /evaluations/crc: each evaluation row's CRC-32 covers its wall time too, so it
+          // differs with it (the held-out trial rows' CRCs have no wall time: compared)
+          else uamc::testing::compare_tree(fa, fb, g, std::string(g) == "/evaluations" ? std::vector<std::string>{"wall_time_s", "crc"}
+                                                                                     : std::vector<std::string>{"wall_time_s"}, d);
         }
       if (fa.get_attr_int64("/", "best_evaluation") != fb.get_attr_int64("/", "best_evaluation")) d.push_back("best_evaluation");
       for (const auto& x : d) std::printf("differs: %s\n", x.c_str());
