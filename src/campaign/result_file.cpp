@@ -1,4 +1,6 @@
 #include "campaign/result_file.h"
+#include "storage/append_table.h"
+#include "storage/file_header.h"
 
 #include <algorithm>
 #include <cmath>
@@ -244,6 +246,7 @@ void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::st
       create_controller_tables(f, c, k);
     }
   }
+  storage::seal_root_attributes(f);  // creates attrs_crc32: later seals rewrite it in place
   f.flush();
 }
 
@@ -280,8 +283,7 @@ bool replay_worst_k_of(storage::H5File& f, const Campaign& c, std::int64_t contr
     series.write(rows_for[c.job_trial(rec.index)], rec.series);
     ++written;
   };
-  if (executor) executor(c, jobs, threads, all, sink, cancel);
-  else run_trials(c, jobs, threads, all, sink, cancel);
+  execute(executor, c, jobs, threads, all, sink, cancel);
   if (written != order.size()) return false;
   for (std::size_t r = 0; r < order.size(); ++r) idx.data[base_row + r] = order[r];
   f.overwrite_array(sg + "/trial_index", idx.data);  // in place: nothing allocated
@@ -332,6 +334,9 @@ void walk(storage::H5File& f, const std::string& g, std::vector<std::string>& da
       if (is_table(f, p)) {
         const auto bad = storage::TrialTable::open(f, p).damaged_rows();
         if (!bad.empty()) damage.push_back("trial" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " of " + p);
+      } else if (f.has_attr(p, "rows") && f.has(p + "/crc")) {  // an AppendTable (a tuning's /evaluations)
+        const auto bad = storage::AppendTable::open(f, p).damaged_rows();
+        if (!bad.empty()) damage.push_back("row" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " of " + p);
       } else if (f.has(p + "/row_crc")) {
         check_series(f, p, damage);
       } else {
@@ -351,6 +356,7 @@ void walk(storage::H5File& f, const std::string& g, std::vector<std::string>& da
 
 void verify_result_file(storage::H5File& f) {
   std::vector<std::string> damage;
+  if (!storage::root_attributes_intact(f)) damage.push_back("the root attributes (attrs_crc32: seed, n_trials, complete, ...)");
   walk(f, "/", damage);
   if (damage.empty()) return;
   std::string list;

@@ -103,7 +103,7 @@ void add_sim(CLI::App& app, Actions& actions) {
   };
 }
 
-void add_run(CLI::App& app, Actions& actions) {
+void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
     std::string campaign, out, shard, trials, seed, threads;
     bool overwrite = false, resume = false, quiet = false;
@@ -114,10 +114,11 @@ void add_run(CLI::App& app, Actions& actions) {
   CLI::App* c = app.add_subcommand("run", "Run a Monte Carlo campaign and write its result file (HDF5)");
   c->add_option("campaign", o->campaign, "campaign file (YAML)")->required();
   c->add_option("-o,--output", o->out, "result file to write (HDF5)")->required();
-  c->add_option("--trials", o->trials, "number of trials (overrides the file)");
-  c->add_option("--seed", o->seed, "campaign seed, 0 to 2^64-1 (overrides the file)");
-  c->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
-  c->add_option("--shard", o->shard, "run shard I of N (trials with index % N == I), e.g. 0/4");
+  // Whether an option was given, not whether its text is empty: `--seed ''` is refused.
+  const CLI::Option* trials_opt = c->add_option("--trials", o->trials, "number of trials (overrides the file)");
+  const CLI::Option* seed_opt = c->add_option("--seed", o->seed, "campaign seed, 0 to 2^64-1 (overrides the file)");
+  const CLI::Option* threads_opt = c->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
+  const CLI::Option* shard_opt = c->add_option("--shard", o->shard, "run shard I of N (trials with index % N == I), e.g. 0/4");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "complete an interrupted run: run only the missing trials");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
@@ -126,8 +127,8 @@ void add_run(CLI::App& app, Actions& actions) {
                 "all must hold); --trials is then the maximum");
   c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints (default 100)")->check(CLI::PositiveNumber);
   c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint (default: --check-every)")->check(CLI::PositiveNumber);
-  actions[c] = [o]() {
-    refuse_unconnected_launch();
+  actions[c] = [o, &cluster, trials_opt, seed_opt, threads_opt, shard_opt]() {
+    cluster.refuse_unconnected_launch();
     if (o->until.empty() && (o->min_trials > 0 || o->check_every != 100))
       throw InputError(InputProblem{{"--check-every", 0, 0}, "", "", "--check-every and --min-trials need --until"});
     StoppingRule rule;
@@ -139,48 +140,48 @@ void add_run(CLI::App& app, Actions& actions) {
     std::exception_ptr err;
     try {
       CampaignOverrides ov;
-      if (!o->trials.empty()) ov.trials = option_integer("--trials", o->trials, 1, kMaxTrials);
-      if (!o->seed.empty()) {
+      if (trials_opt->count() > 0) ov.trials = option_integer("--trials", o->trials, 1, kMaxTrials);
+      if (seed_opt->count() > 0) {
         std::string why;
         ov.seed = config::parse_unsigned(o->seed, &why);
         if (!ov.seed) throw InputError(InputProblem{{"--seed", 0, 0}, "", o->seed, why});
       }
-      if (!o->shard.empty()) (void)parse_shard(o->shard);
-      if (!o->threads.empty()) (void)option_integer("--threads", o->threads, 0, kMaxThreads);
+      if (shard_opt->count() > 0) (void)parse_shard(o->shard);
+      if (threads_opt->count() > 0) (void)option_integer("--threads", o->threads, 0, kMaxThreads);
       check_output_path(o->out, {o->campaign});
       loaded.emplace(load_campaign(o->campaign, ov));
       check_output_path(o->out, {o->campaign, loaded->scenario_file});
     } catch (...) {
       err = std::current_exception();
     }
-    agree_or_throw(err);
+    cluster.agree_or_throw(err);
     const Campaign& camp = *loaded;
-    if (is_root_process()) warn_assumptions(camp.base, o->campaign + " (base scenario)");
+    if (cluster.is_root()) warn_assumptions(camp.base, o->campaign + " (base scenario)");
     RunOptions opt;
     opt.output = o->out;
     opt.overwrite = o->overwrite;
     opt.resume = o->resume;
     opt.threads = o->threads.empty() ? 0 : static_cast<int>(option_integer("--threads", o->threads, 0, kMaxThreads));
-    opt.progress = !o->quiet && is_root_process();
+    opt.progress = !o->quiet && cluster.is_root();
     if (!o->shard.empty()) opt.shard = parse_shard(o->shard);
     install_interrupt_handlers();
     opt.cancel = &interrupt_flag();
     RunSummary s;
     SequentialSummary seq;
     if (rule.until.empty()) {
-      s = run_campaign_distributed(camp, opt);  // run_campaign without MPI
+      s = cluster.run_campaign(camp, opt);  // run_campaign in one process
     } else {
       std::exception_ptr bad;
       try {
-        if (is_root_process()) validate_sequential(camp, opt, rule);
+        if (cluster.is_root()) validate_sequential(camp, opt, rule);
       } catch (...) {
         bad = std::current_exception();
       }
-      agree_or_throw(bad);
-      run_distributed(camp, opt, [&](const RunOptions& ro) { seq = run_campaign_until(camp, ro, rule); });
+      cluster.agree_or_throw(bad);
+      cluster.run(camp, opt, [&](const RunOptions& ro) { seq = run_campaign_until(camp, ro, rule); });
       s = seq.run;
     }
-    if (!is_root_process()) return 0;
+    if (!cluster.is_root()) return 0;
     if (s.already_complete) {
       std::cout << s.final_path << " is complete (" << s.done << " trials, " << s.failures << " failed): nothing to do\n";
       return 0;
@@ -200,7 +201,7 @@ void add_run(CLI::App& app, Actions& actions) {
     if (o->min_trials > 0) until_args += " --min-trials " + std::to_string(o->min_trials);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted; the " << s.done << " completed trials are in " << s.final_path
-                << ". Resume with:\n  " << (mpi_size() > 1 ? "mpirun -np " + std::to_string(mpi_size()) + " " : "")
+                << ". Resume with:\n  " << (cluster.size() > 1 ? "mpirun -np " + std::to_string(cluster.size()) + " " : "")
                 << "uamc run " << o->campaign << " -o " << o->out << (o->shard.empty() ? "" : " --shard " + o->shard)
                 << (o->trials.empty() ? "" : " --trials " + o->trials)
                 << (o->seed.empty() ? "" : " --seed " + o->seed) << until_args << " --resume\n";
@@ -318,7 +319,7 @@ void add_check(CLI::App& app, Actions& actions) {
   };
 }
 
-void add_tune(CLI::App& app, Actions& actions) {
+void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
     std::string file, out, scenario_out;
     bool overwrite = false, resume = false, quiet = false;
@@ -334,8 +335,8 @@ void add_tune(CLI::App& app, Actions& actions) {
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   c->add_option("--export-scenario", o->scenario_out,
                 "write the tuned gains, set into the held-out campaign's base scenario, as a scenario file `uamc sim` runs");
-  actions[c] = [o]() {
-    refuse_unconnected_launch();
+  actions[c] = [o, &cluster]() {
+    cluster.refuse_unconnected_launch();
     // Under mpirun every rank loads the tuning; rank 0 tunes and the others run the trials
     // it distributes (tune/mpi_tune.h) until it is done.
     std::optional<tune::TuneSpec> loaded;
@@ -349,20 +350,21 @@ void add_tune(CLI::App& app, Actions& actions) {
     } catch (...) {
       err = std::current_exception();
     }
-    agree_or_throw(err);
+    cluster.agree_or_throw(err);
     const tune::TuneSpec& spec = *loaded;
-    if (!is_root_process()) {
-      tune::serve_tune(spec, o->threads);
+    if (!cluster.is_root()) {
+      tune::serve_tune(cluster, spec, o->threads);
       return 0;
     }
     struct End {  // releases the serving ranks however rank 0 leaves
+      Cluster& cluster;
       ~End() {
         try {
-          end_distributed();
+          cluster.end();
         } catch (...) {
         }
       }
-    } end;
+    } end{cluster};
     // An existing export is refused before any tuning (replaced with --overwrite or --resume).
     std::optional<AtomicOutput> exported;
     if (!o->scenario_out.empty()) exported.emplace(o->scenario_out, o->overwrite || o->resume);
@@ -372,6 +374,7 @@ void add_tune(CLI::App& app, Actions& actions) {
     opt.resume = o->resume;
     opt.threads = o->threads;
     opt.progress = !o->quiet;
+    opt.executor = cluster.executor();  // over every rank under mpirun; empty: run_trials here
     const tune::TuneSummary s = tune::run_tune(spec, opt);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted after " << s.evaluations.size() << " evaluations; they are in " << s.final_path
@@ -496,14 +499,14 @@ void add_rare(CLI::App& app, Actions& actions) {
 
 }  // namespace
 
-Actions register_commands(CLI::App& app) {
+Actions register_commands(CLI::App& app, Cluster& cluster) {
   Actions actions;
   add_sim(app, actions);
-  add_run(app, actions);
+  add_run(app, actions, cluster);
   add_replay(app, actions);
   add_merge(app, actions);
   add_check(app, actions);
-  add_tune(app, actions);
+  add_tune(app, actions, cluster);
   add_worst(app, actions);
   add_rare(app, actions);
   add_report(app, actions);

@@ -16,7 +16,7 @@
 namespace uamc::tune::detail {
 
 std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads,
-                                std::int64_t first, std::int64_t count) {
+                                const TrialExecutor& executor, std::int64_t first, std::int64_t count) {
   if (count < 0) count = c.n_trials - first;
   const auto n = static_cast<std::size_t>(count);
   TrialSet ts;
@@ -29,15 +29,15 @@ std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const s
   if (stop.load()) return std::nullopt;
   if (n == 0) return ts;
   require_valid_gains(spec.free, gains, c.base, c.base_origins, spec.file);
-  run_trials_distributed(  // over every MPI rank (mpi_tune.h); run_trials without MPI
-      c, idx, threads, {},
+  execute(  // over every MPI rank under mpirun (mpi_tune.h: the payload), else run_trials
+      executor, c, idx, threads, {},
       [&](TrialRecord&& r) {
         const auto k = static_cast<std::size_t>(r.index - first);
         ts.outcome[k] = static_cast<std::int32_t>(r.result.outcome.code);
         ts.metrics[k] = r.result.metrics.values;
         ++got;
       },
-      &stop, [&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains));
+      &stop, {[&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains)});
   if (got != n) return std::nullopt;
   return ts;
 }
@@ -177,7 +177,7 @@ const Evaluation* Search::evaluate(const std::vector<double>& x) {
     e.x = x;
     e.gains = spec_.gains_of(x);
     const auto t0 = Clock::now();
-    auto ts = run_set(spec_.campaign, spec_, e.gains, threads_);
+    auto ts = run_set(spec_.campaign, spec_, e.gains, threads_, opt_.executor);
     if (!ts) {
       sum_.interrupted = true;
       stop_all_ = true;

@@ -36,9 +36,10 @@ void create_layout(storage::H5File& f, const TuneSpec& spec, const std::string& 
 
 // ---- search.cpp
 /// Runs trials first .. first + count - 1 of `c` with the gains (count < 0: up to the last
-/// trial); nullopt when interrupted.
+/// trial) through `executor` (every MPI rank under mpirun, else run_trials); nullopt when
+/// interrupted.
 std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads,
-                                std::int64_t first = 0, std::int64_t count = -1);
+                                const TrialExecutor& executor, std::int64_t first = 0, std::int64_t count = -1);
 /// Better-than for the best evaluation: feasible first, then lower violation, then lower
 /// objective (false on ties, so the earlier one stays best).
 bool better(const Evaluation& a, const Evaluation& b);
