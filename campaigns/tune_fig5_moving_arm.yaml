@@ -3,7 +3,9 @@
 # last 15 s). COBYLA searches the eight gains of the position/attitude loop and the
 # adaptation (log scale) from the paper's Table 3, every candidate on the same 32 trials,
 # with the tilt, thrust-saturation and failure constraints passed to NLopt. The start (Table
-# 3) and the best gains are then compared on 200 held-out trials of another seed.
+# 3) and the best gains are then compared on 200 held-out trials of another seed, flown at full
+# fidelity: the original campaign fig5_moving_arm_authors.yaml (100 s, metrics over [20, 100] s,
+# the scenario's 0.5 ms step), not the 30-s, 1-ms evaluation campaign.
 #   uamc tune campaigns/tune_fig5_moving_arm.yaml -o tune_fig5.h5      (~20-30 min on 2 cores)
 name: tune_fig5_moving_arm
 campaign: tune_fig5_eval.yaml
@@ -34,4 +36,4 @@ algorithm:
   xtol_rel: 1.0e-3
   xtol_abs: 1.0e-3
   seed: 1
-heldout: {seed: 99, trials: 200}
+heldout: {campaign: fig5_moving_arm_authors.yaml, seed: 99, trials: 200}
