@@ -16,9 +16,16 @@ Campaign campaign_from_results(const std::string& path) {
   CampaignOverrides ov;
   ov.trials = f.get_attr_int64("/", "trials_setting");
   ov.seed = static_cast<std::uint64_t>(f.get_attr_int64("/", "seed"));
-  return load_campaign_from_text(f.read_string("/campaign_source"), f.read_string("/campaign_file"),
-                                 f.read_string("/scenario_source"), f.read_string("/scenario_file"), ov,
-                                 /*dry_run=*/false);
+  // The base scenario is read from its resolved form, not from its source: the resolved form
+  // carries everything the source read from other files (a waypoint CSV's rows), so a trial
+  // replays from the result file alone. parse(emit(s)) == s bit for bit (scenario_yaml.h), and
+  // the campaign's `set:` then sets the values it already holds.
+  const std::string source = f.read_string("/scenario_source");
+  Campaign c = load_campaign_from_text(f.read_string("/campaign_source"), f.read_string("/campaign_file"),
+                                       f.has("/base_scenario") ? f.read_string("/base_scenario") : source,
+                                       f.read_string("/scenario_file"), ov, /*dry_run=*/false);
+  c.scenario_source = source;
+  return c;
 }
 
 std::int64_t resolve_controller(const Campaign& c, const std::string& name, const std::string& where) {

@@ -18,6 +18,7 @@
 #include "common/math.h"
 #include "config/number.h"
 #include "config/schema.h"
+#include "config/waypoint_csv.h"
 #include "config/yaml_reader.h"
 
 namespace uamc {
@@ -219,6 +220,63 @@ bool read_matrix(const YAML::Node& n, const Field& f, const YAML::Mark& fallback
   return true;
 }
 
+/// A waypoint table: a CSV file path (relative to the directory of the file that names it;
+/// the working directory for a command-line value) or inline rows [[t, x, y, z(, yaw)], ...].
+bool read_waypoints(const YAML::Node& v, const Field& f, const YAML::Mark& m, Ctx& ctx, WaypointTable* out) {
+  std::vector<WaypointTable::Row> rows;
+  const std::size_t before = ctx.problems.size();
+  if (v.IsDefined() && v.IsScalar() && !config::parse_number(v.Scalar())) {
+    namespace fs = std::filesystem;
+    fs::path csv(v.Scalar());
+    if (csv.is_relative() && ctx.located && !ctx.file.empty()) csv = fs::path(ctx.file).parent_path() / csv;
+    errno = 0;
+    std::ifstream in(csv, std::ios::binary);
+    if (!in || fs::is_directory(csv)) {
+      ctx.add(m, f.path, v.Scalar(),
+              "expected a readable CSV file of waypoints (t, x, y, z[, yaw]); cannot read " + csv.string() +
+                  (errno ? std::string(": ") + std::strerror(errno) : std::string()));
+      return false;
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    std::vector<InputProblem> problems;
+    rows = config::parse_waypoint_csv(text.str(), csv.string(), ctx.prefix + f.path, problems);
+    ctx.problems.insert(ctx.problems.end(), problems.begin(), problems.end());
+  } else if (v.IsDefined() && v.IsSequence() && v.size() == 0) {
+    *out = WaypointTable{};  // no waypoints (the default; kind waypoints refuses it)
+    return true;
+  } else if (v.IsDefined() && v.IsSequence()) {
+    std::vector<YAML::Mark> marks;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const YAML::Node row = v[i];
+      const std::string key = f.path + "[" + std::to_string(i) + "]";
+      const YAML::Mark rm = value_mark(row, m);
+      if (!row.IsSequence()) {
+        ctx.add(rm, key, as_text(row), "expected a waypoint [t, x, y, z] or [t, x, y, z, yaw] (s, m, rad), got " + what_it_is(row));
+        continue;
+      }
+      WaypointTable::Row r(row.size());
+      bool ok = true;
+      for (std::size_t k = 0; k < row.size(); ++k)
+        ok &= read_number(row[k], key + "[" + std::to_string(k) + "]", f, rm, ctx, &r[k]);
+      if (ok) rows.push_back(std::move(r)), marks.push_back(rm);
+    }
+    if (ctx.problems.size() == before)
+      if (const auto p = WaypointTable::check(rows)) {
+        const bool at_row = p->row < rows.size() && !rows.empty();
+        const std::string key = at_row ? f.path + "[" + std::to_string(p->row) + "]" : f.path;
+        ctx.add(at_row ? marks[p->row] : m, key, at_row ? as_text(v[p->row]) : as_text(v), p->expected);
+      }
+  } else {
+    ctx.add(m, f.path, as_text(v),
+            "expected a CSV file path or a list of waypoints [[t, x, y, z(, yaw)], ...], got " + what_it_is(v));
+    return false;
+  }
+  if (ctx.problems.size() != before) return false;
+  *out = WaypointTable(std::move(rows));
+  return true;
+}
+
 void parse_field(const Field& f, const YAML::Node& v, const YAML::Mark& key_mark, Scenario& s,
                  Ctx& ctx) {
   const YAML::Mark m = value_mark(v, key_mark);
@@ -264,6 +322,7 @@ void parse_field(const Field& f, const YAML::Node& v, const YAML::Mark& key_mark
           [&](Vec3* p) { return read_vector<3>(v, f, key_mark, ctx, p); },
           [&](Vec6* p) { return read_vector<6>(v, f, key_mark, ctx, p); },
           [&](Mat3* p) { return read_matrix(v, f, key_mark, ctx, p); },
+          [&](WaypointTable* p) { return read_waypoints(v, f, m, ctx, p); },
       },
       f.ref(s));
   if (!ok) ctx.unread.insert(f.path);
@@ -353,6 +412,15 @@ std::string resolved_text(const Field& f, const Scenario& s) {
                         [](Vec3* p) { return vec_text(*p); },
                         [](Vec6* p) { return vec_text(*p); },
                         [](Mat3* p) { return mat_text(*p); },
+                        [](WaypointTable* p) {
+                          std::string t = "[";
+                          for (const auto& row : p->rows()) {
+                            t += t.size() > 1 ? ", [" : "[";
+                            for (std::size_t k = 0; k < row.size(); ++k) t += (k ? ", " : "") + format_double(row[k]);
+                            t += "]";
+                          }
+                          return t + "]";
+                        },
                     },
                     schema::cref(f, s));
 }
@@ -368,6 +436,16 @@ bool same_value(const Field& f, const Scenario& a, const Scenario& b) {
   }
   if (f.type == FieldType::kBool) return *std::get<bool*>(ra) == *std::get<bool*>(rb);
   if (f.type == FieldType::kString) return *std::get<std::string*>(ra) == *std::get<std::string*>(rb);
+  if (f.type == FieldType::kWaypoints) {
+    const auto &x = std::get<WaypointTable*>(ra)->rows(), &y = std::get<WaypointTable*>(rb)->rows();
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (x[i].size() != y[i].size()) return false;
+      for (std::size_t k = 0; k < x[i].size(); ++k)
+        if (std::bit_cast<std::uint64_t>(x[i][k]) != std::bit_cast<std::uint64_t>(y[i][k])) return false;
+    }
+    return true;
+  }
   const EnumRef ea = std::get<EnumRef>(ra), eb = std::get<EnumRef>(rb);
   return ea.get(ea.object) == eb.get(eb.object);
 }

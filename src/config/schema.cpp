@@ -55,10 +55,10 @@ struct TableBuilder {
   std::vector<Field> table;
   Scenario probe;  // used only to derive each field's type from its accessor
 
-  void add(std::string path, FieldRef (*ref)(Scenario&), Constraint c, std::string unit,
+  void add(std::string path, std::function<FieldRef(Scenario&)> ref, Constraint c, std::string unit,
            std::string doc, std::vector<std::string> enum_names = {}) {
     const auto type = static_cast<FieldType>(ref(probe).index());
-    table.push_back(Field{std::move(path), type, ref, std::move(c), std::move(unit),
+    table.push_back(Field{std::move(path), type, std::move(ref), std::move(c), std::move(unit),
                           std::move(doc), std::move(enum_names)});
   }
   void link(int i) {  // the three links share one set of rows
@@ -100,6 +100,42 @@ struct TableBuilder {
         "CoM position on the link axis from the proximal end, as a fraction of length");
   }
 };
+
+Constraint constraint_of(ParamCheck c) {
+  switch (c.kind) {
+    case ParamCheck::Kind::kPositive: return positive();
+    case ParamCheck::Kind::kNonNegative: return non_negative();
+    case ParamCheck::Kind::kFinite: break;
+  }
+  return finite();
+}
+
+// The rows of one reference section (reference/kind.h: Section::rows(r) calls r.add).
+template <class Section>
+struct SectionRows {
+  TableBuilder& b;
+  std::string prefix;  // "reference.<key>."
+  template <class M>
+  void add(const char* key, M Section::*member, ParamCheck check, const char* unit, const char* doc,
+           std::vector<std::string> enum_names = {}) {
+    b.add(prefix + key, [member](Scenario& s) -> FieldRef { return make_ref(s.reference.get<Section>().*member); },
+          constraint_of(check), unit, doc, std::move(enum_names));
+  }
+};
+
+void add_reference_rows(TableBuilder& b) {
+  std::vector<std::string> names;
+  std::string doc = "position/yaw reference:";
+  for_each_kind([&]<class K>() {
+    names.push_back(K::name);
+    doc += std::string(names.size() > 1 ? ";" : "") + " " + K::name + ", " + K::doc;
+  });
+  b.add("reference.kind", UAMC_MEMBER(reference.kind), finite(), "", doc, names);
+  for_each_section([&]<class S>() {
+    SectionRows<S> rows{b, std::string("reference.") + S::key + "."};
+    S::rows(rows);
+  });
+}
 
 std::vector<Field> build_table() {
   TableBuilder b;
@@ -412,114 +448,8 @@ std::vector<Field> build_table() {
         "angular acceleration of normalised torque 1: tau = J_hat (torque_authority tau_n); default the gz x500's "
         "2 x 8.55 N x 0.175 m / 0.0217 kg m² = 138");
 
-  // reference
-  b.add("reference.kind", UAMC_MEMBER(reference.kind), finite(), "",
-        "position/yaw reference; its parameters are in the sub-map of the same name",
-        {"figure8", "setpoint", "point_to_point", "pick_place", "helix", "circle", "lissajous"});
-  b.add("reference.figure8.centre", UAMC_MEMBER(reference.figure8.centre), finite(), "m",
-        "figure-8 centre, frame W (SCENARIOS.md: [0, 0, -1])");
-  b.add("reference.figure8.ax", UAMC_MEMBER(reference.figure8.ax), finite(), "m",
-        "x amplitude: p_d = centre + [ax sin(w t), ay sin(2 w t), 0] (SCENARIOS.md: 1.5)");
-  b.add("reference.figure8.ay", UAMC_MEMBER(reference.figure8.ay), finite(), "m",
-        "y amplitude (SCENARIOS.md: 1.0)");
-  b.add("reference.figure8.period", UAMC_MEMBER(reference.figure8.period), positive(), "s",
-        "period T, w = 2π/T (SCENARIOS.md: 10)");
-  b.add("reference.figure8.yaw_amplitude", UAMC_MEMBER(reference.figure8.yaw_amplitude),
-        finite(), "rad", "ψ_d = yaw_amplitude cos(w t) (SCENARIOS.md: 3π/4)");
-  b.add("reference.setpoint.p", UAMC_MEMBER(reference.setpoint.p), finite(), "m",
-        "constant desired position, frame W");
-  b.add("reference.setpoint.yaw", UAMC_MEMBER(reference.setpoint.yaw), finite(), "rad",
-        "constant desired yaw");
-  b.add("reference.point_to_point.from", UAMC_MEMBER(reference.point_to_point.from), finite(),
-        "m", "start position, frame W (held before t0)");
-  b.add("reference.point_to_point.to", UAMC_MEMBER(reference.point_to_point.to), finite(), "m",
-        "end position, frame W (held after t0 + duration)");
-  b.add("reference.point_to_point.yaw_from", UAMC_MEMBER(reference.point_to_point.yaw_from),
-        finite(), "rad", "start yaw");
-  b.add("reference.point_to_point.yaw_to", UAMC_MEMBER(reference.point_to_point.yaw_to),
-        finite(), "rad", "end yaw");
-  b.add("reference.point_to_point.t0", UAMC_MEMBER(reference.point_to_point.t0), non_negative(),
-        "s", "start time of the quintic move");
-  b.add("reference.point_to_point.duration", UAMC_MEMBER(reference.point_to_point.duration),
-        positive(), "s", "duration of the quintic move");
-  b.add("reference.helix.centre", UAMC_MEMBER(reference.helix.centre), finite(), "m",
-        "helix/circle centre at t = 0, frame W");
-  b.add("reference.helix.radius", UAMC_MEMBER(reference.helix.radius), positive(), "m",
-        "radius r: p_d = centre + [r cos(w t + phase), r sin(w t + phase), climb_rate t]");
-  b.add("reference.helix.period", UAMC_MEMBER(reference.helix.period), positive(), "s",
-        "period of one turn, w = 2π/period");
-  b.add("reference.helix.phase", UAMC_MEMBER(reference.helix.phase), finite(), "rad",
-        "angle at t = 0");
-  b.add("reference.helix.climb_rate", UAMC_MEMBER(reference.helix.climb_rate), finite(), "m/s",
-        "vertical rate along e3 (NED: negative climbs); kind circle ignores it");
-  b.add("reference.lissajous.centre", UAMC_MEMBER(reference.lissajous.centre), finite(), "m",
-        "Lissajous centre, frame W");
-  b.add("reference.lissajous.amplitude", UAMC_MEMBER(reference.lissajous.amplitude), finite(), "m",
-        "amplitude A_i: p_d,i = centre_i + A_i sin(2π f_i t + phase_i) (figure-8: [1.5, 1, 0])");
-  b.add("reference.lissajous.frequency", UAMC_MEMBER(reference.lissajous.frequency),
-        non_negative(), "Hz", "frequency f_i per axis (figure-8: [0.1, 0.2, 0])");
-  b.add("reference.lissajous.phase", UAMC_MEMBER(reference.lissajous.phase), finite(), "rad",
-        "phase per axis");
-  b.add("reference.yaw.mode", UAMC_MEMBER(reference.yaw.mode), finite(), "",
-        "yaw of helix, circle and lissajous: constant ψ_d = value, or along_velocity ψ_d = "
-        "atan2(v_y, v_x) + value", {"constant", "along_velocity"});
-  b.add("reference.yaw.value", UAMC_MEMBER(reference.yaw.value), finite(), "rad",
-        "the constant yaw, or the offset from the velocity direction");
-  {
-    const std::string p = "reference.pick_place.";
-    b.add(p + "location1", UAMC_MEMBER(reference.pick_place.location1), finite(), "m",
-          "Location 1 p_d¹ above table 1, frame W (Sec. 4.2)");
-    b.add(p + "location2", UAMC_MEMBER(reference.pick_place.location2), finite(), "m",
-          "Location 2 p_d² above table 2, frame W (Sec. 4.2)");
-    b.add(p + "final_position", UAMC_MEMBER(reference.pick_place.final_position), finite(), "m",
-          "position commanded from t_final (Table 4: [0, 0, 0])");
-    b.add(p + "yaw1", UAMC_MEMBER(reference.pick_place.yaw1), finite(), "rad",
-          "ψ_d¹ (Sec. 4.2: 0)");
-    b.add(p + "yaw2", UAMC_MEMBER(reference.pick_place.yaw2), finite(), "rad",
-          "ψ_d² (Sec. 4.2: -π/2)");
-    b.add(p + "final_yaw", UAMC_MEMBER(reference.pick_place.final_yaw), finite(), "rad",
-          "yaw commanded from t_final (Table 4: 0)");
-    b.add(p + "dip_depth", UAMC_MEMBER(reference.pick_place.dip_depth), finite(), "m",
-          "h(t0) = [0, 0, dip_depth sin(π t0 / dip_duration)] (Sec. 4.2: 0.1)");
-    b.add(p + "dip_duration", UAMC_MEMBER(reference.pick_place.dip_duration), positive(), "s",
-          "duration of the dip h (Sec. 4.2: 5)");
-    b.add(p + "t_dip1", UAMC_MEMBER(reference.pick_place.t_dip1), non_negative(), "s",
-          "start of the dip at Location 1 (Table 4: 27)");
-    b.add(p + "t_grasp", UAMC_MEMBER(reference.pick_place.t_grasp), non_negative(), "s",
-          "the cube is attached at E (Table 4: 29)");
-    b.add(p + "t_retract1", UAMC_MEMBER(reference.pick_place.t_retract1), non_negative(), "s",
-          "back at Location 1 (Table 4: 32)");
-    b.add(p + "t_transfer", UAMC_MEMBER(reference.pick_place.t_transfer), non_negative(), "s",
-          "start of the logistic transfer to Location 2 (Table 4: 40)");
-    b.add(p + "transfer_centre", UAMC_MEMBER(reference.pick_place.transfer_centre),
-          non_negative(), "s", "centre of the logistic transfer (Table 4: 45)");
-    b.add(p + "transfer_rate", UAMC_MEMBER(reference.pick_place.transfer_rate), positive(), "1/s",
-          "rate of the logistic transfer, 1/(1 + exp(-rate (t - centre))) (Table 4: 1)");
-    b.add(p + "t_arrive2", UAMC_MEMBER(reference.pick_place.t_arrive2), non_negative(), "s",
-          "Location 2 held from here (Table 4: 60)");
-    b.add(p + "t_dip2", UAMC_MEMBER(reference.pick_place.t_dip2), non_negative(), "s",
-          "start of the dip at Location 2 (Table 4: 67)");
-    b.add(p + "t_release", UAMC_MEMBER(reference.pick_place.t_release), non_negative(), "s",
-          "the cube is released (Table 4: 70)");
-    b.add(p + "t_retract2", UAMC_MEMBER(reference.pick_place.t_retract2), non_negative(), "s",
-          "back at Location 2 (Table 4: 73)");
-    b.add(p + "t_final", UAMC_MEMBER(reference.pick_place.t_final), non_negative(), "s",
-          "go to final_position, final_yaw (Table 4: 80)");
-    b.add(p + "arm_home", UAMC_MEMBER(reference.pick_place.arm_home), finite(), "rad",
-          "arm Home configuration α (Sec. 4.2: [-π/4, 3π/4])");
-    b.add(p + "arm_extended", UAMC_MEMBER(reference.pick_place.arm_extended), finite(), "rad",
-          "arm Extended configuration α (SCENARIOS.md: [π/4, π/4])");
-    b.add(p + "arm_rate", UAMC_MEMBER(reference.pick_place.arm_rate), positive(), "1/s",
-          "rate of the logistic arm transitions (SCENARIOS.md: 2)");
-    b.add(p + "t_extend1", UAMC_MEMBER(reference.pick_place.t_extend1), non_negative(), "s",
-          "centre of the first extension (SCENARIOS.md: 25)");
-    b.add(p + "t_retract_arm1", UAMC_MEMBER(reference.pick_place.t_retract_arm1), non_negative(),
-          "s", "centre of the first retraction (SCENARIOS.md: 35)");
-    b.add(p + "t_extend2", UAMC_MEMBER(reference.pick_place.t_extend2), non_negative(), "s",
-          "centre of the second extension (SCENARIOS.md: 65)");
-    b.add(p + "t_retract_arm2", UAMC_MEMBER(reference.pick_place.t_retract_arm2), non_negative(),
-          "s", "centre of the second retraction (SCENARIOS.md: 75)");
-  }
+  // reference: the kinds and sections of the registry (reference/kinds.h)
+  add_reference_rows(b);
 
   // arm_motion
   b.add("arm_motion.kind", UAMC_MEMBER(arm_motion.kind), finite(), "",
@@ -664,7 +594,7 @@ std::optional<RuleViolation> metrics_window(const Scenario& s) {
 }
 
 bool uses_pick_place(const Scenario& s) {
-  return s.reference.kind == ReferenceKind::kPickPlace ||
+  return s.reference.kind == kind_id<PickPlace> ||
          s.arm_motion.kind == ArmMotionKind::kPickPlace;
 }
 
@@ -684,7 +614,7 @@ std::optional<RuleViolation> ordered(const Scenario& s,
 }
 
 std::optional<RuleViolation> pick_place_schedule(const Scenario& s) {
-  const auto& p = s.reference.pick_place;
+  const auto& p = s.reference.get<PickPlaceParams>();
   return ordered(s, {{"t_dip1", p.t_dip1},
                      {"t_grasp", p.t_grasp},
                      {"t_retract1", p.t_retract1},
@@ -698,14 +628,40 @@ std::optional<RuleViolation> pick_place_schedule(const Scenario& s) {
 }
 
 std::optional<RuleViolation> pick_place_arm_schedule(const Scenario& s) {
-  const auto& p = s.reference.pick_place;
+  const auto& p = s.reference.get<PickPlaceParams>();
   return ordered(s, {{"t_extend1", p.t_extend1},
                      {"t_retract_arm1", p.t_retract_arm1},
                      {"t_extend2", p.t_extend2},
                      {"t_retract_arm2", p.t_retract_arm2}});
 }
 
+// The active reference kind's own check (reference/kind.h), if it has one.
+std::optional<RuleViolation> reference_kind_check(const Scenario& s) {
+  std::optional<KindProblem> p;
+  std::size_t i = 0;
+  for_each_kind([&]<class K>() {
+    if (static_cast<std::size_t>(s.reference.kind) == i++) p = check_kind<K>(s.reference);
+  });
+  if (!p) return std::nullopt;
+  return RuleViolation{p->expected, "reference." + p->at};
+}
+
+std::string reference_kind_check_doc() {
+  std::string doc = "The reference kind's own checks:";
+  bool first = true;
+  for_each_kind([&]<class K>() {
+    if constexpr (requires { K::check_doc; }) {
+      doc += std::string(first ? "" : ";") + " `" + K::name + "`: " + K::check_doc;
+      first = false;
+    }
+  });
+  return doc + ".";
+}
+
 std::vector<Rule> build_rules() {
+  std::vector<std::string> reference_paths;  // the kind check reads any of them
+  for (const Field& f : fields())
+    if (f.path.rfind("reference.", 0) == 0) reference_paths.push_back(f.path);
   const std::string pp = "reference.pick_place.";
   std::vector<std::string> schedule{"reference.kind", "arm_motion.kind"};
   for (const char* t : {"t_dip1", "t_grasp", "t_retract1", "t_transfer", "transfer_centre",
@@ -753,6 +709,7 @@ std::vector<Rule> build_rules() {
        "`t_retract_arm1` <= `t_extend2` <= `t_retract_arm2`.",
        arm_schedule,
        pick_place_arm_schedule},
+      {reference_kind_check_doc(), reference_paths, reference_kind_check},
   };
 }
 
@@ -873,6 +830,7 @@ std::string type_name(const Field& f) {
     case FieldType::kVec3: return "vec3";
     case FieldType::kVec6: return "vec6";
     case FieldType::kMat3: return "mat3";
+    case FieldType::kWaypoints: return "waypoint table";
   }
   return "?";
 }

@@ -12,6 +12,7 @@
 // place they are checked.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -26,7 +27,7 @@
 namespace uamc::schema {
 
 /// The value types of the schema. The order is the order of the FieldRef alternatives.
-enum class FieldType { kDouble, kBool, kString, kEnum, kVec2, kVec3, kVec6, kMat3 };
+enum class FieldType { kDouble, kBool, kString, kEnum, kVec2, kVec3, kVec6, kMat3, kWaypoints };
 
 /// Type-erased reference to an enum member (enums are stored as their index in
 /// Field::enum_names, which must list the names in the enum's declaration order).
@@ -37,7 +38,7 @@ struct EnumRef {
 };
 
 /// A reference to the Scenario member a field describes.
-using FieldRef = std::variant<double*, bool*, std::string*, EnumRef, Vec2*, Vec3*, Vec6*, Mat3*>;
+using FieldRef = std::variant<double*, bool*, std::string*, EnumRef, Vec2*, Vec3*, Vec6*, Mat3*, WaypointTable*>;
 
 /// Per-value constraint. Every number must also be finite; that is implied.
 struct Constraint {
@@ -63,7 +64,7 @@ struct Constraint {
 struct Field {
   std::string path;                    // dotted key path, e.g. "vehicle.arm.link1.mass"
   FieldType type;                      // derived from `ref`
-  FieldRef (*ref)(Scenario&);          // the member this field describes
+  std::function<FieldRef(Scenario&)> ref;  // the member this field describes
   Constraint constraint;
   std::string unit;                    // SI unit as written in docs ("kg", "N m", "" = none)
   std::string doc;                     // one line, with the paper source of the default

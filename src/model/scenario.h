@@ -12,6 +12,7 @@
 #include <string>
 
 #include "common/types.h"
+#include "reference/kinds.h"
 
 namespace uamc {
 
@@ -316,85 +317,8 @@ struct ControllerParams {
 // ---------------------------------------------------------------------------------------
 // References
 
-/// Figure-8 (SCENARIOS.md): p_d = centre + [ax sin(w t), ay sin(2 w t), 0], w = 2π/period,
-/// ψ_d = yaw_amplitude cos(w t).
-struct Figure8Params {
-  Vec3 centre{0.0, 0.0, -1.0};
-  double ax = 1.5, ay = 1.0, period = 10.0;
-  double yaw_amplitude = 0.75 * kPi;
-};
-
-struct SetpointParams {
-  Vec3 p{0, 0, -1};
-  double yaw = 0.0;
-};
-
-/// Smooth point-to-point move (quintic, zero velocity/acceleration at both ends... plus
-/// held ends) from `from` to `to` over [t0, t0 + duration]; yaw likewise.
-struct PointToPointParams {
-  Vec3 from{0, 0, 0}, to{0, 0, -1};
-  double yaw_from = 0.0, yaw_to = 0.0;
-  double t0 = 0.0, duration = 5.0;
-};
-
-/// Table 4 of the paper (pick and place), with every time and location a parameter.
-struct PickPlaceParams {
-  Vec3 location1{1.4379, 2.0000, -1.4121};
-  Vec3 location2{-2.0, -1.4379, -0.9121};
-  Vec3 final_position{0.0, 0.0, 0.0};
-  double yaw1 = 0.0, yaw2 = -0.5 * kPi, final_yaw = 0.0;
-  double dip_depth = 0.1;      // h(t0) = [0, 0, depth sin(π t0 / dip_duration)]
-  double dip_duration = 5.0;
-  double t_dip1 = 27.0, t_grasp = 29.0, t_retract1 = 32.0;
-  double t_transfer = 40.0, transfer_centre = 45.0, transfer_rate = 1.0;
-  double t_arrive2 = 60.0, t_dip2 = 67.0, t_release = 70.0, t_retract2 = 73.0;
-  double t_final = 80.0;
-  // Arm (SCENARIOS.md): Home (-π/4, 3π/4), Extended (π/4, π/4); logistic transitions
-  // a + (b - a)/(1 + exp(-rate (t - t_c))) centred at the four times below.
-  Vec2 arm_home{-0.25 * kPi, 0.75 * kPi};
-  Vec2 arm_extended{0.25 * kPi, 0.25 * kPi};
-  double arm_rate = 2.0;
-  double t_extend1 = 25.0, t_retract_arm1 = 35.0, t_extend2 = 65.0, t_retract_arm2 = 75.0;
-};
-
-/// Yaw of the curve references (helix, circle, Lissajous): constant, or along the horizontal
-/// velocity, ψ_d = atan2(v_y, v_x) + offset.
-enum class YawMode { kConstant, kAlongVelocity };
-
-struct CurveYawParams {
-  YawMode mode = YawMode::kConstant;
-  double value = 0.0;  // rad: ψ_d (constant) or the offset (along_velocity)
-};
-
-/// Helix (reference/curves.h): p_d = centre + [r cos(w t + phase), r sin(w t + phase),
-/// climb_rate t], w = 2π/period. climb_rate 0 is the circle.
-struct HelixParams {
-  Vec3 centre{0.0, 0.0, -1.0};
-  double radius = 1.0, period = 10.0, phase = 0.0;
-  double climb_rate = -0.05;  // m/s along e3 (negative = climbing in NED)
-};
-
-/// Lissajous curve: p_d,i = centre_i + amplitude_i sin(2π frequency_i t + phase_i). The paper's
-/// figure-8 is amplitude [1.5, 1, 0], frequency [0.1, 0.2, 0], phase 0.
-struct LissajousParams {
-  Vec3 centre{0.0, 0.0, -1.0};
-  Vec3 amplitude{1.5, 1.0, 0.0};
-  Vec3 frequency{0.1, 0.2, 0.0};  // Hz
-  Vec3 phase = Vec3::Zero();      // rad
-};
-
-enum class ReferenceKind { kFigure8, kSetpoint, kPointToPoint, kPickPlace, kHelix, kCircle, kLissajous };
-
-struct ReferenceParams {
-  ReferenceKind kind = ReferenceKind::kFigure8;
-  Figure8Params figure8;
-  SetpointParams setpoint;
-  PointToPointParams point_to_point;
-  PickPlaceParams pick_place;
-  HelixParams helix;   // kHelix, and kCircle with climb_rate taken as 0
-  LissajousParams lissajous;
-  CurveYawParams yaw;  // kHelix, kCircle, kLissajous
-};
+// The position/yaw reference kinds, their parameter sections and ReferenceParams are the
+// registry of reference/kinds.h (one header per kind, header-only data and evaluation).
 
 /// Arm joint references. kFixed: α_d = fixed. kSinusoid: per joint
 /// α_d,i = offset_i + amplitude_i sin(2π frequency_i t + phase_i) + rate_i t

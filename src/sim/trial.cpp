@@ -126,7 +126,7 @@ TrueParameters scenario_truth(const Scenario& sc, bool attached) {
 bool a_outside_bounds(const Scenario& sc) {
   const ControllerParams& k = sc.controller;
   for (bool attached : {false, true}) {
-    if (attached && sc.reference.kind != ReferenceKind::kPickPlace) continue;
+    if (attached && sc.reference.kind != kind_id<PickPlace>) continue;
     const double a = nominal_constants(sc, attached).a;
     if (a < k.a_min || a > k.a_max) return true;
   }

@@ -86,11 +86,12 @@ TEST_CASE("Emitting then parsing reproduces a scenario with every field changed"
   REQUIRE(s.controller.omega_d_dot == OmegaDotMode::kExact);
   s.name = "quote \" backslash \\ colon: hash # tab\t unicode ψ";
   s.vehicle.inertia_B << 0.03, -0.001, 0.0005, -0.001, 0.031, 0.0002, 0.0005, 0.0002, 0.05;
-  s.reference.figure8.yaw_amplitude = kPi / 3;
+  s.reference.get<Figure8Params>().yaw_amplitude = kPi / 3;
   s.controller.a_hat0 = 1.0 / (0.7 * 1.8);
   s.physics.dt = 0.0002;
   s.controller.dt = 0.001;
   s.disturbance.force_W = Vec3(0.1, 0.2, 0.3) / 3.0;
+  s.reference.get<WaypointsParams>().points = WaypointTable({{0, 0.1, -0.0, -1.0 / 3}, {2.5, 1e-7, 0, -1}, {4, 1, 1, -1}});
 
   const Scenario defaults;
   const auto changed = differing_fields(s, defaults);
@@ -328,6 +329,8 @@ TEST_CASE("The schema table is consistent with the scenario aggregate", "[config
       *std::get<bool*>(f.ref(s)) ^= true;
     } else if (f.type == schema::FieldType::kString) {
       *std::get<std::string*>(f.ref(s)) += "x";
+    } else if (f.type == schema::FieldType::kWaypoints) {
+      *std::get<WaypointTable*>(f.ref(s)) = WaypointTable({{0, 0, 0, -1, 0}, {1, 1, 0, -1, 0.5}});
     } else {
       const auto e = std::get<schema::EnumRef>(f.ref(s));
       e.set(e.object, (e.get(e.object) + 1) % static_cast<int>(f.enum_names.size()));
@@ -367,9 +370,6 @@ TEST_CASE("Every member of the scenario aggregate has a row in the schema table"
   CHECK(member_count<GustParams>() == rows("wind.gust"));
   CHECK(member_count<AeroParams>() == rows("aero"));
   CHECK(member_count<SensorParams>() == rows("sensors"));
-  CHECK(member_count<HelixParams>() == rows("reference.helix"));
-  CHECK(member_count<LissajousParams>() == rows("reference.lissajous"));
-  CHECK(member_count<CurveYawParams>() == rows("reference.yaw"));
   CHECK(member_count<VehicleParams>() == rows("vehicle"));
   CHECK(member_count<ArmParams>() + 2 == rows("vehicle.arm"));  // links[3] -> link1, link2, link3
   for (const char* link : {"vehicle.arm.link1", "vehicle.arm.link2", "vehicle.arm.link3"})
@@ -383,11 +383,13 @@ TEST_CASE("Every member of the scenario aggregate has a row in the schema table"
   CHECK(member_count<ControllerParams>() == rows("controller"));
   CHECK(member_count<GeometricParams>() == rows("controller.geometric"));
   CHECK(member_count<Px4Params>() == rows("controller.px4"));
-  CHECK(member_count<ReferenceParams>() == rows("reference"));
-  CHECK(member_count<Figure8Params>() == rows("reference.figure8"));
-  CHECK(member_count<SetpointParams>() == rows("reference.setpoint"));
-  CHECK(member_count<PointToPointParams>() == rows("reference.point_to_point"));
-  CHECK(member_count<PickPlaceParams>() == rows("reference.pick_place"));
+  // reference: the kind, then one sub-map per section of the registry (reference/kinds.h),
+  // each with one row per member.
+  CHECK(rows("reference") == 1 + std::tuple_size_v<ReferenceSections>);
+  for_each_section([&]<class S>() {
+    INFO("section reference." << S::key);
+    CHECK(member_count<S>() == rows((std::string("reference.") + S::key).c_str()));
+  });
   CHECK(member_count<ArmMotionParams>() == rows("arm_motion"));
   CHECK(member_count<RunParams>() == rows("run"));
   CHECK(member_count<MetricsParams>() == rows("metrics"));

@@ -27,12 +27,12 @@ void check_table3_gains(const ControllerParams& c) {
 }
 
 void check_paper_figure8(const Scenario& s) {
-  CHECK(s.reference.kind == ReferenceKind::kFigure8);
-  CHECK(s.reference.figure8.period == 10.0);
-  CHECK(s.reference.figure8.ax == 1.5);
-  CHECK(s.reference.figure8.ay == 1.0);
-  CHECK(s.reference.figure8.centre == Vec3(0, 0, -1));
-  CHECK(s.reference.figure8.yaw_amplitude == Approx(0.75 * kPi).epsilon(kTol));
+  CHECK(s.reference.kind == kind_id<Figure8>);
+  CHECK(s.reference.get<Figure8Params>().period == 10.0);
+  CHECK(s.reference.get<Figure8Params>().ax == 1.5);
+  CHECK(s.reference.get<Figure8Params>().ay == 1.0);
+  CHECK(s.reference.get<Figure8Params>().centre == Vec3(0, 0, -1));
+  CHECK(s.reference.get<Figure8Params>().yaw_amplitude == Approx(0.75 * kPi).epsilon(kTol));
   CHECK(s.initial.p_W == Vec3(-2, 2, 0));
   CHECK(s.initial.v_W == Vec3::Zero());
   CHECK(s.initial.w_B == Vec3::Zero());
@@ -92,10 +92,10 @@ TEST_CASE("The Fig. 5 scenario differs from Fig. 4 only in the arm motion", "[co
 
 TEST_CASE("The Fig. 6 scenario follows Table 4 without a constant disturbance", "[config][shipped]") {
   const Scenario s = load("fig6_pick_and_place.yaml");
-  CHECK(s.reference.kind == ReferenceKind::kPickPlace);
+  CHECK(s.reference.kind == kind_id<PickPlace>);
   CHECK(s.arm_motion.kind == ArmMotionKind::kPickPlace);
   CHECK(s.disturbance.force_W == Vec3::Zero());
-  const auto& p = s.reference.pick_place;
+  const auto& p = s.reference.get<PickPlaceParams>();
   CHECK(p.location1 == Vec3(1.4379, 2.0, -1.4121));
   CHECK(p.location2 == Vec3(-2.0, -1.4379, -0.9121));
   CHECK(p.yaw2 == Approx(-kPi / 2).epsilon(kTol));
@@ -111,7 +111,7 @@ TEST_CASE("The Fig. 6 scenario follows Table 4 without a constant disturbance", 
   // Table 4 as written equals the defaults of scenario.h.
   Scenario table4;
   table4.reference = s.reference;
-  table4.reference.kind = ReferenceKind::kFigure8;
+  table4.reference.kind = kind_id<Figure8>;
   CHECK(differing_fields(Scenario{}, table4).empty());
 }
 

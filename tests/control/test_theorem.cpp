@@ -70,14 +70,14 @@ TEST_CASE("set-point error converges to zero with constant disturbances on the n
   ControllerParams k = errata_gains();
   const NominalTruth m;
   ReferenceParams ref;
-  ref.kind = ReferenceKind::kSetpoint;
-  ref.setpoint = {Vec3(0.5, -0.5, -1.0), 0.3};
+  ref.kind = kind_id<Setpoint>;
+  ref.get<SetpointParams>() = {Vec3(0.5, -0.5, -1.0), 0.3};
   ClosedLoopState s = start(k, ref);
   const double h = 5e-4;
   double err_at[4] = {};
   for (int i = 1; i <= 4 * 40000; ++i) {  // 80 s
     s = rk4_step(k, m, ref, s, h);
-    if (i % 40000 == 0) err_at[i / 40000 - 1] = (s.x.p_W - ref.setpoint.p).norm();
+    if (i % 40000 == 0) err_at[i / 40000 - 1] = (s.x.p_W - ref.get<SetpointParams>().p).norm();
   }
   const RefSample r = evaluate_reference(ref, s.x.t);
   const AbcEvaluation ev = evaluate_abc(k, s.c, s.x, r, nullptr);

@@ -27,7 +27,7 @@ void check_derivatives(const ReferenceParams& ref, double t, double scale) {
 
 TEST_CASE("figure-8 derivatives are the derivatives of the position and yaw", "[reference]") {
   ReferenceParams ref;
-  ref.kind = ReferenceKind::kFigure8;
+  ref.kind = kind_id<Figure8>;
   for (double t : {0.0, 0.37, 2.5, 4.9, 7.3, 55.1}) check_derivatives(ref, t, 10.0);
   const RefSample r = evaluate_reference(ref, 2.5);  // quarter period: x at its amplitude
   CHECK(r.p.x() == Approx(1.5));
@@ -38,8 +38,8 @@ TEST_CASE("figure-8 derivatives are the derivatives of the position and yaw", "[
 
 TEST_CASE("point-to-point move is smooth with zero rates at both ends", "[reference]") {
   ReferenceParams ref;
-  ref.kind = ReferenceKind::kPointToPoint;
-  ref.point_to_point = {Vec3(0, 0, 0), Vec3(1, -2, -1), 0.0, 1.0, 2.0, 4.0};
+  ref.kind = kind_id<PointToPoint>;
+  ref.get<PointToPointParams>() = {Vec3(0, 0, 0), Vec3(1, -2, -1), 0.0, 1.0, 2.0, 4.0};
   for (double t : {2.3, 3.0, 4.1, 5.9}) check_derivatives(ref, t, 10.0);
   const RefSample s = evaluate_reference(ref, 2.0), e = evaluate_reference(ref, 6.0);
   CHECK(s.p.norm() == Approx(0.0).margin(1e-15));
@@ -50,8 +50,8 @@ TEST_CASE("point-to-point move is smooth with zero rates at both ends", "[refere
 
 TEST_CASE("pick-and-place follows Table 4 of the paper", "[reference]") {
   ReferenceParams ref;
-  ref.kind = ReferenceKind::kPickPlace;
-  const PickPlaceParams& q = ref.pick_place;
+  ref.kind = kind_id<PickPlace>;
+  const PickPlaceParams& q = ref.get<PickPlaceParams>();
   CHECK((evaluate_reference(ref, 10.0).p - q.location1).norm() < 1e-15);
   // Dip: h(t - 27) = [0, 0, 0.1 sin(π (t - 27) / 5)], deepest at 29.5 s.
   CHECK(evaluate_reference(ref, 29.5).p.z() == Approx(q.location1.z() + 0.1));
@@ -85,24 +85,24 @@ TEST_CASE("arm references match the paper and have consistent derivatives", "[re
   CHECK(((b.alpha_dot - a.alpha_dot) / (2 * h) - s.alpha_ddot).norm() < 1e-5);
 
   arm.kind = ArmMotionKind::kPickPlace;  // Home until ~20 s, Extended around 30 s, Home at 50 s
-  CHECK((evaluate_arm_reference(arm, ref, 10.0).alpha - ref.pick_place.arm_home).norm() < 1e-6);
-  CHECK((evaluate_arm_reference(arm, ref, 30.0).alpha - ref.pick_place.arm_extended).norm() < 1e-3);
-  CHECK((evaluate_arm_reference(arm, ref, 50.0).alpha - ref.pick_place.arm_home).norm() < 1e-6);
+  CHECK((evaluate_arm_reference(arm, ref, 10.0).alpha - ref.get<PickPlaceParams>().arm_home).norm() < 1e-6);
+  CHECK((evaluate_arm_reference(arm, ref, 30.0).alpha - ref.get<PickPlaceParams>().arm_extended).norm() < 1e-3);
+  CHECK((evaluate_arm_reference(arm, ref, 50.0).alpha - ref.get<PickPlaceParams>().arm_home).norm() < 1e-6);
   CHECK((evaluate_arm_reference(arm, ref, 25.0).alpha -
-         0.5 * (ref.pick_place.arm_home + ref.pick_place.arm_extended)).norm() < 1e-12);
+         0.5 * (ref.get<PickPlaceParams>().arm_home + ref.get<PickPlaceParams>().arm_extended)).norm() < 1e-12);
 }
 
 TEST_CASE("helix, circle and Lissajous derivatives up to snap agree with finite differences, in both yaw modes", "[reference]") {
   for (YawMode mode : {YawMode::kConstant, YawMode::kAlongVelocity}) {
-    for (ReferenceKind kind : {ReferenceKind::kHelix, ReferenceKind::kCircle, ReferenceKind::kLissajous}) {
+    for (ReferenceKind kind : {kind_id<Helix>, kind_id<Circle>, kind_id<Lissajous>}) {
       ReferenceParams ref;
       ref.kind = kind;
-      ref.yaw.mode = mode;
-      ref.yaw.value = 0.3;
-      ref.helix.phase = 0.4;
-      ref.lissajous.amplitude = Vec3(1.5, 1.0, 0.3);
-      ref.lissajous.frequency = Vec3(0.1, 0.15, 0.05);
-      ref.lissajous.phase = Vec3(0.1, 0.2, 0.3);
+      ref.get<CurveYawParams>().mode = mode;
+      ref.get<CurveYawParams>().value = 0.3;
+      ref.get<HelixParams>().phase = 0.4;
+      ref.get<LissajousParams>().amplitude = Vec3(1.5, 1.0, 0.3);
+      ref.get<LissajousParams>().frequency = Vec3(0.1, 0.15, 0.05);
+      ref.get<LissajousParams>().phase = Vec3(0.1, 0.2, 0.3);
       INFO("kind " << static_cast<int>(kind) << ", yaw mode " << static_cast<int>(mode));
       for (double t : {0.0, 1.3, 4.2, 7.7, 33.3}) check_derivatives(ref, t, 10.0);
     }
@@ -111,24 +111,24 @@ TEST_CASE("helix, circle and Lissajous derivatives up to snap agree with finite 
 
 TEST_CASE("the circle keeps its radius and altitude; the helix climbs at its rate; yaw follows the velocity", "[reference]") {
   ReferenceParams ref;
-  ref.kind = ReferenceKind::kCircle;
-  ref.yaw.mode = YawMode::kAlongVelocity;
+  ref.kind = kind_id<Circle>;
+  ref.get<CurveYawParams>().mode = YawMode::kAlongVelocity;
   for (double t : {0.0, 2.0, 5.5}) {
     const RefSample r = evaluate_reference(ref, t);
-    CHECK((r.p - ref.helix.centre).head<2>().norm() == Approx(ref.helix.radius));
-    CHECK(r.p.z() == ref.helix.centre.z());
+    CHECK((r.p - ref.get<HelixParams>().centre).head<2>().norm() == Approx(ref.get<HelixParams>().radius));
+    CHECK(r.p.z() == ref.get<HelixParams>().centre.z());
     CHECK(std::cos(r.psi) * r.v.y() - std::sin(r.psi) * r.v.x() == Approx(0.0).margin(1e-12));
-    CHECK(r.psi_dot == Approx(2 * kPi / ref.helix.period));  // a circle turns at w
+    CHECK(r.psi_dot == Approx(2 * kPi / ref.get<HelixParams>().period));  // a circle turns at w
   }
-  ref.kind = ReferenceKind::kHelix;
-  CHECK(evaluate_reference(ref, 10.0).p.z() == Approx(ref.helix.centre.z() + 10 * ref.helix.climb_rate));
+  ref.kind = kind_id<Helix>;
+  CHECK(evaluate_reference(ref, 10.0).p.z() == Approx(ref.get<HelixParams>().centre.z() + 10 * ref.get<HelixParams>().climb_rate));
 }
 
 TEST_CASE("the Lissajous curve with frequencies f, 2f is the figure-8", "[reference]") {
   ReferenceParams a, b;
-  a.kind = ReferenceKind::kFigure8;
-  b.kind = ReferenceKind::kLissajous;
-  b.yaw.mode = YawMode::kConstant;
+  a.kind = kind_id<Figure8>;
+  b.kind = kind_id<Lissajous>;
+  b.get<CurveYawParams>().mode = YawMode::kConstant;
   for (double t : {0.0, 1.1, 3.7, 8.2}) {
     const RefSample x = evaluate_reference(a, t), y = evaluate_reference(b, t);
     CHECK((x.p - y.p).norm() < 1e-12);

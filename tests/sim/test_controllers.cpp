@@ -33,9 +33,9 @@ Scenario with_model(Scenario sc, ControllerKind kind) {
 }
 
 Scenario setpoint(Scenario sc) {
-  sc.reference.kind = ReferenceKind::kSetpoint;
-  sc.reference.setpoint.p = Vec3(0, 0, -1);
-  sc.reference.setpoint.yaw = 0.3;
+  sc.reference.kind = kind_id<Setpoint>;
+  sc.reference.get<SetpointParams>().p = Vec3(0, 0, -1);
+  sc.reference.get<SetpointParams>().yaw = 0.3;
   sc.run.duration = 15;
   return sc;
 }

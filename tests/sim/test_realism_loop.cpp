@@ -125,8 +125,8 @@ TEST_CASE("a helix flown by the law converges", "[sim][reference]") {
   Scenario sc;
   sc.physics.plant = PlantKind::kNominal;
   sc.vehicle.arm.present = false;
-  sc.reference.kind = ReferenceKind::kHelix;
-  sc.reference.yaw.mode = YawMode::kAlongVelocity;
+  sc.reference.kind = kind_id<Helix>;
+  sc.reference.get<CurveYawParams>().mode = YawMode::kAlongVelocity;
   sc.initial.p_W = Vec3(0.5, 0.3, 0.0);  // 1.2 m from the helix start
   sc.run.duration = 40;
   sc.controller.a_hat0 = 1.0 / (0.7 * 1.6);
