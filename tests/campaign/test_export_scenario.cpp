@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "campaign/replay.h"
 #include "campaign/runner.h"
@@ -43,5 +44,32 @@ TEST_CASE("an exported trial scenario replays the campaign's record bit for bit"
     CHECK(sc.vehicle.mass == row.params[table.param_column("vehicle.mass")]);
   }
   CHECK_THROWS_AS(trial_scenario_text(out, 4), InputError);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a campaign over a waypoint CSV stores the rows: its trials replay and export bit for bit after the CSV is gone",
+          "[replay][export][waypoints]") {
+  const std::string dir = temp_dir();
+  const std::string csv = dir + "/path.csv";
+  std::ofstream(csv) << "t,x,y,z,yaw\n0,-2,2,-1,0\n1,-1.5,2,-1.2,0.3\n2,-1,1.5,-1.2,0.5\n";
+  const std::string scenario_file = dir + "/wp.yaml";
+  const std::string scenario = std::string(kScenario) + "reference: {kind: waypoints, yaw: {mode: from_file}, waypoints: {points: path.csv}}\n";
+  const Campaign c = load_campaign_from_text(campaign_text(2), dir + "/test.yaml", scenario, scenario_file);
+  const std::string out = dir + "/c.h5";
+  RunOptions o;
+  o.output = out;
+  o.threads = 1;
+  o.progress = false;
+  run_campaign(c, o);
+  // The CSV changes, then disappears: the stored campaign no longer depends on it.
+  std::ofstream(csv) << "t,x,y,z,yaw\n0,0,0,-1,0\n1,5,5,-1,0\n";
+  const ReplayResult changed = replay_trial(out, 1, dir + "/r1.h5", false);
+  CHECK(changed.recorded);
+  CHECK(changed.identical);
+  fs::remove(csv);
+  const ReplayResult gone = replay_trial(out, 0, dir + "/r0.h5", false);
+  CHECK(gone.identical);
+  const Scenario exported = parse_scenario(load_yaml_text(trial_scenario_text(out, 0), "exported.yaml"), "exported.yaml");
+  CHECK(exported.reference.get<WaypointsParams>().points == c.base.reference.get<WaypointsParams>().points);
   fs::remove_all(dir);
 }

@@ -138,3 +138,19 @@ TEST_CASE("a helix flown by the law converges", "[sim][reference]") {
   CHECK(metric(r, "max_pos_err") < 0.05);
   CHECK(metric(r, "max_yaw_err") < 0.05);
 }
+
+TEST_CASE("a waypoint path flown by the law converges", "[sim][reference][waypoints]") {
+  // The shipped survey (campaigns/scenarios/waypoints_survey.yaml: a CSV of 7 waypoints, yaw
+  // from the file) on the nominal model: the error left from the 1 m start offset decays
+  // while the path still moves (legs until 36 s), and the yaw follows the file's column.
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/waypoints_survey.yaml");
+  sc.physics.plant = PlantKind::kNominal;
+  sc.metrics.window_start = 24;
+  sc.metrics.window_end = 36;
+  TrialRunner runner;
+  const TrialResult r = runner.run(sc);
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  INFO("max error over [24, 36] s: " << metric(r, "max_pos_err") << " m, yaw " << metric(r, "max_yaw_err") << " rad");
+  CHECK(metric(r, "max_pos_err") < 0.05);
+  CHECK(metric(r, "max_yaw_err") < 0.05);
+}
