@@ -683,7 +683,8 @@ std::string schema_markdown() {
   const Scenario defaults;
   std::ostringstream os;
   os << "## Key reference\n\n"
-        "Generated from the schema table in `src/config/schema.cpp` by `schema_markdown()`; "
+        "Generated from the schema table in `src/config/schema.cpp` (the `reference.*` rows from the kinds "
+        "registered in `src/reference/kinds.h`) by `schema_markdown()`; "
         "do not edit by hand. Regenerate with `uamc_scenario_doc --update docs/SCENARIO.md`.\n"
         "Every key is optional; the default is the value of `src/model/scenario.h`.\n";
   std::string current;
