@@ -20,6 +20,18 @@ def outcome_counts(tt: TrialTable) -> Dict[str, int]:
     return counts
 
 
+def assumption_summary(tt: TrialTable) -> Dict:
+    """Trials that ran outside the theorem's assumptions (metric a_outside_bounds = 1: the
+    true a = 1/m outside the projection bounds [a_min, a_max]), and how many of them failed.
+    None when the file has no such metric (written before it existed)."""
+    if "a_outside_bounds" not in tt.metrics:
+        return None
+    outside = np.asarray(tt.metrics["a_outside_bounds"]) == 1
+    return {"n": len(tt), "outside": int(outside.sum()),
+            "outside_failed": int(np.count_nonzero(outside & tt.failed)),
+            "inside_failed": int(np.count_nonzero(~outside & tt.failed))}
+
+
 def failure_summary(tt: TrialTable, level: float) -> Dict:
     """Failure probability of a trial table: estimate, Wilson and Clopper-Pearson CIs,
     the one-sided upper bound, the sentence a report prints, and counts by outcome."""
@@ -29,6 +41,7 @@ def failure_summary(tt: TrialTable, level: float) -> Dict:
     out["upper_bound"] = S.failure_upper_bound(k, n, level)
     out["statement"] = S.failure_statement(k, n, level)
     out["counts"] = outcome_counts(tt)
+    out["assumptions"] = assumption_summary(tt)
     return out
 
 
@@ -103,6 +116,12 @@ def section(ctx):
              f"bound {fmt(fs['upper_bound'])}. Failed trials are counted here and left out "
              f"of the metric statistics"
              f"{' (except with --all-trials, as now)' if ctx.a.all_trials else ''}.</p>")
+    a = fs["assumptions"]
+    if a is not None:
+        body += (f"<p>Outside the theorem's assumptions (true a = 1/m outside [a_min, a_max], "
+                 f"metric <code>a_outside_bounds</code>): <b>{a['outside']} of {a['n']} trials</b>"
+                 f"; {a['outside_failed']} of them failed, and {a['inside_failed']} of the "
+                 f"{a['n'] - a['outside']} inside.</p>")
     body += failure_figure(ctx, fs)
     if reasons:
         body += "<h3>Failure reasons</h3>" + table(

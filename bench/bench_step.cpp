@@ -74,13 +74,13 @@ void BM_ClosedLoopStepWithTrace(benchmark::State& state) {
 
 // The realism models (actuators, wind, drag, disturbances, sensors) all on, against all off,
 // in the same loop mode. campaigns/scenarios/fig5_flight_realistic.yaml is the fig5 scenario
-// with every model on; `sampled` selects the sampled-data controller (needed by the sensors),
-// else the continuous-time loop with the sensors off.
+// with every model on; `sampled` selects the sampled-data controller, else the continuous-
+// time loop (the sensors work in both: sensing/sensors.h).
 Scenario realistic(double duration, bool on, bool sampled) {
   Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_flight_realistic.yaml");
   sc.run.duration = duration;
   sc.controller.sampled = sampled;
-  sc.sensors.enabled = on && sampled;
+  sc.sensors.enabled = on;
   if (!on) {
     const Scenario plain;
     sc.actuators.enabled = false;

@@ -1,5 +1,7 @@
 # One folder per layer, each a small library. Direction of dependencies:
 #   common (+ model, header-only) <- reference <- control        (no Bullet)
+#     (model/scenario.h holds the reference kinds' parameter sections, which live with their
+#      kind in the header-only reference/kinds/*.h; they depend on common only)
 #   common <- plant (Bullet)                                     (no controller)
 #   common <- sensing (measurement model)                        (knows neither)
 #   common <- storage (HDF5)                                     (knows neither)

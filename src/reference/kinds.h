@@ -45,7 +45,6 @@ struct ReferenceParams {
   const Section& get() const {
     return std::get<Section>(sections);
   }
-  bool is(ReferenceKind k) const { return kind == k; }
 };
 
 /// Calls f.template operator()<K>() for every kind K of the registry, in order.

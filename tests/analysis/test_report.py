@@ -409,3 +409,20 @@ def test_zero_failures_are_reported_as_an_upper_bound_never_as_zero(tmp_path,
     assert f"p_fail &lt; {x:.3g} at 95 %" in html
     assert "p_fail = 0" not in html
 
+
+
+def test_the_report_counts_trials_outside_the_assumptions_and_their_failures():
+    import report_outcomes as RO
+    rng = np.random.default_rng(3)
+    n = 200
+    outside = rng.random(n) < 0.3
+    outcome = np.where(rng.random(n) < np.where(outside, 0.5, 0.1), 2, 0).astype(np.int32)
+    tt = io.TrialTable(index=np.arange(n), outcome=outcome, failure_time=np.full(n, np.nan), params={},
+                       metrics={"a_outside_bounds": outside.astype(float)},
+                       outcome_names=list(io.DEFAULT_OUTCOME_NAMES))
+    a = RO.failure_summary(tt, 0.95)["assumptions"]
+    assert a["n"] == n and a["outside"] == int(outside.sum())
+    assert a["outside_failed"] == int(np.sum(outside & (outcome != 0)))
+    assert a["inside_failed"] == int(np.sum(~outside & (outcome != 0)))
+    tt.metrics.clear()
+    assert RO.failure_summary(tt, 0.95)["assumptions"] is None

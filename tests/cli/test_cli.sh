@@ -40,6 +40,12 @@ printf 'vehicle: {mass: [1.6\n' > "$T/syntax.yaml"
 expect 2 "YAML syntax error" -- "$UAMC" sim "$T/syntax.yaml" -o "$T/syntax.h5"
 has "syntax.yaml:"
 
+printf 't,x,y,z\n0,0,0,-1\n1,0,zero,-1\n' > "$T/wp.csv"
+printf 'reference:\n  kind: waypoints\n  waypoints:\n    points: wp.csv\n' > "$T/wp.yaml"
+expect 2 "a waypoint CSV with a non-numeric cell" -- "$UAMC" sim "$T/wp.yaml" -o "$T/wp.h5"
+has "wp.csv:3:5: error: key 'reference.waypoints.points': value 'zero': expected a number (m) in column y"
+no_file "$T/wp.h5" "no output for a bad waypoint CSV"
+
 expect 2 "bad --set path" -- "$UAMC" sim "$SRC/campaigns/scenarios/nominal_figure8.yaml" -o "$T/x.h5" --set controller.k44=3
 no_file "$T/x.h5" "no output for a bad --set"
 
