@@ -27,6 +27,8 @@ void Sensors::reset(const SensorParams& p, double dt, const NoiseKey& key) {
   ring_.assign(static_cast<std::size_t>(delay_steps_ + 1), StateSample{});
   walk_k_ = 0;
   walk_.setZero();
+  noise_k_ = -1;
+  joint_noise_k_ = -1;
 }
 
 double Sensors::noise(int channel, std::int64_t k) const {
@@ -72,22 +74,30 @@ StateSample Sensors::corrupt(const StateSample& x, double t) {
   StateSample m;
   Vec3 dR;
   const Vec3 walk = bias_walk(t);
+  if (k != noise_k_) {
+    for (int ch = kPosition; ch < kBiasWalk; ++ch) state_noise_[ch] = noise(ch, k);
+    noise_k_ = k;
+  }
+  const double* n = state_noise_;
   for (int c = 0; c < 3; ++c) {
-    m.p_W(c) = quantise(x.p_W(c) + p_.position_sigma(c) * noise(kPosition + c, k), p_.position_quantum);
-    m.v_W(c) = quantise(x.v_W(c) + p_.velocity_sigma(c) * noise(kVelocity + c, k), p_.velocity_quantum);
-    dR(c) = p_.attitude_sigma(c) * noise(kAttitude + c, k);
-    m.w_B(c) = quantise(x.w_B(c) + p_.gyro_bias(c) + walk(c) + p_.gyro_sigma(c) * noise(kGyro + c, k),
-                        p_.gyro_quantum);
+    m.p_W(c) = quantise(x.p_W(c) + p_.position_sigma(c) * n[kPosition + c], p_.position_quantum);
+    m.v_W(c) = quantise(x.v_W(c) + p_.velocity_sigma(c) * n[kVelocity + c], p_.velocity_quantum);
+    dR(c) = p_.attitude_sigma(c) * n[kAttitude + c];
+    m.w_B(c) = quantise(x.w_B(c) + p_.gyro_bias(c) + walk(c) + p_.gyro_sigma(c) * n[kGyro + c], p_.gyro_quantum);
   }
   m.R_WB = dR.isZero(0) ? x.R_WB : Mat3(x.R_WB * so3_exp(dR));
   return m;
 }
 
-void Sensors::measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m) const {
+void Sensors::measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m) {
   const std::int64_t k = grid_index(t, p_.sample_period);
+  if (k != joint_noise_k_) {
+    for (int ch = kJoint; ch < kJointRate + 2; ++ch) joint_noise_[ch - kJoint] = noise(ch, k);
+    joint_noise_k_ = k;
+  }
   for (int c = 0; c < 2; ++c) {
-    alpha_m(c) = quantise(alpha(c) + p_.joint_sigma(c) * noise(kJoint + c, k), p_.joint_quantum);
-    alpha_dot_m(c) = alpha_dot(c) + p_.joint_rate_sigma(c) * noise(kJointRate + c, k);
+    alpha_m(c) = quantise(alpha(c) + p_.joint_sigma(c) * joint_noise_[c], p_.joint_quantum);
+    alpha_dot_m(c) = alpha_dot(c) + p_.joint_rate_sigma(c) * joint_noise_[kJointRate - kJoint + c];
   }
 }
 

@@ -55,7 +55,7 @@ class Sensors {
   /// Calls must come in non-decreasing t (the bias walk advances).
   StateSample measure_at(long i, double t, const StateSample& now);
   /// The joint loop's measurement of (α, α̇) at time t.
-  void measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m) const;
+  void measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m);
   long delay_steps() const { return delay_steps_; }
   /// The random-walk part of the gyro bias at time t (advances monotonically).
   Vec3 bias_walk(double t);
@@ -71,6 +71,12 @@ class Sensors {
   std::vector<StateSample> ring_;  // the last delay_steps_ + 1 true states
   std::int64_t walk_k_ = 0;        // bias walk accumulated up to grid sample walk_k_
   Vec3 walk_ = Vec3::Zero();
+  // The state channels' noise of grid sample noise_k_ (p, v, R, ω: 12 values), drawn once per
+  // grid sample instead of at every stage that reads it (the same numbers).
+  std::int64_t noise_k_ = -1;
+  double state_noise_[12] = {};
+  std::int64_t joint_noise_k_ = -1;  // the same for the joint channels (α, α̇: 4 values)
+  double joint_noise_[4] = {};
 };
 
 }  // namespace uamc
