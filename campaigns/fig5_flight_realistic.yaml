@@ -35,23 +35,23 @@ dispersions:
   - {path: vehicle.arm.link3.length, distribution: uniform, relative: true, lo: -0.15, hi: 0.15}
   - {path: disturbance.force_w, distribution: uniform, lo: -0.5, hi: 0.5}
   - {path: disturbance.torque_b, distribution: uniform, lo: -0.5, hi: 0.5}
-  - {path: arm_motion.amplitude[0], distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
-  - {path: arm_motion.frequency[0], distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
-  - {path: arm_motion.rate[1], distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - {path: "arm_motion.amplitude[0]", distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - {path: "arm_motion.frequency[0]", distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
+  - {path: "arm_motion.rate[1]", distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
   - {path: actuators.motor_time_constant, distribution: uniform, lo: 0.0125, hi: 0.05}
   - {path: actuators.loe.fraction, distribution: uniform, lo: 0, hi: 0.3}
   - {path: actuators.loe.time, distribution: uniform, lo: 20, hi: 80}
-  - {path: sensors.gyro_sigma[0], distribution: uniform, lo: 0.0035, hi: 0.0105}
-  - {path: sensors.gyro_sigma[1], distribution: uniform, lo: 0.0035, hi: 0.0105}
-  - {path: sensors.gyro_sigma[2], distribution: uniform, lo: 0.0035, hi: 0.0105}
-  - {path: sensors.position_sigma[0], distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
-  - {path: sensors.position_sigma[1], distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
-  - {path: sensors.velocity_sigma[0], distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
-  - {path: sensors.velocity_sigma[1], distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
+  - {path: "sensors.gyro_sigma[0]", distribution: uniform, lo: 0.0035, hi: 0.0105}
+  - {path: "sensors.gyro_sigma[1]", distribution: uniform, lo: 0.0035, hi: 0.0105}
+  - {path: "sensors.gyro_sigma[2]", distribution: uniform, lo: 0.0035, hi: 0.0105}
+  - {path: "sensors.position_sigma[0]", distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
+  - {path: "sensors.position_sigma[1]", distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
+  - {path: "sensors.velocity_sigma[0]", distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
+  - {path: "sensors.velocity_sigma[1]", distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
   - {path: sensors.delay, distribution: uniform, lo: 0, hi: 0.02}
   - {path: controller.dt, distribution: choice, values: [0.0005, 0.001]}
   - {path: wind.dryden.w20, distribution: uniform, lo: 0, hi: 7.72}
-  - {path: wind.gust.amplitude_w[1], distribution: uniform, lo: 0, hi: 5}
+  - {path: "wind.gust.amplitude_w[1]", distribution: uniform, lo: 0, hi: 5}
   - {path: wind.gust.onset, distribution: uniform, lo: 30, hi: 80}
 
 timeseries:

@@ -14,4 +14,4 @@ set:
   metrics.window_start: 10
 
 dispersions:
-  - {path: sensors.gyro_sigma[0], distribution: uniform, lo: 0, hi: 0.2}
+  - {path: "sensors.gyro_sigma[0]", distribution: uniform, lo: 0, hi: 0.2}

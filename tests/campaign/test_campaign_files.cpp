@@ -214,3 +214,21 @@ TEST_CASE("check requirements are parsed strictly: one number syntax, no exponen
   CHECK_FALSE(refused("cvar95(rms_pos_err) <= 5e-2"));
   CHECK(parse_requirement("p95(rms_pos_err) < .05", "--require").bound == 0.05);
 }
+
+TEST_CASE("every shipped campaign file loads and validates", "[campaign][input][shipped]") {
+  // A path with an index inside a flow map ({path: a.b[0]}) is YAML flow syntax, not a
+  // string: the shipped realistic and gyro-noise campaigns were unreadable until quoted.
+  int count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(UAMC_SOURCE_DIR) + "/campaigns")) {
+    if (e.path().extension() != ".yaml") continue;
+    const std::string text = [&] {
+      std::ifstream in(e.path());
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    }();
+    if (text.find("\ncampaign:") != std::string::npos || text.rfind("campaign:", 0) == 0) continue;  // tuning files
+    INFO(e.path().string());
+    CHECK_NOTHROW(load_campaign(e.path().string()));
+    ++count;
+  }
+  CHECK(count >= 10);
+}
