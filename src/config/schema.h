@@ -1,7 +1,8 @@
 // The scenario schema: one table of field descriptors, from which the YAML parser, the
 // emitter, the validation, the reference documentation (docs/SCENARIO.md) and the list of
 // dispersible numeric paths are all derived. Nothing about a key is written twice: to add
-// a parameter, add a member to model/scenario.h and one row to the table in schema.cpp.
+// a parameter, add a member to model/scenario.h and one row to the table in schema.cpp (a
+// reference parameter: a member and its r.add row in its section, reference/kinds/*.h).
 //
 // A field is addressed by its dotted path (snake_case, mirroring the structs of
 // model/scenario.h: `vehicle.arm.link2.length`, `controller.gamma`). Frame suffixes of the
@@ -12,6 +13,7 @@
 // place they are checked.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -26,7 +28,7 @@
 namespace uamc::schema {
 
 /// The value types of the schema. The order is the order of the FieldRef alternatives.
-enum class FieldType { kDouble, kBool, kString, kEnum, kVec2, kVec3, kVec6, kMat3 };
+enum class FieldType { kDouble, kBool, kString, kEnum, kVec2, kVec3, kVec6, kMat3, kWaypoints };
 
 /// Type-erased reference to an enum member (enums are stored as their index in
 /// Field::enum_names, which must list the names in the enum's declaration order).
@@ -37,7 +39,7 @@ struct EnumRef {
 };
 
 /// A reference to the Scenario member a field describes.
-using FieldRef = std::variant<double*, bool*, std::string*, EnumRef, Vec2*, Vec3*, Vec6*, Mat3*>;
+using FieldRef = std::variant<double*, bool*, std::string*, EnumRef, Vec2*, Vec3*, Vec6*, Mat3*, WaypointTable*>;
 
 /// Per-value constraint. Every number must also be finite; that is implied.
 struct Constraint {
@@ -63,7 +65,7 @@ struct Constraint {
 struct Field {
   std::string path;                    // dotted key path, e.g. "vehicle.arm.link1.mass"
   FieldType type;                      // derived from `ref`
-  FieldRef (*ref)(Scenario&);          // the member this field describes
+  std::function<FieldRef(Scenario&)> ref;  // the member this field describes
   Constraint constraint;
   std::string unit;                    // SI unit as written in docs ("kg", "N m", "" = none)
   std::string doc;                     // one line, with the paper source of the default

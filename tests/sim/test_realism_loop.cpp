@@ -125,8 +125,8 @@ TEST_CASE("a helix flown by the law converges", "[sim][reference]") {
   Scenario sc;
   sc.physics.plant = PlantKind::kNominal;
   sc.vehicle.arm.present = false;
-  sc.reference.kind = ReferenceKind::kHelix;
-  sc.reference.yaw.mode = YawMode::kAlongVelocity;
+  sc.reference.kind = kind_id<Helix>;
+  sc.reference.get<CurveYawParams>().mode = YawMode::kAlongVelocity;
   sc.initial.p_W = Vec3(0.5, 0.3, 0.0);  // 1.2 m from the helix start
   sc.run.duration = 40;
   sc.controller.a_hat0 = 1.0 / (0.7 * 1.6);
@@ -135,6 +135,22 @@ TEST_CASE("a helix flown by the law converges", "[sim][reference]") {
   const TrialResult r = runner.run(sc);
   REQUIRE(r.outcome.code == Outcome::kSuccess);
   INFO("max error over [30, 40] s: " << metric(r, "max_pos_err") << " m, final " << metric(r, "final_pos_err") << " m");
+  CHECK(metric(r, "max_pos_err") < 0.05);
+  CHECK(metric(r, "max_yaw_err") < 0.05);
+}
+
+TEST_CASE("a waypoint path flown by the law converges", "[sim][reference][waypoints]") {
+  // The shipped survey (campaigns/scenarios/waypoints_survey.yaml: a CSV of 7 waypoints, yaw
+  // from the file) on the nominal model: the error left from the 1 m start offset decays
+  // while the path still moves (legs until 36 s), and the yaw follows the file's column.
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/waypoints_survey.yaml");
+  sc.physics.plant = PlantKind::kNominal;
+  sc.metrics.window_start = 24;
+  sc.metrics.window_end = 36;
+  TrialRunner runner;
+  const TrialResult r = runner.run(sc);
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  INFO("max error over [24, 36] s: " << metric(r, "max_pos_err") << " m, yaw " << metric(r, "max_yaw_err") << " rad");
   CHECK(metric(r, "max_pos_err") < 0.05);
   CHECK(metric(r, "max_yaw_err") < 0.05);
 }
