@@ -1,7 +1,8 @@
 # One folder per layer, each a small library. Direction of dependencies:
 #   common (+ model, header-only) <- reference <- control        (no Bullet)
-#     (model/scenario.h holds the reference kinds' parameter sections, which live with their
-#      kind in the header-only reference/kinds/*.h; they depend on common only)
+#     (model/reference/: the reference kinds' registry, one header-only file per kind with
+#      its parameter sections and evaluation; model/scenario.h holds their sections, and
+#      reference/ dispatches over them. They depend on common only)
 #   common <- plant (Bullet)                                     (no controller)
 #   common <- sensing (measurement model)                        (knows neither)
 #   common <- storage (HDF5)                                     (knows neither)

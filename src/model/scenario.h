@@ -12,7 +12,7 @@
 #include <string>
 
 #include "common/types.h"
-#include "reference/kinds.h"
+#include "model/reference/kinds.h"
 
 namespace uamc {
 
@@ -326,7 +326,7 @@ struct ControllerParams {
 // References
 
 // The position/yaw reference kinds, their parameter sections and ReferenceParams are the
-// registry of reference/kinds.h (one header per kind, header-only data and evaluation).
+// registry of model/reference/kinds.h (one header per kind, header-only data and evaluation).
 
 /// Arm joint references. kFixed: α_d = fixed. kSinusoid: per joint
 /// α_d,i = offset_i + amplitude_i sin(2π frequency_i t + phase_i) + rate_i t

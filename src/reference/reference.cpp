@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "reference/kinds/blends.h"
+#include "model/reference/kinds/blends.h"
 
 namespace uamc {
 namespace {

@@ -36,15 +36,17 @@ std::vector<double> dopri5_breakpoints(const Scenario& sc, double end) {
     for (const double x : xs) b.push_back(x);
   };
   const ReferenceParams& ref = sc.reference;
-  const PickPlaceParams& q = ref.pick_place;
-  if (ref.kind == ReferenceKind::kPickPlace)
+  const PickPlaceParams& q = ref.get<PickPlaceParams>();
+  if (ref.kind == kind_id<PickPlace>)
     add({q.t_dip1, q.t_dip1 + q.dip_duration, q.t_transfer, q.t_arrive2, q.t_dip2,
                        q.t_dip2 + q.dip_duration, q.t_final, q.t_grasp, q.t_release});
   if (sc.arm_motion.kind == ArmMotionKind::kPickPlace)
     add({0.5 * (q.t_extend1 + q.t_retract_arm1), 0.5 * (q.t_retract_arm1 + q.t_extend2),
                        0.5 * (q.t_extend2 + q.t_retract_arm2)});
-  if (ref.kind == ReferenceKind::kPointToPoint)
-    add({ref.point_to_point.t0, ref.point_to_point.t0 + ref.point_to_point.duration});
+  if (ref.kind == kind_id<PointToPoint>) {
+    const PointToPointParams& p2p = ref.get<PointToPointParams>();
+    add({p2p.t0, p2p.t0 + p2p.duration});
+  }
   const DisturbanceParams& d = sc.disturbance;
   if (!d.step_force_W.isZero() || !d.step_torque_B.isZero()) b.push_back(d.step_time);
   if (sc.actuators.enabled && sc.actuators.loe.rotor != RotorId::kNone) b.push_back(sc.actuators.loe.time);

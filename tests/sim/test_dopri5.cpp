@@ -29,8 +29,8 @@ Scenario paper(const char* name, double duration) {
 /// start-up transient, where the steps are small and changing).
 Scenario early_grasp() {
   Scenario sc = paper("fig6_pick_and_place", 2.0);
-  sc.reference.pick_place.t_dip1 = 0.5;
-  sc.reference.pick_place.t_grasp = 1.0;
+  sc.reference.get<PickPlaceParams>().t_dip1 = 0.5;
+  sc.reference.get<PickPlaceParams>().t_grasp = 1.0;
   return sc;
 }
 
@@ -187,7 +187,7 @@ TEST_CASE("dopri5 trace rows lie on the log grid and the payload flag switches a
   for (std::size_t k = 0; k < sink.rows.size(); ++k) {
     const double t = sink.rows[k][0];
     CHECK(t == static_cast<double>(every * static_cast<long>(k)) * sc.physics.dt);  // the sample grid t_k = k dt, not the steps
-    CHECK(sink.rows[k][attached] == (t >= sc.reference.pick_place.t_grasp ? 1.0 : 0.0));
+    CHECK(sink.rows[k][attached] == (t >= sc.reference.get<PickPlaceParams>().t_grasp ? 1.0 : 0.0));
   }
   // The steps themselves are not on that grid: larger than a sample period somewhere.
   CHECK(r.stats.max_step > sc.physics.dt);
@@ -197,8 +197,8 @@ TEST_CASE("dopri5 breakpoints hold the payload events and stay inside the run", 
   const Scenario sc = paper("fig6_pick_and_place", 100.0);
   const std::vector<double> b = dopri5_breakpoints(sc, 50.0);
   const auto has = [&](double x) { return std::find(b.begin(), b.end(), x) != b.end(); };
-  CHECK(has(sc.reference.pick_place.t_grasp));
-  CHECK_FALSE(has(sc.reference.pick_place.t_release));  // 70 s: after the end given
+  CHECK(has(sc.reference.get<PickPlaceParams>().t_grasp));
+  CHECK_FALSE(has(sc.reference.get<PickPlaceParams>().t_release));  // 70 s: after the end given
   CHECK(std::is_sorted(b.begin(), b.end()));
   CHECK(std::adjacent_find(b.begin(), b.end()) == b.end());
   for (double x : b) CHECK((x > 0 && x < 50.0));

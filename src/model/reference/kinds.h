@@ -2,7 +2,7 @@
 // `reference.*` schema rows (config/schema.cpp), the dispatch of evaluate_reference
 // (reference.cpp) and the storage of every kind's parameters (ReferenceParams).
 //
-// To add a kind: write reference/kinds/<name>.h (a kind and its sections, reference/kind.h
+// To add a kind: write model/reference/kinds/<name>.h (a kind and its sections, model/reference/kind.h
 // says what they hold), include it below and append it to ReferenceKinds. Never reorder the
 // list: ReferenceKind is the index in it (files store the name, not the index, but keep the
 // order stable for the documentation and for code that compares kinds).
@@ -12,14 +12,14 @@
 #include <cstdint>
 #include <tuple>
 
-#include "reference/kind.h"
-#include "reference/kinds/figure8.h"
-#include "reference/kinds/helix.h"
-#include "reference/kinds/lissajous.h"
-#include "reference/kinds/pick_place.h"
-#include "reference/kinds/point_to_point.h"
-#include "reference/kinds/setpoint.h"
-#include "reference/kinds/waypoints.h"
+#include "model/reference/kind.h"
+#include "model/reference/kinds/figure8.h"
+#include "model/reference/kinds/helix.h"
+#include "model/reference/kinds/lissajous.h"
+#include "model/reference/kinds/pick_place.h"
+#include "model/reference/kinds/point_to_point.h"
+#include "model/reference/kinds/setpoint.h"
+#include "model/reference/kinds/waypoints.h"
 
 namespace uamc {
 

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "common/types.h"
-#include "reference/sample.h"
+#include "model/reference/sample.h"
 
 namespace uamc {
 

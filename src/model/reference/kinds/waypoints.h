@@ -7,7 +7,7 @@
 //
 // A scenario stores the rows themselves (emit_scenario writes them inline), so a stored or
 // exported scenario replays without the CSV file. This kind was added as README "Adding a
-// reference kind" describes: this file and one line in reference/kinds.h; its value type
+// reference kind" describes: this file and one line in model/reference/kinds.h; its value type
 // (the table) is a schema field type of its own (config/schema.h: waypoint table).
 #pragma once
 
@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "common/spline.h"
-#include "reference/kind.h"
-#include "reference/kinds/curve_yaw.h"
+#include "model/reference/kind.h"
+#include "model/reference/kinds/curve_yaw.h"
 
 namespace uamc {
 

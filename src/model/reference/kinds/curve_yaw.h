@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "reference/kind.h"
+#include "model/reference/kind.h"
 
 namespace uamc {
 

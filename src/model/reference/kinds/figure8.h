@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "reference/kind.h"
+#include "model/reference/kind.h"
 
 namespace uamc {
 

@@ -7,8 +7,8 @@
 
 #include <cmath>
 
-#include "reference/kind.h"
-#include "reference/kinds/blends.h"
+#include "model/reference/kind.h"
+#include "model/reference/kinds/blends.h"
 
 namespace uamc {
 

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "reference/kind.h"
-#include "reference/kinds/curve_yaw.h"
+#include "model/reference/kind.h"
+#include "model/reference/kinds/curve_yaw.h"
 
 namespace uamc {
 

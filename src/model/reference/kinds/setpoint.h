@@ -1,7 +1,7 @@
 // Reference kind `setpoint`: a constant position and yaw.
 #pragma once
 
-#include "reference/kind.h"
+#include "model/reference/kind.h"
 
 namespace uamc {
 

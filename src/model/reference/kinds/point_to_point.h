@@ -2,8 +2,8 @@
 // both ends) from `from` to `to` over [t0, t0 + duration], the ends held; yaw likewise.
 #pragma once
 
-#include "reference/kind.h"
-#include "reference/kinds/blends.h"
+#include "model/reference/kind.h"
+#include "model/reference/kinds/blends.h"
 
 namespace uamc {
 
