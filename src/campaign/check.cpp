@@ -15,12 +15,6 @@ namespace uamc {
 
 namespace {
 
-std::string join_names(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& a : v) s += (s.empty() ? "" : ", ") + a;
-  return s;
-}
-
 /// The trial tables of a result file by controller name ("" for the one /trials table),
 /// each as the sample its requirements are evaluated on.
 class Tables {
@@ -42,13 +36,13 @@ class Tables {
     if (!names_.empty() && t.controller.empty()) {
       StatTerm e = t;
       e.controller = names_.front();
-      throw problem("this file has several controllers (" + join_names(names_) + "); name one in every term, e.g. " + e.text());
+      throw problem("this file has several controllers (" + join(names_) + "); name one in every term, e.g. " + e.text());
     }
     const auto it = samples_.find(t.controller);
     if (it == samples_.end()) {
       const std::string s = closest_match(t.controller, names_);
       throw problem("unknown controller '" + t.controller + "'; " +
-                    (s.empty() ? "expected one of " + join_names(names_) : "did you mean '" + s + "'?"));
+                    (s.empty() ? "expected one of " + join(names_) : "did you mean '" + s + "'?"));
     }
     return it->second;
   }

@@ -15,12 +15,6 @@ namespace uamc {
 
 namespace {
 
-std::string join_names(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& a : v) s += (s.empty() ? "" : ", ") + a;
-  return s;
-}
-
 /// The series of one /timeseries group. A campaign group holds (K, S[, k]) arrays, one row
 /// per stored trial; a trace group (n[, k]) arrays, read as one row.
 class StoredSeries {
@@ -47,7 +41,7 @@ class StoredSeries {
       std::vector<std::string> all = names_;
       if (has("rpy") || has("quat")) all.push_back("tilt");
       const std::string s = closest_match(g.signal, all);
-      throw problem("a stored signal: one of " + join_names(all) + (s.empty() ? "" : "; did you mean '" + s + "'?"));
+      throw problem("a stored signal: one of " + join(all) + (s.empty() ? "" : "; did you mean '" + s + "'?"));
     }
     const std::size_t k = width(g.signal);
     if (k > 1 && g.component < 0) throw problem("an index: " + g.signal + " has " + std::to_string(k) + " components, e.g. " + g.signal + "[0]");
@@ -138,9 +132,9 @@ std::string check_campaign(storage::H5File& f, const SignalGate& g) {
   if (f.has_attr("/", "controllers")) {
     const auto names = f.get_attr_strings("/", "controllers");
     if (g.controller.empty())
-      throw problem("this file has several controllers (" + join_names(names) + "); name one, e.g. " + g.signal + "@" + names.front());
+      throw problem("this file has several controllers (" + join(names) + "); name one, e.g. " + g.signal + "@" + names.front());
     if (std::find(names.begin(), names.end(), g.controller) == names.end())
-      throw problem("unknown controller '" + g.controller + "'; expected one of " + join_names(names));
+      throw problem("unknown controller '" + g.controller + "'; expected one of " + join(names));
     group = "/controllers/" + g.controller;
   } else if (!g.controller.empty()) {
     throw problem("this file has one controller (its campaign names no controllers); write the signal without @" + g.controller);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "campaign/expr_cursor.h"
 #include "common/error.h"
 #include "config/number.h"
 
@@ -21,9 +22,9 @@ bool is_func(const std::string& s) {
   return s == "max" || s == "min" || s == "maxabs" || s == "final" || s == "overshoot";
 }
 
-class GateParser {
+class GateParser : ExprCursor {
  public:
-  GateParser(const std::string& text, const std::string& where) : s_(text), where_(where) {}
+  GateParser(const std::string& text, const std::string& where) : ExprCursor(text, where) {}
 
   SignalGate parse() {
     SignalGate g;
@@ -184,28 +185,6 @@ class GateParser {
     if (s.empty()) fail("expected a signal name or max min maxabs final overshoot (e.g. max(tilt, 5, end) < 0.3)");
     return s;
   }
-  bool peek(char c) {
-    skip();
-    return i_ < s_.size() && s_[i_] == c;
-  }
-  void expect(char c) {
-    if (!peek(c)) fail(std::string("expected '") + c + "'");
-    ++i_;
-  }
-  void skip() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  std::size_t mark() {
-    skip();
-    return i_;
-  }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(InputProblem{{where_, 1, static_cast<int>(i_) + 1}, "", s_, what});
-  }
-
-  const std::string& s_;
-  std::string where_;
-  std::size_t i_ = 0;
 };
 
 bool compare(double v, const std::string& op, double b) {

@@ -8,6 +8,7 @@
 
 #include "campaign/intervals.h"
 #include "campaign/statistics.h"
+#include "campaign/expr_cursor.h"
 #include "common/error.h"
 #include "config/number.h"
 #include "sim/metrics.h"
@@ -39,9 +40,9 @@ bool split_bound(const std::string& s, std::string& kind, double& confidence) {
   return false;
 }
 
-class Parser {
+class Parser : ExprCursor {
  public:
-  Parser(const std::string& text, const std::string& where) : s_(text), where_(where) {}
+  Parser(const std::string& text, const std::string& where) : ExprCursor(text, where) {}
 
   Requirement parse() {
     Requirement r;
@@ -80,11 +81,11 @@ class Parser {
  private:
   StatTerm term() {
     StatTerm t;
-    const std::size_t at = skip_then_mark();
+    const std::size_t at = mark();
     std::string head = ident();
     if (split_bound(head, t.bound, t.confidence)) {
       expect('(');
-      const std::size_t inner_at = skip_then_mark();
+      const std::size_t inner_at = mark();
       head = ident();
       if (head == "failure_rate") {
         t.stat = head;
@@ -128,7 +129,7 @@ class Parser {
 
   std::string metric_arg(std::string* controller = nullptr) {
     expect('(');
-    const std::size_t at = skip_then_mark();
+    const std::size_t at = mark();
     const std::string m = ident();
     if (metric_index(m) < 0) {
       std::vector<std::string> names;
@@ -148,25 +149,6 @@ class Parser {
     if (i_ == start) fail("expected a name");
     return s_.substr(start, i_ - start);
   }
-  void expect(char c) {
-    skip();
-    if (i_ >= s_.size() || s_[i_] != c) fail(std::string("expected '") + c + "'");
-    ++i_;
-  }
-  void skip() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  std::size_t skip_then_mark() {
-    skip();
-    return i_;
-  }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(InputProblem{{where_, 1, static_cast<int>(i_) + 1}, "", s_, what});
-  }
-
-  const std::string& s_;
-  std::string where_;
-  std::size_t i_ = 0;
 };
 
 }  // namespace

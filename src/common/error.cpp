@@ -43,6 +43,12 @@ static size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+std::string join(const std::vector<std::string>& names, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? sep : "") + names[i];
+  return s;
+}
+
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates) {
   std::string best;
   size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;

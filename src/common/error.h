@@ -47,6 +47,9 @@ class InputError : public std::runtime_error {
   std::vector<InputProblem> problems_;
 };
 
+/// The names separated by `sep` (for "expected one of a, b, c" in messages).
+std::string join(const std::vector<std::string>& names, const std::string& sep = ", ");
+
 /// Closest candidate by edit distance, or "" when none is close (for "did you mean ...?").
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 

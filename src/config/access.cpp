@@ -12,12 +12,6 @@ namespace uamc::schema {
 
 namespace {
 
-std::string join(const std::vector<std::string>& v, const std::string& sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
 std::string index_text(int i) {
   std::string s = "[";
   s += std::to_string(i);

@@ -52,12 +52,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   }
 }
 
-std::string join(const std::vector<std::string>& v, const std::string& sep) {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
 std::string quote_yaml(const std::string& s) {
   std::string out = "\"";
   for (unsigned char c : s) {

@@ -253,12 +253,6 @@ void Reader::problem(const YAML::Node& n, const std::string& key, const std::str
   problems.push_back({at(n), key, text(n), expected});
 }
 
-std::string Reader::join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& a : v) s += (s.empty() ? "" : ", ") + a;
-  return s;
-}
-
 std::string Reader::suggest(const std::string& what, const std::string& word, const std::vector<std::string>& allowed) {
   const std::string s = closest_match(word, allowed);
   if (!s.empty()) return what + "; did you mean '" + s + "'?";

@@ -54,7 +54,6 @@ struct Reader {
   SourceLocation at(const YAML::Node& n) const { return node_location(file, n); }
   static std::string text(const YAML::Node& n);
   void problem(const YAML::Node& n, const std::string& key, const std::string& expected);
-  static std::string join(const std::vector<std::string>& v);
   /// "unknown ...; did you mean 'x'?" or the list of accepted words.
   static std::string suggest(const std::string& what, const std::string& word, const std::vector<std::string>& allowed);
   void check_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& allowed);

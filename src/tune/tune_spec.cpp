@@ -182,7 +182,7 @@ void read_free(Reader& rd, const YAML::Node& root, const Campaign* camp, TuneSpe
     std::vector<GainTarget> targets = resolve_gain_path(*path);
     if (targets.empty()) {
       if (!check_path(*path))
-        rd.problem(n["path"], key + ".path", "is a scenario value but not a controller or joint gain; gain paths: " + Reader::join(paths));
+        rd.problem(n["path"], key + ".path", "is a scenario value but not a controller or joint gain; gain paths: " + join(paths));
       else
         rd.problem(n["path"], key + ".path", Reader::suggest("unknown gain path", *path, paths));
       continue;
@@ -428,7 +428,7 @@ bool select_tuned_controller(Reader& rd, const YAML::Node& root, TuneSpec& s, Ca
   const YAML::Node n = root["controller"];
   if (!n) {
     if (c.controllers.empty()) return true;
-    rd.problem(root, "controller", "missing; the campaign names several controllers, tune one of them: " + Reader::join(names));
+    rd.problem(root, "controller", "missing; the campaign names several controllers, tune one of them: " + join(names));
     return false;
   }
   const auto name = rd.string(n, "controller");
