@@ -114,7 +114,8 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
       return false;
     }
     const bool last = k == n_samples;
-    return tr.obs.observe({tk, st, loop.r0, loop.ar0, in, loop.out0, loop.act0, attached}, log_now, last, dt, res) &&
+    return tr.obs.observe({tk, st, loop.r0, loop.ar0, in, loop.out0, loop.act0, attached, yk.data() + np}, log_now, last, dt,
+                         res) &&
            !last;
   };
 

@@ -42,7 +42,34 @@ bool finite_state(const PlantState& s) {
          s.alpha.allFinite() && s.alpha_dot.allFinite();
 }
 
-using ControllerStates = SmallVec<Controller::kMaxStates>;
+/// x_c of the sampled-data controller over one period. Its RK4 combination adds the four
+/// stages one at a time, y += k1 h/6; y += k2 h/3; y += k3 h/3; y += k4 h/6 (2 (h/6) = h/3
+/// exactly), in the order the hand-written step of the sampled law accumulated them before
+/// the Controller interface (c162079), so its records keep their bits
+/// (tests/campaign/test_adaptive_records.cpp). The step itself is common/rk4.h's.
+struct ControllerStates : SmallVec<Controller::kMaxStates> {
+  using SmallVec::SmallVec;
+};
+
+ControllerStates rk4_axpy(const ControllerStates& y, double a, const ControllerStates& k) {
+  ControllerStates r;
+  r.n = y.n;
+  for (int j = 0; j < y.n; ++j) r.v[j] = y.v[j] + a * k.v[j];
+  return r;
+}
+
+ControllerStates rk4_combine(const ControllerStates& y, double c, const ControllerStates& k1, const ControllerStates& k2,
+                             const ControllerStates& k3, const ControllerStates& k4) {
+  ControllerStates r = y;
+  const double c2 = 2.0 * c;
+  for (int j = 0; j < y.n; ++j) {
+    r.v[j] += k1.v[j] * c;
+    r.v[j] += k2.v[j] * c2;
+    r.v[j] += k3.v[j] * c2;
+    r.v[j] += k4.v[j] * c;
+  }
+  return r;
+}
 
 }  // namespace
 
@@ -77,6 +104,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   // at the step's start. Sampled mode keeps the motor speeds in `motors`.
   double xc[StageController::kMaxStates] = {}, xc0[StageController::kMaxStates] = {};
   double xc_dot[StageController::kMaxStates] = {};
+  double xc_seen[StageController::kMaxStates] = {};  // sampled mode: x_c at the last evaluation
   double motors[StageController::kMaxStates] = {}, motors_dot[StageController::kMaxStates] = {};
   const bool sensing = sc.sensors.enabled;
   if (sensing) {
@@ -160,6 +188,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         // rate λ (k1 + k2) u² ≈ 1000 1/s for Table 3's gains, so explicit Euler at a 0.5 ms
         // period is at the edge of accuracy (the figure-8 error at 20 s was 0.41 m against
         // 0.037 m for the continuous law); RK4 resolves it at that period.
+        std::copy(xc, xc + nc, xc_seen);  // x_c of this evaluation, for the trace
         const ControllerStates k1(xc_dot, nc);
         const ControllerStates next = rk4_step(ControllerStates(xc, nc), dt_ctrl, [&](int stage, double, const ControllerStates& y) {
           if (stage == 0) return k1;
@@ -184,7 +213,8 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       }
     }
     const bool last = i == n_steps;
-    if (!obs.observe({t, st, r, ar, in, out, act, attached}, log_now, last, dt, res) || last) break;
+    if (!obs.observe({t, st, r, ar, in, out, act, attached, coupled ? xc : xc_seen}, log_now, last, dt, res) || last)
+      break;
     if (cancel && i % 1000 == 0 && cancel->load(std::memory_order_relaxed)) {
       res.cancelled = true;
       break;

@@ -93,11 +93,21 @@ double* put_all(const std::vector<TrialSignal>& s, const TrialView& v, double* o
   return o;
 }
 
+/// The controller's own state x_c, logged by its named components (Controller::
+/// state_components) as `xc_<name>`, after the trial's signals.
+SignalSpec state_signal(const SignalSpec& component) {
+  SignalSpec s = component;
+  s.name = "xc_" + component.name;
+  s.description = "controller state: " + component.description;
+  return s;
+}
+
 std::vector<SignalSpec> trace_signals_of(const Controller& c) {
   std::vector<SignalSpec> r;
   for (const auto& x : head_signals()) r.push_back(x.spec);
   for (const auto& x : c.telemetry_signals()) r.push_back(x);
   for (const auto& x : tail_signals()) r.push_back(x.spec);
+  for (const auto& x : c.state_components()) r.push_back(state_signal(x));
   return r;
 }
 
@@ -157,9 +167,11 @@ TrialObserver::TrialObserver(const Scenario& sc, const Controller& c, const Plan
   if (a_outside_bounds(sc)) acc_.set_a_outside_bounds();
   head_w_ = width_of(head_signals());
   tel_w_ = telemetry_width(c);
+  tail_w_ = width_of(tail_signals());
+  xc_w_ = c.num_states();
   if (sink_) {
     sink_->begin(trace_signals_of(c));
-    row_.assign(head_w_ + tel_w_ + width_of(tail_signals()), 0.0);
+    row_.assign(head_w_ + tel_w_ + tail_w_ + xc_w_, 0.0);
     telemetry_ = row_.data() + head_w_;
   }
 }
@@ -184,6 +196,7 @@ bool TrialObserver::observe(const TrialSample& s, bool log_now, bool last, doubl
     const TrialView view{t, st, s.r, s.ar, s.in, u_cmd, pos_err, yaw_err, s.attached, euler_zyx(st.R_WB), Quat(st.R_WB)};
     put_all(head_signals(), view, row_.data());  // the telemetry between is already written
     put_all(tail_signals(), view, row_.data() + head_w_ + tel_w_);
+    std::copy(s.xc, s.xc + xc_w_, row_.data() + head_w_ + tel_w_ + tail_w_);
     sink_->append(row_.data());
   }
 

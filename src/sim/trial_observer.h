@@ -28,6 +28,7 @@ struct TrialSample {
   const ControlOutput& out;  // the controller's output at t
   const ActuatorSample& act;
   bool attached;
+  const double* xc;  // the controller's state x_c at its evaluation for t (num_states() values)
 };
 
 class TrialObserver {
@@ -51,7 +52,7 @@ class TrialObserver {
   TraceSink* sink_;
   std::vector<double>& row_;
   double* telemetry_ = nullptr;
-  int head_w_ = 0, tel_w_ = 0;
+  int head_w_ = 0, tel_w_ = 0, tail_w_ = 0, xc_w_ = 0;
   MetricsAccumulator acc_;
   double bound_time_ = 0;  // how long â has been at its bound, s
 };

@@ -1,16 +1,12 @@
 // The adaptive law's records are those of the code before the Controller interface: the
 // file data/adaptive_records.txt was written by this test (UAMC_WRITE_RECORDS=path) on main
-// at c162079, before the trial loop was moved onto the Controller interface. Every case of
-// the coupled loop (the default, and every shipped campaign) is compared bit for bit:
-// outcome, failure time, every metric, a hash of every trace signal over the whole run and
-// the full rows every 0.5 s.
-//
-// The sampled-data cases are compared within 1e-8 (relative, absolute below 1), because
-// their arithmetic order changed: the controller's RK4 step over a period ended with four
-// incremental additions (x += k1 h/6; x += k2 h/3; ...) and now ends with the one formula
-// of common/rk4.h, x + h/6 (k1 + 2 k2 + 2 k3 + k4). That moves x_c by about 1 ulp per
-// update, which the closed loop then amplifies; measured at the change: 4.5e-12 (0.5 ms
-// period), 1.3e-9 (2 ms, near the adaptation's stiffness limit), 1.3e-13 (nominal plant).
+// at c162079, before the trial loop was moved onto the Controller interface. Every case, of
+// the coupled loop (the default, and every shipped campaign) and of the sampled-data
+// (zero-order hold) loop, is compared bit for bit: outcome, failure time, every metric, a
+// hash of every trace signal over the whole run and the full rows every 0.5 s. (The
+// sampled-data x_c step keeps the old code's order of accumulating the RK4 stages,
+// sim/trial.cpp; with common/rk4.h's one-formula combination instead, these cases differed
+// by 4.5e-12 at a 0.5 ms period and 1.3e-9 at 2 ms, 1 ulp per update amplified by the loop.)
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -22,6 +18,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <utility>
 #include <sstream>
 
 #include "campaign/campaign.h"
@@ -60,8 +57,11 @@ std::uint64_t fnv1a(const std::vector<double>& v) {
 }
 
 /// One case's records as text lines, in a fixed order (built with streams: g++ 12 reports a
-/// false -Wrestrict on chains of std::string +).
-std::vector<std::string> records(const std::string& name, const Scenario& sc, bool trace) {
+/// false -Wrestrict on chains of std::string +). With `signals` given, only those trace
+/// signals are recorded, in trace order (a signal added after the reference was written, such
+/// as the controller-state columns xc_*, has no reference value); otherwise every one.
+std::vector<std::string> records(const std::string& name, const Scenario& sc, bool trace,
+                                 const std::set<std::string>* signals = nullptr) {
   TrialRunner runner;
   CaptureSink sink;
   const TrialResult r = runner.run(sc, trace ? &sink : nullptr);
@@ -75,16 +75,21 @@ std::vector<std::string> records(const std::string& name, const Scenario& sc, bo
   line("outcome", static_cast<int>(r.outcome.code), hex(r.outcome.time));
   for (int m = 0; m < kNumMetrics; ++m) line("metric", kMetricDefs[m].name, hex(r.metrics[m]));
   if (!trace) return out;
+  std::vector<std::pair<int, int>> kept;  // (offset, width) of each recorded signal
   int off = 0;
   for (const auto& s : sink.specs) {
-    std::vector<double> col;
-    for (const auto& row : sink.rows) col.insert(col.end(), row.begin() + off, row.begin() + off + s.width);
-    line("signal", s.name, s.width, fnv1a(col));
+    if (!signals || signals->count(s.name)) {
+      std::vector<double> col;
+      for (const auto& row : sink.rows) col.insert(col.end(), row.begin() + off, row.begin() + off + s.width);
+      line("signal", s.name, s.width, fnv1a(col));
+      kept.emplace_back(off, s.width);
+    }
     off += s.width;
   }
   for (std::size_t i = 0; i < sink.rows.size(); i += 50) {
     std::ostringstream os;
-    for (double v : sink.rows[i]) os << ' ' << hex(v);
+    for (const auto& [o, w] : kept)
+      for (int j = 0; j < w; ++j) os << ' ' << hex(sink.rows[i][static_cast<std::size_t>(o + j)]);
     line("row", i, os.str().substr(1));
   }
   return out;
@@ -94,30 +99,7 @@ struct Case {
   std::string name;
   Scenario sc;
   bool trace;
-  bool reordered = false;  // sampled-data: compared within kReorderedTolerance
 };
-
-constexpr double kReorderedTolerance = 1e-8;
-
-/// A record line of a reordered case against its reference: same words, numbers within the
-/// tolerance; signal hashes are not compared (the rows are).
-bool close(const std::string& got, const std::string& want) {
-  std::istringstream g(got), w(want);
-  std::string a, b;
-  int word = 0;
-  while (true) {
-    const bool ga = static_cast<bool>(g >> a), wb = static_cast<bool>(w >> b);
-    if (ga != wb) return false;
-    if (!ga) return true;
-    if (word == 1 && a == "signal") return true;
-    if (a != b) {
-      if (a.find("0x") == std::string::npos || b.find("0x") == std::string::npos) return false;
-      const double x = std::strtod(a.c_str(), nullptr), y = std::strtod(b.c_str(), nullptr);
-      if (!(std::abs(x - y) <= kReorderedTolerance * std::max({std::abs(x), std::abs(y), 1.0}))) return false;
-    }
-    ++word;
-  }
-}
 
 /// The name of the metric of a record line ("CASE metric NAME VALUE"), or "" for other lines.
 std::string metric_name(const std::string& line) {
@@ -130,21 +112,17 @@ std::string metric_name(const std::string& line) {
 /// Metrics are compared by name: a metric added after the reference was written (the
 /// realism metrics of issue 9, for instance) has no reference value and is left out; every
 /// metric of the reference is still required.
-void drop_metrics_added_since(const std::vector<std::string>& want, std::vector<std::string>& got,
-                              std::vector<bool>& reordered) {
+void drop_metrics_added_since(const std::vector<std::string>& want, std::vector<std::string>& got) {
   std::set<std::string> known;
   for (const auto& l : want)
     if (const std::string m = metric_name(l); !m.empty()) known.insert(m);
   std::vector<std::string> g;
-  std::vector<bool> r;
   for (std::size_t i = 0; i < got.size(); ++i) {
     const std::string m = metric_name(got[i]);
     if (!m.empty() && !known.count(m)) continue;
     g.push_back(got[i]);
-    r.push_back(reordered[i]);
   }
   got.swap(g);
-  reordered.swap(r);
 }
 
 std::vector<Case> cases() {
@@ -167,43 +145,49 @@ std::vector<Case> cases() {
   // Sampled-data (zero-order hold) modes.
   Scenario s1 = shipped("fig5_figure8_moving_arm", 2);
   s1.controller.sampled = true;
-  c.push_back({"fig5_sampled", s1, true, true});
+  c.push_back({"fig5_sampled", s1, true});
   Scenario s4 = shipped("fig5_figure8_moving_arm", 2);
   s4.controller.dt = 4 * s4.physics.dt;
-  c.push_back({"fig5_sampled_2ms", s4, true, true});
+  c.push_back({"fig5_sampled_2ms", s4, true});
   Scenario ns = shipped("nominal_figure8", 2);
   ns.controller.sampled = true;
-  c.push_back({"nominal_sampled", ns, true, true});
+  c.push_back({"nominal_sampled", ns, true});
   return c;
 }
 
 }  // namespace
 
-TEST_CASE("the adaptive law's metrics and traces equal those before the Controller interface: bit for bit in the coupled loop, within 1e-8 sampled",
+TEST_CASE("the adaptive law's records, coupled and sampled, equal those before the Controller interface bit for bit",
           "[sim][records]") {
-  std::vector<std::string> got;
-  std::vector<bool> reordered;
-  for (const Case& c : cases()) {
-    const auto r = records(c.name, c.sc, c.trace);
-    got.insert(got.end(), r.begin(), r.end());
-    reordered.insert(reordered.end(), r.size(), c.reordered);
-  }
   if (const char* w = std::getenv("UAMC_WRITE_RECORDS")) {
     std::ofstream o(w);
-    for (const auto& l : got) o << l << '\n';
-    SUCCEED("wrote " << got.size() << " records to " << w);
+    std::size_t n = 0;
+    for (const Case& c : cases())
+      for (const auto& l : records(c.name, c.sc, c.trace)) o << l << '\n', ++n;
+    SUCCEED("wrote " << n << " records to " << w);
     return;
   }
   std::ifstream in(source("tests/campaign/data/adaptive_records.txt"));
   REQUIRE(in);
   std::vector<std::string> want;
-  for (std::string l; std::getline(in, l);) want.push_back(l);
-  drop_metrics_added_since(want, got, reordered);
+  std::map<std::string, std::set<std::string>> signals;  // case -> its reference's signals
+  for (std::string l; std::getline(in, l);) {
+    std::istringstream is(l);
+    std::string name, kind, signal;
+    if (is >> name >> kind >> signal && kind == "signal") signals[name].insert(signal);
+    want.push_back(l);
+  }
+  std::vector<std::string> got;
+  for (const Case& c : cases()) {
+    const auto r = records(c.name, c.sc, c.trace, &signals[c.name]);
+    got.insert(got.end(), r.begin(), r.end());
+  }
+  drop_metrics_added_since(want, got);
   REQUIRE(got.size() == want.size());
   int mismatches = 0, bit_identical = 0;
   for (std::size_t i = 0; i < got.size(); ++i) {
     if (got[i] == want[i]) ++bit_identical;
-    const bool ok = got[i] == want[i] || (reordered[i] && close(got[i], want[i]));
+    const bool ok = got[i] == want[i];
     if (!ok && ++mismatches <= 10) {
       INFO("expected: " << want[i].substr(0, 300));
       INFO("got:      " << got[i].substr(0, 300));

@@ -1,11 +1,10 @@
 // With every realism model off (the default), trial records are the bits they were before
 // those models existed. The pinned values in data/pinned_records.txt were written by this
 // test (UAMC_WRITE_PINNED=1) from the main binary of commit c162079, before any actuator,
-// sensor, wind or reference model was added; the sampled-data values were written again from
-// main at 8939768 (still without those models), whose Controller loop combines the RK4 stages
-// of x_c in another order (within 1e-8 of c162079, see test_adaptive_records.cpp); the
-// coupled values did not change. Every later change must leave them unchanged while the new
-// scenario sections stay at their defaults.
+// sensor, wind or reference model was added (the sampled-data values were rewritten once, at
+// 8939768, whose Controller loop combined x_c's RK4 stages in another order; that order is
+// back, sim/trial.cpp, and so are c162079's values). Every later change must leave them
+// unchanged while the new scenario sections stay at their defaults.
 //
 // What is pinned: the outcome, its time and every metric of the first four trials of the
 // shipped campaign campaigns/ci_smoke.yaml (shortened to 3 s), once with the continuous-time

@@ -202,3 +202,54 @@ TEST_CASE("every controller writes exactly its named telemetry, names its whole 
     names.push_back(s.name);
   }
 }
+
+TEST_CASE("the trace logs each law's own state x_c by its named components, live, and the adaptive law's xc_a_hat "
+          "and xc_d_f_hat equal its telemetry's a_hat and d_f_hat",
+          "[sim][controllers]") {
+  // Controller::state_components() names x_c; the trial logs it as xc_<name> (sim/
+  // trial_observer.cpp): the value the law was evaluated with at that sample (in sampled
+  // mode, x_c of the last update, as the held telemetry is).
+  const bool sampled = GENERATE(false, true);
+  const ControllerKind kind =
+      GENERATE(ControllerKind::kAdaptiveBackstepping, ControllerKind::kGeometricIntegral, ControllerKind::kPx4Cascade);
+  INFO(name_of(kind) << (sampled ? ", sampled at 2 ms" : ", coupled"));
+  Scenario sc = shipped("fig5_figure8_moving_arm");
+  sc.controller.kind = kind;
+  sc.controller.sampled = sampled;
+  if (sampled) sc.controller.dt = 4 * sc.physics.dt;
+  sc.run.duration = 1.0;
+  TrialRunner runner;
+  CaptureSink sink;
+  const TrialResult res = runner.run(sc, &sink);
+  REQUIRE(res.outcome.code == Outcome::kSuccess);
+  REQUIRE(sink.rows.size() > 10);
+  const std::unique_ptr<Controller> c = make_controller(sc.controller);
+  double largest_change = 0;
+  for (const auto& comp : c->state_components()) {
+    INFO("xc_" << comp.name);
+    const int col = sink.column("xc_" + comp.name);
+    REQUIRE(col >= 0);
+    const auto spec = std::find_if(sink.specs.begin(), sink.specs.end(), [&](const SignalSpec& s) { return s.name == "xc_" + comp.name; });
+    CHECK(spec->width == comp.width);
+    CHECK(spec->unit == comp.unit);
+    for (int k = 0; k < comp.width; ++k) {
+      double lo = sink.rows.front()[col + k], hi = lo;
+      for (const auto& r : sink.rows) {
+        REQUIRE(std::isfinite(r[col + k]));
+        lo = std::min(lo, r[col + k]);
+        hi = std::max(hi, r[col + k]);
+      }
+      largest_change = std::max(largest_change, hi - lo);
+    }
+  }
+  CHECK(largest_change > 1e-6);  // integrated states, logged as they evolve (not a constant copy)
+  if (kind == ControllerKind::kAdaptiveBackstepping) {
+    const int xa = sink.column("xc_a_hat"), ta = sink.column("a_hat");
+    const int xd = sink.column("xc_d_f_hat"), td = sink.column("d_f_hat");
+    REQUIRE((xa >= 0 && ta >= 0 && xd >= 0 && td >= 0));
+    for (const auto& r : sink.rows) {
+      CHECK(r[xa] == r[ta]);
+      for (int k = 0; k < 3; ++k) CHECK(r[xd + k] == r[td + k]);
+    }
+  }
+}
