@@ -6,6 +6,7 @@
 
 #include "common/math.h"
 #include "control/dual.h"
+#include "control/telemetry_table.h"
 #include "common/types.h"
 
 namespace uamc {
@@ -284,16 +285,10 @@ struct AbcView {
   double V;
 };
 
-/// The trace signals of the law: one table gives the names (telemetry_signals) and the values.
-struct AbcSignal {
-  SignalSpec spec;
-  void (*put)(const AbcView&, double*);
-};
-
-template <class V>
-void put_vec(const V& v, double* o) {
-  for (int i = 0; i < v.size(); ++i) o[i] = v(i);
-}
+/// The trace signals of the law: one table gives the names (telemetry_signals) and the values
+/// (control/telemetry_table.h).
+using AbcSignal = TelemetryRow<AbcView>;
+constexpr auto put_vec = [](const auto& v, double* o) { put_components(v, o); };
 
 const std::vector<AbcSignal>& abc_signals() {
   static const std::vector<AbcSignal> s = {
@@ -319,11 +314,7 @@ const std::vector<AbcSignal>& abc_signals() {
 }  // namespace
 
 const std::vector<SignalSpec>& AdaptiveBacksteppingController::telemetry_signals() const {
-  static const std::vector<SignalSpec> specs = [] {
-    std::vector<SignalSpec> r;
-    for (const auto& s : abc_signals()) r.push_back(s.spec);
-    return r;
-  }();
+  static const std::vector<SignalSpec> specs = telemetry_specs(abc_signals());
   return specs;
 }
 
@@ -337,11 +328,7 @@ ControlOutput AdaptiveBacksteppingController::evaluate(const double* xc, const M
   const AbcEvaluation ev = evaluate_abc(k_, s, x, r, &truth_);
   ev.dot.pack(xc_dot);
   if (telemetry) {
-    const AbcView view{s, ev, lyapunov_abc(k_, s, x, r, truth_)};
-    for (const auto& sig : abc_signals()) {
-      sig.put(view, telemetry);
-      telemetry += sig.spec.width;
-    }
+    write_telemetry(abc_signals(), AbcView{s, ev, lyapunov_abc(k_, s, x, r, truth_)}, telemetry);
   }
   return {ev.cmd, ev.fault, ev.a_hat_at_bound};
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/math.h"
+#include "control/telemetry_table.h"
 
 namespace uamc {
 
@@ -41,9 +42,36 @@ Jet soft_saturation(const Jet& e, double L) {
 
 Vec3 vee(const Mat3& S) { return Vec3(S(2, 1), S(0, 2), S(1, 0)); }
 
-template <class V>
-void put(const V& v, double*& o) {
-  for (int i = 0; i < v.size(); ++i) *o++ = v(i);
+/// What the telemetry is computed from (one evaluation).
+struct GeoView {
+  Vec3 e_R, e_W;
+  double psi_R;
+  Vec3 W_d, e_i, e_I;
+};
+
+/// The trace signals of the law: one table gives the names (telemetry_signals) and the values
+/// (control/telemetry_table.h); the integral variant adds two rows.
+const std::vector<TelemetryRow<GeoView>>& geo_signals(bool integral) {
+  using Row = TelemetryRow<GeoView>;
+  static const std::vector<Row> base = {
+      {{"e_R", 3, "1", "B", "x,y,z", "attitude error e_R, eq. (10)"},
+       [](const GeoView& v, double* o) { put_components(v.e_R, o); }},
+      {{"e_Omega", 3, "rad/s", "B", "x,y,z", "angular velocity error e_Omega, eq. (11)"},
+       [](const GeoView& v, double* o) { put_components(v.e_W, o); }},
+      {{"Psi_R", 1, "1", "", "", "attitude error function Psi = tr(I - R_d^T R)/2, eq. (8)"},
+       [](const GeoView& v, double* o) { o[0] = v.psi_R; }},
+      {{"w_d", 3, "rad/s", "B", "x,y,z", "desired angular velocity Omega_d"},
+       [](const GeoView& v, double* o) { put_components(v.W_d, o); }},
+  };
+  static const std::vector<Row> with_integral = [] {
+    std::vector<Row> t = base;
+    t.push_back({{"e_i", 3, "m", "W", "x,y,z", "position integral (Goodarzi et al. 2013)"},
+                 [](const GeoView& v, double* o) { put_components(v.e_i, o); }});
+    t.push_back({{"e_I", 3, "rad s", "B", "x,y,z", "attitude integral (Goodarzi et al. 2013)"},
+                 [](const GeoView& v, double* o) { put_components(v.e_I, o); }});
+    return t;
+  }();
+  return integral ? with_integral : base;
 }
 
 }  // namespace
@@ -61,18 +89,8 @@ const std::vector<SignalSpec>& GeometricController::state_components() const {
 }
 
 const std::vector<SignalSpec>& GeometricController::telemetry_signals() const {
-  static const std::vector<SignalSpec> base = {
-      {"e_R", 3, "1", "B", "x,y,z", "attitude error e_R, eq. (10)"},
-      {"e_Omega", 3, "rad/s", "B", "x,y,z", "angular velocity error e_Omega, eq. (11)"},
-      {"Psi_R", 1, "1", "", "", "attitude error function Psi = tr(I - R_d^T R)/2, eq. (8)"},
-      {"w_d", 3, "rad/s", "B", "x,y,z", "desired angular velocity Omega_d"},
-  };
-  static const std::vector<SignalSpec> with_integral = [] {
-    std::vector<SignalSpec> s = base;
-    s.push_back({"e_i", 3, "m", "W", "x,y,z", "position integral (Goodarzi et al. 2013)"});
-    s.push_back({"e_I", 3, "rad s", "B", "x,y,z", "attitude integral (Goodarzi et al. 2013)"});
-    return s;
-  }();
+  static const std::vector<SignalSpec> base = telemetry_specs(geo_signals(false));
+  static const std::vector<SignalSpec> with_integral = telemetry_specs(geo_signals(true));
   return integral_ ? with_integral : base;
 }
 
@@ -160,17 +178,7 @@ ControlOutput GeometricController::evaluate(const double* xc, const MeasuredStat
   }
   if (out.fault == ControllerFault::kNone && !(std::isfinite(f) && out.cmd.tau_B.allFinite()))
     out.fault = ControllerFault::kNonFinite;
-  if (telemetry) {
-    double* o = telemetry;
-    put(e_R, o);
-    put(e_W, o);
-    *o++ = psi_R;
-    put(W_d, o);
-    if (integral_) {
-      put(e_i, o);
-      put(e_I, o);
-    }
-  }
+  if (telemetry) write_telemetry(geo_signals(integral_), GeoView{e_R, e_W, psi_R, W_d, e_i, e_I}, telemetry);
   return out;
 }
 

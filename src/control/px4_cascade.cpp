@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/math.h"
+#include "control/telemetry_table.h"
 
 namespace uamc {
 
@@ -31,9 +32,31 @@ Vec3 limit_tilt(const Vec3& body_unit, const Vec3& up, double max_angle) {
 
 Vec3 xy_z(double xy, double z) { return Vec3(xy, xy, z); }
 
-template <class V>
-void put(const V& v, double*& o) {
-  for (int i = 0; i < v.size(); ++i) *o++ = v(i);
+/// What the telemetry is computed from (one evaluation).
+struct Px4View {
+  Vec3 vel_sp, acc_sp, att_err, rate_sp, torque_n, vel_int, rate_int;
+};
+
+/// The trace signals of the cascade: one table gives the names (telemetry_signals) and the
+/// values (control/telemetry_table.h).
+const std::vector<TelemetryRow<Px4View>>& px4_signals() {
+  static const std::vector<TelemetryRow<Px4View>> t = {
+      {{"vel_sp", 3, "m/s", "W", "x,y,z", "velocity set-point of the position loop"},
+       [](const Px4View& v, double* o) { put_components(v.vel_sp, o); }},
+      {{"acc_sp", 3, "m/s^2", "W", "x,y,z", "acceleration set-point of the velocity loop"},
+       [](const Px4View& v, double* o) { put_components(v.acc_sp, o); }},
+      {{"att_err", 3, "1", "B", "x,y,z", "attitude error 2 sgn(q_e,w) q_e,xyz (after the yaw weighting)"},
+       [](const Px4View& v, double* o) { put_components(v.att_err, o); }},
+      {{"rate_sp", 3, "rad/s", "B", "x,y,z", "body-rate set-point of the attitude loop"},
+       [](const Px4View& v, double* o) { put_components(v.rate_sp, o); }},
+      {{"torque_n", 3, "1", "B", "x,y,z", "normalised torque of the rate loop"},
+       [](const Px4View& v, double* o) { put_components(v.torque_n, o); }},
+      {{"vel_int", 3, "m/s^2", "W", "x,y,z", "velocity integrator"},
+       [](const Px4View& v, double* o) { put_components(v.vel_int, o); }},
+      {{"rate_int", 3, "1", "B", "x,y,z", "rate integrator"},
+       [](const Px4View& v, double* o) { put_components(v.rate_int, o); }},
+  };
+  return t;
 }
 
 /// Zero the components of `rate` that push `x` further beyond ±lim (the integrator limits).
@@ -152,15 +175,7 @@ const std::vector<SignalSpec>& Px4CascadeController::state_components() const {
 }
 
 const std::vector<SignalSpec>& Px4CascadeController::telemetry_signals() const {
-  static const std::vector<SignalSpec> c = {
-      {"vel_sp", 3, "m/s", "W", "x,y,z", "velocity set-point of the position loop"},
-      {"acc_sp", 3, "m/s^2", "W", "x,y,z", "acceleration set-point of the velocity loop"},
-      {"att_err", 3, "1", "B", "x,y,z", "attitude error 2 sgn(q_e,w) q_e,xyz (after the yaw weighting)"},
-      {"rate_sp", 3, "rad/s", "B", "x,y,z", "body-rate set-point of the attitude loop"},
-      {"torque_n", 3, "1", "B", "x,y,z", "normalised torque of the rate loop"},
-      {"vel_int", 3, "m/s^2", "W", "x,y,z", "velocity integrator"},
-      {"rate_int", 3, "1", "B", "x,y,z", "rate integrator"},
-  };
+  static const std::vector<SignalSpec> c = telemetry_specs(px4_signals());
   return c;
 }
 
@@ -216,15 +231,9 @@ ControlOutput Px4CascadeController::evaluate(const double* xc, const MeasuredSta
   if (!(std::isfinite(out.cmd.u) && out.cmd.tau_B.allFinite())) out.fault = ControllerFault::kNonFinite;
 
   if (telemetry) {
-    double* o = telemetry;
-    put(vel_sp, o);
-    put(acc_sp, o);
     const Quat qe = Quat(x.R_WB).inverse() * Quat(R_sp);
-    put(Vec3(2.0 * canonical(qe).vec()), o);
-    put(rate_sp, o);
-    put(rl.torque_n, o);
-    put(s.vel_int, o);
-    put(s.rate_int, o);
+    write_telemetry(px4_signals(), Px4View{vel_sp, acc_sp, Vec3(2.0 * canonical(qe).vec()), rate_sp, rl.torque_n, s.vel_int, s.rate_int},
+                    telemetry);
   }
   return out;
 }
