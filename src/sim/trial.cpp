@@ -188,7 +188,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         // rate λ (k1 + k2) u² ≈ 1000 1/s for Table 3's gains, so explicit Euler at a 0.5 ms
         // period is at the edge of accuracy (the figure-8 error at 20 s was 0.41 m against
         // 0.037 m for the continuous law); RK4 resolves it at that period.
-        std::copy(xc, xc + nc, xc_seen);  // x_c of this evaluation, for the trace
+        if (obs.logging()) std::copy(xc, xc + nc, xc_seen);  // x_c of this evaluation, for the trace
         const ControllerStates k1(xc_dot, nc);
         const ControllerStates next = rk4_step(ControllerStates(xc, nc), dt_ctrl, [&](int stage, double, const ControllerStates& y) {
           if (stage == 0) return k1;
