@@ -7,11 +7,6 @@
 using namespace uamc;
 using namespace uamc::testing;
 
-namespace {
-
-
-}  // namespace
-
 TEST_CASE("figure-8 derivatives are the derivatives of the position and yaw", "[reference]") {
   ReferenceParams ref;
   ref.kind = kind_id<Figure8>;
