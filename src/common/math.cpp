@@ -47,6 +47,9 @@ Mat3 rotation_from_euler_zyx(double roll, double pitch, double yaw) {
 }
 
 double wrap_angle(double x) {
+  // Already in (−π, π]: std::remainder would return x itself (|x / 2π| ≤ 1/2, the tie at π
+  // rounding to the even quotient 0), so skip the call (a law evaluation takes two).
+  if (x > -kPi && x <= kPi) return x;
   double y = std::remainder(x, 2.0 * kPi);  // in [-π, π]
   if (y <= -kPi) y += 2.0 * kPi;
   return y;

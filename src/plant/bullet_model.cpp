@@ -68,8 +68,8 @@ void apply_uamc_overrides(btMultiBody& mb) {
   mb.useGlobalVelocities(false);
 }
 
-std::unique_ptr<btMultiBody> create_uam_multibody(bool arm_present, bool uamc_overrides) {
-  const int n_links = arm_present ? kArmLinkCount : 0;
+std::unique_ptr<btMultiBody> create_uam_multibody(bool arm_present, bool uamc_overrides, bool payload_link) {
+  const int n_links = !arm_present ? 0 : payload_link ? kArmLinkCount : kBareArmLinkCount;
   const btVector3 one(1.0, 1.0, 1.0);
   // Floating base (fixedBase = false). canSleep: see apply_uamc_overrides.
   auto mb = std::make_unique<btMultiBody>(n_links, 1.0, one, /*fixedBase=*/false,
@@ -81,7 +81,7 @@ std::unique_ptr<btMultiBody> create_uam_multibody(bool arm_present, bool uamc_ov
     mb->setupRevolute(kLink1, 1.0, one, -1, I, y, zero, zero, /*disableParentCollision=*/true);
     mb->setupRevolute(kLink2, 1.0, one, kLink1, I, y, zero, zero, true);
     mb->setupFixed(kLink3, 1.0, one, kLink2, I, zero, zero);
-    mb->setupFixed(kPayloadLink, 0.0, zero, kLink3, I, zero, zero);
+    if (payload_link) mb->setupFixed(kPayloadLink, 0.0, zero, kLink3, I, zero, zero);
   }
   mb->finalizeMultiDof();
   if (uamc_overrides) apply_uamc_overrides(*mb);
@@ -100,7 +100,8 @@ void set_payload_link(btMultiBody& mb, const PayloadParams& payload, bool attach
 void configure_uam_multibody(btMultiBody& mb, const VehicleParams& vehicle,
                              const PrincipalFrame& P, const PayloadParams& payload,
                              bool payload_attached) {
-  const bool arm = mb.getNumLinks() == kArmLinkCount;
+  const int n_links = mb.getNumLinks();
+  const bool arm = n_links == kArmLinkCount || n_links == kBareArmLinkCount;
   if (arm != vehicle.arm.present)
     throw std::logic_error("configure_uam_multibody: multibody topology does not match arm.present");
   mb.setBaseMass(vehicle.mass);
@@ -139,6 +140,7 @@ void configure_uam_multibody(btMultiBody& mb, const VehicleParams& vehicle,
     }
     l.updateCacheMultiDof();
   }
+  if (n_links != kArmLinkCount) return;  // no payload link
   // Payload: pivot at E (the tip of link 3), CoM size/2 further along the link-3 axis.
   btMultibodyLink& pl = mb.getLink(kPayloadLink);
   pl.m_zeroRotParentToThis = btQuaternion(0, 0, 0, 1);

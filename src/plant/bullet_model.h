@@ -48,7 +48,8 @@ PrincipalFrame principal_frame(const Mat3& J_B);
 
 /// Link indices of the arm multibody.
 enum UamLinkIndex : int { kLink1 = 0, kLink2 = 1, kLink3 = 2, kPayloadLink = 3 };
-inline constexpr int kArmLinkCount = 4;  // links 1, 2, 3 and the payload (a fixed link)
+inline constexpr int kArmLinkCount = 4;      // links 1, 2, 3 and the payload (a fixed link)
+inline constexpr int kBareArmLinkCount = 3;  // links 1, 2, 3 only: the arm without the payload link
 
 /// Bullet defaults that change the physics, and the values uamc uses instead. Bullet:
 /// linear/angular damping 0.04 (a velocity-proportional AND velocity-squared drag applied to
@@ -66,14 +67,17 @@ inline constexpr int kArmLinkCount = 4;  // links 1, 2, 3 and the payload (a fix
 void apply_uamc_overrides(btMultiBody& mb);
 
 /// Creates the multibody topology: the base alone (arm_present = false) or the base plus
-/// kArmLinkCount links (revolute 1, revolute 2, fixed 3, fixed payload). `uamc_overrides` =
-/// false keeps Bullet's defaults (and canSleep = true, as in Bullet's examples) for tests.
-/// Masses and geometry are placeholders until configure_uam_multibody is called.
-std::unique_ptr<btMultiBody> create_uam_multibody(bool arm_present, bool uamc_overrides = true);
+/// kArmLinkCount links (revolute 1, revolute 2, fixed 3, fixed payload), or, with
+/// payload_link = false, kBareArmLinkCount links (no payload link). `uamc_overrides` = false
+/// keeps Bullet's defaults (and canSleep = true, as in Bullet's examples) for tests. Masses
+/// and geometry are placeholders until configure_uam_multibody is called.
+std::unique_ptr<btMultiBody> create_uam_multibody(bool arm_present, bool uamc_overrides = true,
+                                                  bool payload_link = true);
 
 /// Writes masses, inertias, joint frames and offsets of `vehicle` into an existing multibody
 /// of the right topology (no allocation, so a campaign can reuse one multibody for thousands
-/// of trials). Joint positions are kept; caches are refreshed.
+/// of trials). Joint positions are kept; caches are refreshed. A multibody without the
+/// payload link (create_uam_multibody(true, _, false)) ignores `payload` and `payload_attached`.
 void configure_uam_multibody(btMultiBody& mb, const VehicleParams& vehicle,
                              const PrincipalFrame& P, const PayloadParams& payload,
                              bool payload_attached);

@@ -106,8 +106,10 @@ void check_fixed_step(BulletIntegrator i) {
 }  // namespace
 
 struct BulletPlant::Impl {
-  // One multibody per topology, created on first use and reconfigured by later resets.
-  std::unique_ptr<btMultiBody> mb_arm, mb_solo;
+  // One multibody per topology, created on first use and reconfigured by later resets: the
+  // arm with the payload link (used while the payload is attached), the arm without it (while
+  // detached) and the base alone.
+  std::unique_ptr<btMultiBody> mb_arm, mb_bare, mb_solo;
   btMultiBody* mb = nullptr;
   // Scratch space for the ABA, reused across steps (no per-step allocation after the first).
   btAlignedObjectArray<btScalar> scratch_r;
@@ -166,7 +168,7 @@ struct BulletPlant::Impl {
     mb->addBaseForce(to_bt(f_W));
     mb->addBaseTorque(to_bt(tau_W));
     if (arm) {
-      for (int i = 0; i < kArmLinkCount; ++i)
+      for (int i = 0; i < mb->getNumLinks(); ++i)  // with or without the payload link
         mb->addLinkForce(i, btVector3(0.0, 0.0, mb->getLinkMass(i) * g));
       mb->addJointTorque(kLink1, in.joint_torque(0));
       mb->addJointTorque(kLink2, in.joint_torque(1));
@@ -308,14 +310,25 @@ void BulletPlant::reset(const Scenario& s, const Vec2& alpha0, const Vec2& alpha
   d.integrator = s.physics.integrator;
   d.t = 0.0;
 
-  std::unique_ptr<btMultiBody>& slot = d.arm ? d.mb_arm : d.mb_solo;
-  if (!slot) slot = create_uam_multibody(d.arm, /*uamc_overrides=*/true);
-  d.mb = slot.get();
-  configure_uam_multibody(*d.mb, s.vehicle, d.P, s.payload, false);
-  apply_uamc_overrides(*d.mb);
-  d.mb->wakeUp();
-  d.mb->clearForcesAndTorques();
-  d.mb->clearConstraintForces();
+  const auto prepare = [&](std::unique_ptr<btMultiBody>& slot, bool arm, bool payload_link) {
+    const bool created = !slot;
+    if (created) slot = create_uam_multibody(arm, /*uamc_overrides=*/true, payload_link);
+    configure_uam_multibody(*slot, s.vehicle, d.P, s.payload, false);
+    apply_uamc_overrides(*slot);
+    slot->wakeUp();
+    slot->clearForcesAndTorques();
+    slot->clearConstraintForces();
+    if (created)  // size its buffers and the scratch now, not at the first grasp (dt = 0: no state change)
+      slot->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, d.scratch_r, d.scratch_v, d.scratch_m, false,
+                                                                 false, false);
+    return slot.get();
+  };
+  if (d.arm) {
+    prepare(d.mb_arm, true, true);  // set_payload_attached(true) switches to it
+    d.mb = prepare(d.mb_bare, true, false);
+  } else {
+    d.mb = prepare(d.mb_solo, false, false);
+  }
 
   const InitialState& init = s.initial;
   const Mat3 R_WB = rotation_from_euler_zyx(init.rpy(0), init.rpy(1), init.rpy(2));
@@ -370,7 +383,20 @@ void BulletPlant::set_payload_attached(bool attached) {
   Impl& d = *impl_;
   if (!d.arm) return;
   d.attached = attached;
-  set_payload_link(*d.mb, d.payload, attached);
+  set_payload_link(*d.mb_arm, d.payload, attached);
+  btMultiBody* const next = attached ? d.mb_arm.get() : d.mb_bare.get();
+  if (next == d.mb) return;
+  // The other multibody takes over the state exactly as this one holds it.
+  next->setBasePos(d.mb->getBasePos());
+  next->setWorldToBaseRot(d.mb->getWorldToBaseRot());
+  next->setBaseVel(d.mb->getBaseVel());
+  next->setBaseOmega(d.mb->getBaseOmega());
+  for (const int i : {kLink1, kLink2}) {
+    next->setJointPos(i, d.mb->getJointPos(i));
+    next->setJointVel(i, d.mb->getJointVel(i));
+  }
+  next->clearForcesAndTorques();
+  d.mb = next;
 }
 
 bool BulletPlant::payload_attached() const { return impl_->attached; }
@@ -387,13 +413,17 @@ Vec3 BulletPlant::end_effector_W() const {
   const Impl& d = *impl_;
   if (!d.arm) return d.y.p;
   // E = the payload's pivot: link-3 CoM + (1 - f3) L3 along the link-3 axis.
-  return to_eigen(d.mb->localPosToWorld(kLink3, d.mb->getLink(kPayloadLink).m_eVector));
+  return to_eigen(d.mb->localPosToWorld(kLink3, d.mb_arm->getLink(kPayloadLink).m_eVector));
 }
 
 Vec3 BulletPlant::link_com_W(int i) const {
   const Impl& d = *impl_;
   if (!d.arm || i < 0 || i >= kArmLinkCount)
     throw std::out_of_range("BulletPlant::link_com_W: no such arm link");
+  if (i == kPayloadLink) {  // a fixed link with no rotation: its CoM is e + d in link 3's frame
+    const btMultibodyLink& pl = d.mb_arm->getLink(kPayloadLink);
+    return to_eigen(d.mb->localPosToWorld(kLink3, pl.m_eVector + pl.m_dVector));
+  }
   return to_eigen(d.mb->localPosToWorld(i, btVector3(0.0, 0.0, 0.0)));
 }
 

@@ -34,8 +34,11 @@
 //    then q += h v⁺ (stepPositionsMultiDof, base orientation by the exponential map).
 //
 // Departures and choices, stated once:
-//  - The payload is always present as a fixed link at E; detached it has exactly zero mass
-//    and inertia. Attaching/detaching changes only the mass distribution: velocities are kept
+//  - The payload is a fixed link at E while it is attached. Detached, the plant steps a
+//    second multibody without that link: a zero-mass fixed leaf adds exact zeros to Bullet's
+//    ABA, so this gives the same bits as the link with zero mass and inertia (checked by
+//    tests/plant/test_arm.cpp), and saves the ABA's work for one of five bodies (issue 13).
+//    Attaching/detaching changes only the mass distribution: velocities are kept
 //    (no grasp impulse is modelled). With arm.present = false there is no E and
 //    set_payload_attached does nothing.
 //  - With arm.present = false, state().alpha and alpha_dot are zero and joint torques are
@@ -80,7 +83,8 @@ class BulletPlant final : public Plant {
   Vec3 end_effector_W() const;
   /// CoM of arm link i (0, 1, 2 = links 1..3; 3 = payload) in W.
   Vec3 link_com_W(int i) const;
-  /// The multibody, holding the current state (for tests and diagnostics).
+  /// The multibody, holding the current state (for tests and diagnostics); without the
+  /// payload link while the payload is detached.
   const btMultiBody& multibody() const;
 
  private:

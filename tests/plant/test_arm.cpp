@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "plant/bullet_model.h"
 #include "plant/bullet_plant.h"
 #include "plant_test_util.h"
 
@@ -169,6 +170,47 @@ TEST_CASE("Attaching the payload adds its mass and moves the system CoM by the h
   const PlantInvariants after = plant.invariants();
   REQUIRE(after.total_mass == before.total_mass);
   REQUIRE((after.com_W - before.com_W).norm() < 1e-15);
+}
+
+TEST_CASE("A zero-mass payload link changes no bit of the ABA's accelerations", "[plant][arm][payload]") {
+  // BulletPlant steps the arm without the payload link while the payload is detached; that
+  // keeps the bits only if the massless fixed leaf adds exact zeros everywhere.
+  const Scenario s = base_scenario(true, true);
+  const PrincipalFrame P = principal_frame(s.vehicle.inertia_B);
+  const auto with = make_uam_multibody(s, /*payload_attached=*/false);
+  const auto bare = create_uam_multibody(true, true, /*payload_link=*/false);
+  configure_uam_multibody(*bare, s.vehicle, P, s.payload, false);
+  REQUIRE(bare->getNumLinks() == kBareArmLinkCount);
+  btAlignedObjectArray<btScalar> r[2];
+  btAlignedObjectArray<btVector3> v[2];
+  btAlignedObjectArray<btMatrix3x3> m[2];
+  int differing = 0;
+  for (int k = 0; k < 50; ++k) {  // 50 generic states and loads
+    const double a = 0.37 * k;
+    btMultiBody* mbs[2] = {with.get(), bare.get()};
+    for (int j = 0; j < 2; ++j) {
+      btMultiBody& mb = *mbs[j];
+      mb.clearForcesAndTorques();
+      mb.setBasePos(btVector3(std::sin(a), 2 * std::cos(a), -1 - 0.1 * a));
+      mb.setWorldToBaseRot(btQuaternion(btVector3(std::cos(a), 1.0, std::sin(2 * a)).normalized(), 0.3 * a));
+      mb.setBaseVel(btVector3(0.5 * std::cos(3 * a), -0.2, 0.4 * std::sin(a)));
+      mb.setBaseOmega(btVector3(std::sin(5 * a), 0.3 * std::cos(a), -0.7));
+      mb.setJointPos(kLink1, 1.1 * std::sin(a));
+      mb.setJointPos(kLink2, -0.8 * std::cos(2 * a));
+      mb.setJointVel(kLink1, 2.0 * std::cos(a));
+      mb.setJointVel(kLink2, -1.5 * std::sin(3 * a));
+      mb.addBaseForce(btVector3(0.3, -0.1 * a, 9.81 * mb.getBaseMass() - 20.0));
+      mb.addBaseTorque(btVector3(0.01 * a, -0.02, 0.005));
+      for (int i = 0; i < mb.getNumLinks(); ++i) mb.addLinkForce(i, btVector3(0.0, 0.0, 9.81 * mb.getLinkMass(i)));
+      mb.addJointTorque(kLink1, 0.05 * std::sin(a));
+      mb.addJointTorque(kLink2, -0.03);
+      mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, r[j], v[j], m[j], false, false, false);
+    }
+    for (int i = 0; i < 6 + with->getNumDofs(); ++i)
+      if (r[0][with->getNumDofs() + i] != r[1][bare->getNumDofs() + i]) ++differing;
+  }
+  REQUIRE(with->getNumDofs() == bare->getNumDofs());
+  REQUIRE(differing == 0);
 }
 
 TEST_CASE("Reset reuses the multibody and reproduces a freshly built plant bit for bit",
