@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "common/math.h"
 
@@ -39,6 +41,26 @@ TEST_CASE("wrap_angle maps into the half-open interval from -pi to pi and preser
     REQUIRE(std::abs(std::cos(y) - std::cos(x)) < 1e-12);
   }
   REQUIRE(wrap_angle(-kPi) == Approx(kPi));
+}
+
+TEST_CASE("wrap_angle gives the bits of std::remainder, also on its shortcut", "[math]") {
+  // wrap_angle returns x itself inside (-pi, pi] without calling std::remainder; the law's
+  // records depend on that being the same value.
+  const auto reference = [](double x) {
+    double y = std::remainder(x, 2.0 * kPi);
+    if (y <= -kPi) y += 2.0 * kPi;
+    return y;
+  };
+  std::vector<double> xs = {0.0, -0.0, kPi, -kPi, 2 * kPi, -2 * kPi, 3 * kPi, -3 * kPi};
+  for (const double b : {kPi, -kPi}) {
+    xs.push_back(std::nextafter(b, 0.0));
+    xs.push_back(std::nextafter(b, 2 * b));
+  }
+  for (int i = -4000; i <= 4000; ++i) xs.push_back(i * 1e-3 * kPi + 1e-7 * i);
+  int differing = 0;
+  for (const double x : xs)
+    if (std::signbit(wrap_angle(x)) != std::signbit(reference(x)) || wrap_angle(x) != reference(x)) ++differing;
+  REQUIRE(differing == 0);
 }
 
 TEST_CASE("is_physical_inertia rejects non-PD and triangle-violating tensors", "[math]") {
