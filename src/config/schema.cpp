@@ -276,8 +276,9 @@ std::vector<Field> build_table() {
         {"bullet", "nominal"});
   b.add("physics.integrator", UAMC_MEMBER(physics.integrator), finite(), "",
         "integrator: Bullet's semi-implicit Euler (Bullet plant only; the nominal plant takes RK4), "
-        "RK4 at physics.dt, or the error-controlled Dormand-Prince 5(4) step of the coupled loop "
-        "(steps chosen by physics.rtol/atol, metrics and logs sampled from its dense output every physics.dt)",
+        "RK4 at physics.dt, or the error-controlled Dormand-Prince 5(4) step (steps chosen by physics.rtol/atol): "
+        "over the coupled loop, with metrics and logs sampled from its dense output every physics.dt; in the "
+        "sampled loop, over each physics step with the controller's command and the joint torques held",
         {"semi_implicit_euler", "rk4", "dopri5"});
   b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s",
         "physics step (integrator dopri5: the sample period of metrics, limits and logs)");

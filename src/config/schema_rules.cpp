@@ -90,17 +90,20 @@ std::optional<RuleViolation> exact_needs_nominal(const Scenario& s) {
                        "controller.omega_d_dot"};
 }
 
-std::optional<RuleViolation> dopri5_coupled(const Scenario& s) {
+std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
   if (s.physics.integrator != BulletIntegrator::kDopri5) return std::nullopt;
-  if (s.controller.sampled || std::abs(s.controller.dt - s.physics.dt) > 1e-9 * s.physics.dt)
-    return RuleViolation{"expected controller.sampled: false and controller.dt = physics.dt with physics.integrator: "
-                         "dopri5 (the error-controlled step integrates the continuous-time loop; controller.sampled = " +
-                             std::string(s.controller.sampled ? "true" : "false") + ", controller.dt = " +
-                             fmt(s.controller.dt) + " s, physics.dt = " + fmt(s.physics.dt) + " s)",
-                         "physics.integrator"};
-  if (s.sensors.enabled)
-    return RuleViolation{"expected sensors.enabled: false with physics.integrator: dopri5 (the sensor delay and the "
-                         "held noise live on the fixed physics step); use rk4",
+  // The continuous-time (coupled) loop of sim/trial.cpp: controller.sampled false and one
+  // control step per physics step. Otherwise the sampled loop runs, with the controller and
+  // the sensors on the physics.dt grid and dopri5 stepping the plant over each held step.
+  const bool coupled = !s.controller.sampled && std::abs(s.controller.dt - s.physics.dt) <= 1e-9 * s.physics.dt;
+  if (coupled && s.sensors.enabled)
+    return RuleViolation{"expected sensors.enabled: false with physics.integrator: dopri5 and the continuous-time loop "
+                         "(controller.sampled: false): that loop measures at every stage, and its sensor delay is "
+                         "interpolated between the states of whole physics steps, which lie inside the "
+                         "error-controlled step when the delay is shorter than the step; the noise held on its grid "
+                         "and the quantisation also jump inside a step. Use controller.sampled: true (the sampled "
+                         "loop measures at each controller update, and dopri5 steps the plant between) or "
+                         "physics.integrator: rk4",
                          "physics.integrator"};
   if (!(s.physics.min_step <= s.physics.max_step))
     return RuleViolation{"expected physics.min_step <= physics.max_step (min_step = " + fmt(s.physics.min_step) +
@@ -232,11 +235,12 @@ std::vector<Rule> build_rules() {
        "and d_f).",
        {"controller.omega_d_dot", "physics.plant"},
        exact_needs_nominal},
-      {"When `physics.integrator` is `dopri5`: `controller.sampled` false, `controller.dt` = `physics.dt`, "
-       "`sensors.enabled` false, `physics.min_step` <= `physics.max_step`.",
+      {"When `physics.integrator` is `dopri5`: `sensors.enabled` false with the continuous-time loop "
+       "(`controller.sampled` false and `controller.dt` = `physics.dt`; with sensors use "
+       "`controller.sampled: true`), and `physics.min_step` <= `physics.max_step`.",
        {"physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled",
         "physics.min_step", "physics.max_step"},
-       dopri5_coupled},
+       dopri5_loop},
       {"`metrics.window_start` < `run.duration`; `metrics.window_end` < 0 or in "
        "(`window_start`, `run.duration`]; the window is at least `physics.dt` long.",
        {"metrics.window_start", "metrics.window_end", "run.duration", "physics.dt"},

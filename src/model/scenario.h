@@ -185,8 +185,9 @@ struct InitialState {
 };
 
 enum class PlantKind { kBullet, kNominal };
-// kDopri5: the error-controlled Dormand–Prince 5(4) step of the coupled loop
-// (sim/dopri5_loop.h); physics.dt is then the sample period of metrics, limits and logs.
+// kDopri5: the error-controlled Dormand–Prince 5(4) step (sim/dopri5_loop.h): over the
+// coupled loop, where physics.dt is then the sample period of metrics, limits and logs, or
+// in the sampled loop over each physics step with the held inputs.
 enum class BulletIntegrator { kSemiImplicitEuler, kRk4, kDopri5 };
 
 /// Nominal model (4): one rigid body with constant a, J, d_f, d_τ (no arm dynamics).

@@ -201,3 +201,71 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
 }
 
 }  // namespace uamc
+
+namespace uamc {
+
+Dopri5HeldSteps::Dopri5HeldSteps(const Scenario& sc, Plant& plant, double end)
+    : ph_(sc.physics), plant_(plant), stops_(dopri5_breakpoints(sc, end)), h_(std::min(sc.physics.max_step, sc.physics.dt)) {}
+
+bool Dopri5HeldSteps::advance(StageController& stage, double* x, double t, double dt, TrialResult& res) {
+  const int np = plant_.flat_size(), nx = stage.num_states(), n = np + nx;
+  const double t_end = t + dt;
+  const double eps = 1e-9 * dt;  // times within eps coincide (as in run_dopri5_loop)
+  IntegratorStats& stats = res.stats;
+  Vec y(n);
+  plant_.get_flat(y.data());
+  std::copy(x, x + nx, y.data() + np);
+  // The right-hand side with the held command and torques: the stage sets the motors' and
+  // the loads' part of the inputs at the stage state (stage index 1: not a step's start).
+  const auto f = [&](double tt, const Vec& yy) {
+    Vec dy(n);
+    const PlantState s = plant_.flat_view(yy.data(), tt);
+    const PlantInput in = stage.evaluate(1, tt, s, yy.data() + np, dy.data() + np);
+    plant_.flat_derivative(yy.data(), in, dy.data());
+    ++stats.evaluations;
+    return dy;
+  };
+  double tc = t;
+  Vec k1 = f(tc, y);  // the held inputs changed at t: no first-same-as-last across samples
+  while (true) {
+    while (next_ < stops_.size() && stops_[next_] <= tc + eps) ++next_;
+    const double t_stop = next_ < stops_.size() && stops_[next_] < t_end - eps ? stops_[next_] : t_end;
+    const bool land = tc + h_ >= t_stop - eps;  // this step ends on the stop
+    const double hh = land ? t_stop - tc : h_;
+    const Dopri5Result<Vec> r = dopri5_step(tc, y, k1, hh, f);
+    const double err = dopri5_error_norm(r.err, y, r.y1, ph_.rtol, ph_.atol);
+    if (!(err <= 1.0)) {  // rejected (also a NaN norm): the plant's state is unchanged
+      ++stats.rejected;
+      h_ = std::isfinite(err) ? Dopri5StepControl::next_after_reject(hh, err) : 0.25 * hh;
+      if (h_ >= ph_.min_step) continue;
+      if (std::isnan(err) || !r.y1.allFinite())
+        fail_trial(res, Outcome::kNonFiniteState, tc,
+                   "the plant's derivative is not finite for every step down to physics.min_step at t = " +
+                       std::to_string(tc) + " s");
+      else
+        fail_trial(res, Outcome::kStepSizeUnderflow, tc, step_reason(tc, h_, ph_.min_step, err));
+      return false;
+    }
+    ++stats.accepted;
+    if (!land) {
+      stats.min_step = stats.min_step == 0 ? hh : std::min(stats.min_step, hh);
+      stats.max_step = std::max(stats.max_step, hh);
+    }
+    tc = land ? t_stop : tc + hh;
+    y = r.y1;
+    plant_.set_flat(y.data(), tc);  // the plant normalises its rotation
+    plant_.get_flat(y.data());
+    const double h_next = std::min(control_.next_after_accept(hh, err), ph_.max_step);
+    h_ = land && hh < h_ ? std::max(h_next, h_) : h_next;  // a step cut by a stop does not shrink the next
+    if (tc >= t_end - eps) break;
+    if (h_ < ph_.min_step) {
+      fail_trial(res, Outcome::kStepSizeUnderflow, tc, step_reason(tc, h_, ph_.min_step, err));
+      return false;
+    }
+    k1 = land ? f(tc, y) : r.k7;  // a breakpoint may change the right-hand side
+  }
+  std::copy(y.data() + np, y.data() + n, x);
+  return true;
+}
+
+}  // namespace uamc

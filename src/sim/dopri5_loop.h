@@ -23,11 +23,15 @@
 //  - A stage with a controller fault or a non-finite value rejects the step. When the step
 //    must fall below physics.min_step the trial ends with the fault, non_finite_state or
 //    step_size_underflow outcome, with the reason.
+//  - Sensors: refused in this loop (config/schema_rules.cpp, dopri5_loop): its measurement is
+//    taken at every stage, with the delay interpolated between whole physics steps that may
+//    lie inside the current step. With sensors the sampled loop runs (Dopri5HeldSteps below).
 #pragma once
 
 #include <atomic>
 #include <vector>
 
+#include "common/dopri5.h"
 #include "control/controller.h"
 #include "model/scenario.h"
 #include "plant/plant.h"
@@ -51,6 +55,35 @@ struct Dopri5Trial {
 
 /// Runs the trial from the plant's current state at t = 0; returns the time reached.
 double run_dopri5_loop(const Dopri5Trial& trial, TrialResult& res);
+
+/// The sampled loop's plant step under physics.integrator dopri5 (the fixed-step loop of
+/// sim/trial.cpp whenever it is not the coupled loop: controller.sampled, or controller.dt a
+/// multiple of physics.dt). That loop holds the controller's command (updated at
+/// t = k · controller.dt) and the joint loop's torques (updated at every physics step, as the
+/// fixed-step sampled loop does) over each physics step [t, t + dt] (zero-order hold), so the
+/// right-hand side is smooth there and every physics step's end is a breakpoint. Over it the
+/// plant and the held stage's states (the motor speeds) are integrated by error-controlled
+/// Dormand–Prince steps that end at t + dt and at the breakpoints of dopri5_breakpoints inside
+/// (normally one step of dt). The measurement, the sensor delay and noise, x_c's RK4 step
+/// over the controller period and the samples are the fixed-step loop's own code, so the
+/// model is the RK4 sampled loop's and only the plant's integration differs.
+class Dopri5HeldSteps {
+ public:
+  /// `end`: the run's last sample time (breakpoints are taken inside (0, end)).
+  Dopri5HeldSteps(const Scenario& sc, Plant& plant, double end);
+  /// Advances the plant and the states x of `stage` (stage.num_states() values) from t to
+  /// t + dt. False when a step must fall below physics.min_step (res then holds the
+  /// step_size_underflow or non_finite_state outcome, with the reason).
+  bool advance(StageController& stage, double* x, double t, double dt, TrialResult& res);
+
+ private:
+  const PhysicsParams& ph_;
+  Plant& plant_;
+  std::vector<double> stops_;  // the breakpoints, sorted
+  std::size_t next_ = 0;       // the first breakpoint not yet passed
+  double h_;                   // the error control's next step
+  Dopri5StepControl control_;
+};
 
 /// The instants in (0, end) where the right-hand side may jump or kink and a step must end:
 /// the pick-and-place reference's segment ends, grasp and release and arm-transition switches;

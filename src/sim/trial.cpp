@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -121,10 +122,11 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   loop.base_input = in;
   TrialResult res;
   double t = 0;
-  if (sc.physics.integrator == BulletIntegrator::kDopri5) {
+  const bool dopri5 = sc.physics.integrator == BulletIntegrator::kDopri5;
+  if (dopri5 && coupled) {
     // Error-controlled steps over the plant's flat state; samples from the dense output.
-    if (!coupled || sensing)  // refused by the scenario rule dopri5_coupled (config/schema.cpp)
-      throw std::logic_error("physics.integrator dopri5 needs the coupled loop without sensors");
+    if (sensing)  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
+      throw std::logic_error("physics.integrator dopri5 with the continuous-time loop needs sensors.enabled: false");
     t = run_dopri5_loop({sc, plant, *ctrl, side, loop, obs, cancel}, res);
     if (res.outcome.code == Outcome::kSuccess) res.outcome.time = t;
     res.metrics = obs.finish(t);
@@ -132,6 +134,9 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
     return res;
   }
 
+  // The sampled loop under dopri5: the plant's step over each held physics step.
+  std::optional<Dopri5HeldSteps> held_steps;
+  if (dopri5) held_steps.emplace(sc, plant, static_cast<double>(n_steps) * dt);
   ControlOutput out;  // the controller's output held over the step (coupled: at stage 0)
   long i = 0;
   for (;; ++i) {
@@ -227,6 +232,10 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         fail_controller_fault(res, *ctrl, loop.fault, loop.fault_time, xc0, st.R_WB);
         break;
       }
+    } else if (held_steps) {  // error-controlled steps over the held step (sim/dopri5_loop.h)
+      held.cmd = out.cmd;
+      held.held = in;
+      if (!held_steps->advance(held, motors, t, dt, res)) break;
     } else if (side.varies_within_step()) {  // motors and loads per stage, command held
       held.cmd = out.cmd;
       held.held = in;

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "campaign/check.h"
@@ -150,6 +151,40 @@ TEST_CASE("a dopri5 campaign is bit-identical for 1 and 2 threads and its trials
   REQUIRE(a.complete);
   REQUIRE(b.complete);
   CHECK(read_table(d + "/t1.h5") == read_table(d + "/t2.h5"));
+  for (std::int64_t i : {0, 5}) {
+    const ReplayResult r = replay_trial(d + "/t2.h5", i, d + "/trace" + std::to_string(i) + ".h5", false);
+    CHECK(r.recorded);
+    CHECK(r.identical);
+  }
+  fs::remove_all(d);
+}
+
+TEST_CASE("a sampled dopri5 campaign with sensors is bit-identical for 1 and 2 threads and replays",
+          "[campaign][dopri5]") {
+  // The sampled loop with the measurement model (each trial's noise from its own stream key)
+  // and the plant stepped by dopri5 over each held step (sim/dopri5_loop.h, Dopri5HeldSteps).
+  std::string scenario = kScenario;
+  const auto replace = [&scenario](const std::string& from, const std::string& to) {
+    scenario.replace(scenario.find(from), from.size(), to);
+  };
+  replace("physics: {plant: bullet, dt: 0.001}", "physics: {plant: bullet, dt: 0.001, integrator: dopri5}");
+  replace("controller: {dt: 0.001}",
+          "controller: {dt: 0.001, sampled: true}\n"
+          "sensors: {enabled: true, position_sigma: [0.01, 0.01, 0.02], gyro_sigma: [0.0035, 0.0035, 0.0035], "
+          "gyro_bias: [0.01, 0, 0], gyro_bias_walk: [0.0001, 0.0001, 0.0001], delay: 0.005, sample_period: 0.0025, "
+          "joint_sigma: [0.001, 0.001]}");
+  const Campaign c = load_campaign_from_text(campaign_text(6), "test.yaml", scenario, "s.yaml");
+  REQUIRE(c.base.physics.integrator == BulletIntegrator::kDopri5);
+  REQUIRE(c.base.controller.sampled);
+  REQUIRE(c.base.sensors.enabled);
+  const std::string d = temp_dir();
+  const RunSummary a = run_to(c, d + "/t1.h5", 1);
+  const RunSummary b = run_to(c, d + "/t2.h5", 2);
+  REQUIRE(a.complete);
+  REQUIRE(b.complete);
+  const TableBytes ta = read_table(d + "/t1.h5");
+  CHECK(ta == read_table(d + "/t2.h5"));
+  CHECK(std::count(ta.outcome.begin(), ta.outcome.end(), static_cast<std::int32_t>(Outcome::kSuccess)) == 6);
   for (std::int64_t i : {0, 5}) {
     const ReplayResult r = replay_trial(d + "/t2.h5", i, d + "/trace" + std::to_string(i) + ".h5", false);
     CHECK(r.recorded);

@@ -264,13 +264,128 @@ TEST_CASE("the plant's flat state round-trips and its derivative leaves the stat
   CHECK((rk.alpha_dot - eu.alpha_dot).norm() < 1e-3);
 }
 
-TEST_CASE("physics.integrator dopri5 is refused with a sampled controller or sensors", "[sim][dopri5][config]") {
+TEST_CASE("dopri5 is refused only for the continuous-time loop with sensors", "[sim][dopri5][config]") {
   const std::string path = std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml";
   CHECK_NOTHROW(load_scenario_file(path, {"physics.integrator=dopri5"}));
-  CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=dopri5", "controller.sampled=true"}),
-                    Contains("controller.sampled: false"));
+  CHECK_NOTHROW(load_scenario_file(path, {"physics.integrator=dopri5", "controller.sampled=true"}));
+  CHECK_NOTHROW(load_scenario_file(path, {"physics.integrator=dopri5", "controller.sampled=true", "sensors.enabled=true"}));
   CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=dopri5", "sensors.enabled=true"}),
-                    Contains("sensors.enabled: false"));
+                    Contains("sensors.enabled: false") && Contains("Use controller.sampled: true"));
   CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=dopri5", "physics.min_step=0.1"}),
                     Contains("physics.min_step <= physics.max_step"));
+}
+
+namespace {
+
+/// The sampled loop (controller.sampled: true) on the grid (physics_dt, controller_dt).
+Scenario sampled(Scenario sc, BulletIntegrator integrator, double physics_dt, double controller_dt) {
+  sc.controller.sampled = true;
+  sc.physics.integrator = integrator;
+  sc.physics.dt = physics_dt;
+  sc.controller.dt = controller_dt;
+  sc.physics.rtol = sc.physics.atol = 1e-6;
+  return sc;
+}
+
+/// The realistic Fig. 5 with its sensors (noise, bias walk, quantisation, 5 ms delay) and a
+/// constant gyro bias, its wind and rotor drag, and without the rotor model: with the rotors
+/// saturated during the start-up, this loop's metrics over 2 s move by 0.25 % when p(0)
+/// moves by 1e-9 m (RK4 against RK4; measured with uamc sim), so they could not tell a model
+/// difference from the integrators' rounding. Without the rotors the same perturbation moves
+/// them by 2e-5.
+Scenario realistic_sensors() {
+  Scenario sc = paper("fig5_flight_realistic", 2.0);
+  sc.actuators.enabled = false;
+  sc.sensors.gyro_bias = Vec3(0.01, -0.01, 0.005);
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("sampled dopri5 agrees with the RK4 sampled loop on Fig. 5 (2 s)", "[sim][dopri5][sampled]") {
+  // The same model (the zero-order hold, x_c's RK4 step per control period, the joint loop
+  // per physics step): only the plant's integration over each held step differs, RK4's
+  // against an error-controlled one at rtol 1e-6. 0.1 %, the bound of the coupled loop's
+  // test on one grid; the rotors (motor speeds integrated in the held steps) on and off.
+  Scenario rotors = paper("fig5_figure8_moving_arm", 2.0);
+  rotors.actuators.enabled = true;
+  for (const Scenario& base : {paper("fig5_figure8_moving_arm", 2.0), rotors})
+    for (const double physics_dt : {0.0005, 0.000125}) {
+      INFO(base.name << (base.actuators.enabled ? " with rotors" : "") << ", physics.dt = " << physics_dt);
+      TrialRunner runner;
+      const TrialResult ref = runner.run(sampled(base, BulletIntegrator::kRk4, physics_dt, 0.0005));
+      const TrialResult dp = runner.run(sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005));
+      REQUIRE(ref.outcome.code == Outcome::kSuccess);
+      REQUIRE(dp.outcome.code == Outcome::kSuccess);
+      std::string which;
+      const double e = largest_metric_error(dp.metrics, ref.metrics, which);
+      INFO(100 * e << " % (" << which << ")");
+      CHECK(e < 1e-3);
+      // Every physics step ends a step (the held inputs change there).
+      CHECK(dp.stats.accepted >= std::lround(base.run.duration / physics_dt));
+    }
+}
+
+TEST_CASE("sampled dopri5 with sensors agrees with the RK4 sampled loop (2 s)", "[sim][dopri5][sampled]") {
+  // The same noise realisation, bias walk and delay in whole physics steps: the bound of the
+  // previous test (measured: at most 4e-6 here, 2e-7 there). The sensors must matter: their
+  // effect on the metrics (83 % on the torque effort) is far above it.
+  const Scenario base = realistic_sensors();
+  for (const double physics_dt : {0.0005, 0.000125}) {
+    INFO("physics.dt = " << physics_dt);
+    TrialRunner runner;
+    const TrialResult ref = runner.run(sampled(base, BulletIntegrator::kRk4, physics_dt, 0.0005));
+    const TrialResult dp = runner.run(sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005));
+    Scenario exact = sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005);
+    exact.sensors.enabled = false;
+    const TrialResult blind = runner.run(exact);
+    REQUIRE(ref.outcome.code == Outcome::kSuccess);
+    REQUIRE(dp.outcome.code == Outcome::kSuccess);
+    REQUIRE(blind.outcome.code == Outcome::kSuccess);
+    std::string which;
+    const double e = largest_metric_error(dp.metrics, ref.metrics, which);
+    INFO(100 * e << " % (" << which << ")");
+    CHECK(e < 1e-3);
+    const double effect = largest_metric_error(blind.metrics, ref.metrics, which);
+    INFO("sensors off: " << 100 * effect << " % (" << which << ")");
+    CHECK(effect > 1e-2);
+  }
+}
+
+TEST_CASE("sampled dopri5 updates the controller exactly at k controller.dt", "[sim][dopri5][sampled]") {
+  // controller.dt = 4 physics.dt: the commanded thrust (held between updates) changes at the
+  // samples t = k controller.dt only, and at each of them.
+  Scenario sc = sampled(paper("fig5_figure8_moving_arm", 0.5), BulletIntegrator::kDopri5, 0.0005, 0.002);
+  sc.run.log_period = 0;
+  TrialRunner runner;
+  CaptureSink sink;
+  const TrialResult res = runner.run(sc, &sink);
+  REQUIRE(res.outcome.code == Outcome::kSuccess);
+  const int u = sink.column("u_cmd");
+  REQUIRE(u >= 0);
+  REQUIRE(sink.rows.size() == 1001);  // samples 0..1000
+  long updates = 1, off_grid = 0, missed = 0;
+  for (std::size_t k = 1; k < sink.rows.size(); ++k) {
+    const bool changed = sink.rows[k][u] != sink.rows[k - 1][u];
+    const bool on_grid = k % 4 == 0;
+    updates += changed;
+    off_grid += changed && !on_grid;
+    missed += !changed && on_grid;
+  }
+  CHECK(off_grid == 0);
+  CHECK(missed == 0);
+  CHECK(updates == 251);  // t = 0, 2 ms, ..., 500 ms
+}
+
+TEST_CASE("a sampled dopri5 trial with sensors is reproducible bit for bit", "[sim][dopri5][sampled]") {
+  const Scenario sc = sampled(paper("fig5_flight_realistic", 1.0), BulletIntegrator::kDopri5, 0.0005, 0.0005);
+  TrialRunner a, b;
+  CaptureSink sa;
+  const TrialResult ra = a.run(sc, &sa);
+  b.run(sampled(paper("fig6_pick_place_realistic", 0.5), BulletIntegrator::kDopri5, 0.0005, 0.0005));
+  const TrialResult rb = b.run(sc);  // after another trial, without a trace
+  REQUIRE(ra.outcome.code == Outcome::kSuccess);
+  CHECK(same_bits(ra.metrics, rb.metrics));
+  CHECK(ra.stats.accepted == rb.stats.accepted);
+  CHECK(ra.stats.evaluations == rb.stats.evaluations);
 }
