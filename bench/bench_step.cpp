@@ -103,7 +103,23 @@ void BM_Realism(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
+// campaigns/scenarios/fig5_flight_realistic.yaml as shipped (sampled controller at 0.5 ms,
+// sensors, rotors, wind), 10 s, with its RK4 (argument 0) and with physics.integrator dopri5
+// (argument 1: the plant stepped by Dormand-Prince over each held physics step).
+void BM_RealisticIntegrator(benchmark::State& state) {
+  const double kDuration = 10;
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_flight_realistic.yaml");
+  sc.run.duration = kDuration;
+  if (state.range(0) != 0) sc.physics.integrator = BulletIntegrator::kDopri5;
+  TrialRunner runner;
+  for (auto _ : state) benchmark::DoNotOptimize(runner.run(sc));
+  state.SetItemsProcessed(state.iterations() * std::lround(kDuration / sc.physics.dt));
+}
+
 }  // namespace
+
+// RK4 against dopri5 on the realistic Fig. 5, side by side: --benchmark_filter=RealisticIntegrator
+BENCHMARK(BM_RealisticIntegrator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Realism on/off ratio, side by side: --benchmark_filter=Realism
 // Args: {models on, sampled-data controller}.
