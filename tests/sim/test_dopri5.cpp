@@ -1,6 +1,7 @@
 // The error-controlled loop (physics.integrator: dopri5, sim/dopri5_loop.h): it agrees with
 // the fixed-step reference, its records are reproducible bit for bit, its samples lie on the
-// physics.dt grid whatever its steps, and a step it cannot take is a recorded outcome.
+// physics.dt grid whatever its steps, and a step it cannot take is a recorded outcome; in the
+// sampled loop ([sampled]) it is the RK4 sampled loop's model, sensors included.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -388,4 +389,17 @@ TEST_CASE("a sampled dopri5 trial with sensors is reproducible bit for bit", "[s
   CHECK(same_bits(ra.metrics, rb.metrics));
   CHECK(ra.stats.accepted == rb.stats.accepted);
   CHECK(ra.stats.evaluations == rb.stats.evaluations);
+}
+
+TEST_CASE("a sampled dopri5 step below physics.min_step ends the trial with its reason", "[sim][dopri5][sampled]") {
+  // rtol = atol = 1e-15 cannot be met by any step above 1e-4 s within the first held step.
+  Scenario sc = sampled(paper("fig5_flight_realistic", 1.0), BulletIntegrator::kDopri5, 0.0005, 0.0005);
+  sc.physics.rtol = sc.physics.atol = 1e-15;
+  sc.physics.min_step = 1e-4;
+  TrialRunner runner;
+  const TrialResult r = runner.run(sc);
+  CHECK(r.outcome.code == Outcome::kStepSizeUnderflow);
+  CHECK_THAT(r.outcome.reason, Contains("physics.min_step"));
+  CHECK(r.outcome.time < 0.01);
+  for (double m : r.metrics.values) CHECK_FALSE(std::isinf(m));
 }
