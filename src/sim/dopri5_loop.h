@@ -1,4 +1,5 @@
-// The coupled closed loop under an error-controlled Dormand–Prince 5(4) step
+// The coupled closed loop under an error-controlled Dormand–Prince 5(4) step, and the
+// sampled loop's plant step under the same method (Dopri5HeldSteps, below)
 // (physics.integrator: dopri5; common/dopri5.h: Dormand and Prince 1980; Hairer, Nørsett and
 // Wanner, Solving ODEs I, Sec. II.4–II.6: Table 4.6, the error norm (4.11), the PI step
 // control of DOPRI5 and its dense output).
@@ -57,8 +58,8 @@ struct Dopri5Trial {
 double run_dopri5_loop(const Dopri5Trial& trial, TrialResult& res);
 
 /// The sampled loop's plant step under physics.integrator dopri5 (the fixed-step loop of
-/// sim/trial.cpp whenever it is not the coupled loop: controller.sampled, or controller.dt a
-/// multiple of physics.dt). That loop holds the controller's command (updated at
+/// sim/trial.cpp whenever it is not the coupled loop: controller.sampled, or controller.dt
+/// n > 1 physics steps). That loop holds the controller's command (updated at
 /// t = k · controller.dt) and the joint loop's torques (updated at every physics step, as the
 /// fixed-step sampled loop does) over each physics step [t, t + dt] (zero-order hold), so the
 /// right-hand side is smooth there and every physics step's end is a breakpoint. Over it the
