@@ -120,6 +120,10 @@ struct Campaign {
 struct CampaignOverrides {
   std::optional<std::int64_t> trials;
   std::optional<std::uint64_t> seed;
+  /// The scenario text is the resolved base scenario of a result file (`/base_scenario`),
+  /// which already holds every value of the campaign's `set:`: the `set:` is not applied
+  /// again, so nothing it named (a waypoint CSV) is read from disk.
+  bool base_is_resolved = false;
 };
 
 /// Loads and validates a campaign file (and its base scenario), including a dry run that

@@ -215,7 +215,8 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
   const YAML::Node base_root = load_yaml_text(scenario_text, scenario_file);
   ScenarioReading base = read_scenario(base_root, scenario_file);
   if (base_root.IsDefined() && !base_root.IsNull() && !base_root.IsMap()) throw InputError(base.problems);
-  if (const YAML::Node set = root["set"]) apply_set_map(rd, set, "set", base.scenario, base.origins, nullptr);
+  if (const YAML::Node set = root["set"]; set && !ov.base_is_resolved)
+    apply_set_map(rd, set, "set", base.scenario, base.origins, nullptr);
   if (!rd.problems.empty()) throw InputError(rd.problems);
   c.base = validated(std::move(base), &c.base_origins);
 

@@ -17,12 +17,14 @@ Campaign campaign_from_results(const std::string& path) {
   ov.trials = f.get_attr_int64("/", "trials_setting");
   ov.seed = static_cast<std::uint64_t>(f.get_attr_int64("/", "seed"));
   // The base scenario is read from its resolved form, not from its source: the resolved form
-  // carries everything the source read from other files (a waypoint CSV's rows), so a trial
-  // replays from the result file alone. parse(emit(s)) == s bit for bit (scenario_yaml.h), and
-  // the campaign's `set:` then sets the values it already holds.
+  // carries every value of the campaign's `set:` and everything the source and the `set:` read
+  // from other files (a waypoint CSV's rows), so a trial replays from the result file alone.
+  // parse(emit(s)) == s bit for bit (scenario_yaml.h). Files written before /base_scenario
+  // existed apply `set:` to the source.
   const std::string source = f.read_string("/scenario_source");
+  ov.base_is_resolved = f.has("/base_scenario");
   Campaign c = load_campaign_from_text(f.read_string("/campaign_source"), f.read_string("/campaign_file"),
-                                       f.has("/base_scenario") ? f.read_string("/base_scenario") : source,
+                                       ov.base_is_resolved ? f.read_string("/base_scenario") : source,
                                        f.read_string("/scenario_file"), ov, /*dry_run=*/false);
   c.scenario_source = source;
   return c;

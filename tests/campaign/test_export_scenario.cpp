@@ -47,14 +47,23 @@ TEST_CASE("an exported trial scenario replays the campaign's record bit for bit"
   fs::remove_all(dir);
 }
 
-TEST_CASE("a campaign over a waypoint CSV stores the rows: its trials replay and export bit for bit after the CSV is gone",
+TEST_CASE("trials over a waypoint CSV replay and export bit for bit after the CSV is gone",
           "[replay][export][waypoints]") {
+  // The CSV is named by the base scenario, or by the campaign's `set:` (which replay must not
+  // apply again from disk: the stored resolved base already holds the rows).
+  const bool named_in_set = GENERATE(false, true);
+  INFO((named_in_set ? "named in the campaign's set:" : "named in the scenario"));
   const std::string dir = temp_dir();
   const std::string csv = dir + "/path.csv";
   std::ofstream(csv) << "t,x,y,z,yaw\n0,-2,2,-1,0\n1,-1.5,2,-1.2,0.3\n2,-1,1.5,-1.2,0.5\n";
   const std::string scenario_file = dir + "/wp.yaml";
-  const std::string scenario = std::string(kScenario) + "reference: {kind: waypoints, yaw: {mode: from_file}, waypoints: {points: path.csv}}\n";
-  const Campaign c = load_campaign_from_text(campaign_text(2), dir + "/test.yaml", scenario, scenario_file);
+  const std::string reference = "reference: {kind: waypoints, yaw: {mode: from_file}, waypoints: {points: path.csv}}\n";
+  const std::string set =
+      "set:\n  reference.kind: waypoints\n  reference.yaw.mode: from_file\n  reference.waypoints.points: path.csv\n";
+  const std::string scenario = std::string(kScenario) + (named_in_set ? "" : reference);
+  const Campaign c = load_campaign_from_text(campaign_text(2) + (named_in_set ? set : ""), dir + "/test.yaml", scenario,
+                                             scenario_file);
+  REQUIRE(c.base.reference.get<WaypointsParams>().points.rows().size() == 3);
   const std::string out = dir + "/c.h5";
   RunOptions o;
   o.output = out;
