@@ -34,12 +34,15 @@ def section(ctx):
                     "only. ")
     metric_rows = design_rows & ctx.mask     # successful trials by default
     varying = [m for m in ctx.metrics if m not in ctx.constant_metrics]
-    out_metrics = varying + (["failed"] if tt.failed[design_rows].any() else [])
+    outcome_outputs = ["failed", "time_to_failure"] if tt.failed[design_rows].any() else []
+    out_metrics = varying + outcome_outputs
     P_all = tt.param_matrix(ctx.params)
+    ttf = time_to_failure(tt)
     sp, pr, n_used = {}, {}, {}
     for m in out_metrics:
-        rows = design_rows if m == "failed" else metric_rows
-        y = tt.failed[rows].astype(float) if m == "failed" else tt.metrics[m][rows]
+        rows = design_rows if m in outcome_outputs else metric_rows
+        y = (tt.failed[rows].astype(float) if m == "failed" else ttf[rows] if m == "time_to_failure"
+             else tt.metrics[m][rows])
         P = P_all[rows]
         r1, p1 = S.spearman(P, y)
         r2, p2 = S.prcc(P, y)
@@ -76,7 +79,10 @@ def section(ctx):
                                  "n_significant_holm": n_sig_holm, "alpha": 0.05}}
     body = (f"<p>{note}Rank correlations between each dispersed parameter (rows) and each "
             f"metric (columns) over the {esc(ctx.metrics_on)}; <code>failed</code> = the "
-            f"0/1 failure indicator over every trial. Constant metrics are left out. PRCC "
+            f"0/1 failure indicator over every trial, and <code>time_to_failure</code> its "
+            f"failure time, where the successful trials rank after every failure (censored "
+            f"at the end of the run), which still ranks the factors when nearly every trial "
+            f"fails. Constant metrics are left out. PRCC "
             f"controls for the other parameters. Stars: two-sided p &lt; 0.05 *, 0.01 **, "
             f"0.001 *** (uncorrected; hover a cell for its p-value).</p>")
     body += multiple_testing_note(sens["multiple_testing"])
@@ -95,14 +101,23 @@ def section(ctx):
     key_metrics = [m for m in ctx.a.key_metrics if m in varying]
     sens["key_metrics"] = key_metrics
     sens["scatter_points_max"] = ctx.a.max_scatter
-    body += tornado_figure(ctx, [m for m in key_metrics[:4]] +
-                           (["failed"] if "failed" in out_metrics else []), pr)
+    body += tornado_figure(ctx, [m for m in key_metrics[:4]] + outcome_outputs, pr)
     for m in key_metrics:
         body += scatter_figure(ctx, m, top[m], metric_rows, pr[m], sp[m])
     rep.summary["sensitivity"] = sens
     if salt is not None:
         body += sobol_html(ctx, salt)
     rep.section("sensitivity", "Sensitivity", body)
+
+
+def time_to_failure(tt) -> np.ndarray:
+    """Each trial's failure time; a successful trial gets a time after every failure (only
+    ranks enter Spearman and PRCC, so every success ties at the top, censored at the end)."""
+    ft = np.asarray(tt.failure_time, float).copy()
+    failed = np.asarray(tt.failed, bool)
+    done = ft[failed & np.isfinite(ft)]
+    ft[~failed] = (float(done.max()) if done.size else 0.0) + 1.0
+    return ft
 
 
 def multiple_testing_note(mt) -> str:

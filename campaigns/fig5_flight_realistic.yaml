@@ -4,11 +4,14 @@
 # Ranges and their sources:
 #   arm motion ............ joint-1 amplitude π/3 ± 30 % and frequency 0.5 Hz ± 30 %, joint-2
 #                           rate 3π/2 ± 30 % (the paper's Fig. 5 motion as the centre)
-#   motor time constant ... U[0.0125, 0.05] s: PX4 SITL Iris timeConstantUp 0.0125 s and
-#                           timeConstantDown 0.025 s (iris.sdf), up to twice the slower one
+#   motor time constant ... U[0.0125, 0.025] s: from PX4 SITL Iris timeConstantUp 0.0125 s to
+#                           its timeConstantDown 0.025 s (iris.sdf; the model has one constant)
 #   rotor fault ........... rotor 1 loses U[0, 30] % of its thrust from U[20, 80] s
 #   sensors ............... gyro σ U[1, 3] x the BMI088 figure (0.014 °/s/√Hz over 200 Hz);
-#                           position/velocity σ x U[0.5, 2]; transport delay U[0, 20] ms
+#                           position/velocity σ x U[0.5, 2]; transport delay U[2.9, 9.9] ms:
+#                           the group delays of the InvenSense MPU-9250 gyro low-pass from
+#                           184 Hz to 20 Hz (register map, DLPF_CFG); PX4's default
+#                           IMU_GYRO_CUTOFF is 30-40 Hz (5.9 ms at 41 Hz)
 #   controller rate ....... period 0.5 or 1 ms (2000 or 1000 Hz)
 #   turbulence, gust ...... W20 U[0, 7.72] m/s (up to MIL-F-8785C "light", 15 kt), gust
 #                           amplitude U[0, 5] m/s lateral at U[30, 80] s over 2 s
@@ -38,7 +41,7 @@ dispersions:
   - {path: "arm_motion.amplitude[0]", distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
   - {path: "arm_motion.frequency[0]", distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
   - {path: "arm_motion.rate[1]", distribution: uniform, relative: true, lo: -0.3, hi: 0.3}
-  - {path: actuators.motor_time_constant, distribution: uniform, lo: 0.0125, hi: 0.05}
+  - {path: actuators.motor_time_constant, distribution: uniform, lo: 0.0125, hi: 0.025}
   - {path: actuators.loe.fraction, distribution: uniform, lo: 0, hi: 0.3}
   - {path: actuators.loe.time, distribution: uniform, lo: 20, hi: 80}
   - {path: "sensors.gyro_sigma[0]", distribution: uniform, lo: 0.0035, hi: 0.0105}
@@ -48,7 +51,7 @@ dispersions:
   - {path: "sensors.position_sigma[1]", distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
   - {path: "sensors.velocity_sigma[0]", distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
   - {path: "sensors.velocity_sigma[1]", distribution: uniform, relative: true, lo: -0.5, hi: 1.0}
-  - {path: sensors.delay, distribution: uniform, lo: 0, hi: 0.02}
+  - {path: sensors.delay, distribution: uniform, lo: 0.0029, hi: 0.0099}
   - {path: controller.dt, distribution: choice, values: [0.0005, 0.001]}
   - {path: wind.dryden.w20, distribution: uniform, lo: 0, hi: 7.72}
   - {path: "wind.gust.amplitude_w[1]", distribution: uniform, lo: 0, hi: 5}

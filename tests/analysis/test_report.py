@@ -202,6 +202,13 @@ def test_campaign_sensitivity_finds_the_parameters_the_metric_depends_on(files,
     rf, _ = S.prcc(t.param_matrix(), t.failed.astype(float))
     assert sens["prcc"]["failed"]["r"]["vehicle.mass"] == pytest.approx(
         rf[list(t.params).index("vehicle.mass")])
+    # time to failure: the successes tie after the last failure, so Spearman on it is
+    # Spearman on the failure times censored at the end of the run
+    assert "time_to_failure" in sens["metrics"] and sens["n_per_metric"]["time_to_failure"] == 385
+    end = np.where(t.failed, t.failure_time, np.nanmax(t.failure_time[t.failed]) + 1)
+    ref = sps.spearmanr(t.params["vehicle.mass"], end)
+    assert sens["spearman"]["time_to_failure"]["rho"]["vehicle.mass"] == pytest.approx(
+        ref.correlation)
     # Fisher-z CI around each PRCC, Holm-adjusted p-values never below the raw ones
     pr = sens["prcc"]["rms_pos_err"]
     for name in t.params:
