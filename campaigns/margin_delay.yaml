@@ -1,6 +1,6 @@
 # Robustness margin in transport delay of p, v, R, ω (s): the moving-arm figure-8 in flight
 # (scenarios/fig5_flight_realistic.yaml, every other model at its nominal value, nothing else
-# dispersed), swept uniformly over [0, 0.08] s. The margin is where the failure rate
+# dispersed), swept uniformly over [0, 0.02] s. The margin is where the failure rate
 # crosses 5 %, with a bootstrap confidence interval:
 #   uamc run campaigns/margin_delay.yaml -o margin_delay.h5
 #   /usr/bin/python3 analysis/margin.py margin_delay.h5 --factor sensors.delay -o margin_delay
@@ -14,4 +14,4 @@ set:
   metrics.window_start: 10
 
 dispersions:
-  - {path: sensors.delay, distribution: uniform, lo: 0, hi: 0.08}
+  - {path: sensors.delay, distribution: uniform, lo: 0, hi: 0.02}

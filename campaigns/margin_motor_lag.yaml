@@ -1,6 +1,6 @@
 # Robustness margin in motor time constant τ_m (s): the moving-arm figure-8 in flight
 # (scenarios/fig5_flight_realistic.yaml, every other model at its nominal value, nothing else
-# dispersed), swept uniformly over [0.0125, 0.25] s. The margin is where the failure rate
+# dispersed), swept uniformly over [0.005, 0.05] s. The margin is where the failure rate
 # crosses 5 %, with a bootstrap confidence interval:
 #   uamc run campaigns/margin_motor_lag.yaml -o margin_motor_lag.h5
 #   /usr/bin/python3 analysis/margin.py margin_motor_lag.h5 --factor actuators.motor_time_constant -o margin_motor_lag
@@ -14,4 +14,4 @@ set:
   metrics.window_start: 10
 
 dispersions:
-  - {path: actuators.motor_time_constant, distribution: uniform, lo: 0.0125, hi: 0.25}
+  - {path: actuators.motor_time_constant, distribution: uniform, lo: 0.005, hi: 0.05}
