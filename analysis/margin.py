@@ -105,11 +105,9 @@ def wilson(k: int, n: int, z: float = 1.959963984540054):
     return (c - h, c + h)
 
 
-def plot(x, failed, result, factor, unit, path, bins=10):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6, 4))
+def draw(ax, x, failed, result, factor, unit, bins=10):
+    """The binned failure rate with Wilson intervals, the logistic fit and the margin with its
+    interval, on `ax` (margin.png, and the campaign report's margins section)."""
     edges = np.linspace(x.min(), x.max(), bins + 1)
     for i in range(bins):
         m = (x >= edges[i]) & ((x < edges[i + 1]) | (i == bins - 1))
@@ -132,6 +130,14 @@ def plot(x, failed, result, factor, unit, path, bins=10):
     ax.set_ylabel("failure rate")
     ax.set_ylim(-0.02, 1.02)
     ax.legend(fontsize=8)
+
+
+def plot(x, failed, result, factor, unit, path, bins=10):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    draw(ax, x, failed, result, factor, unit, bins)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

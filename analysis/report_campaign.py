@@ -17,6 +17,7 @@ from typing import Dict
 
 import numpy as np
 
+import report_margins
 import report_metrics
 import report_outcomes
 import report_sensitivity
@@ -231,7 +232,7 @@ class CampaignReport:
 
     #: the sections, in page order (the summary goes on top)
     SECTIONS = ("run_section", "outcome_section", "metrics_section", "convergence_section",
-                "timeseries_section", "sensitivity_section", "worst_section")
+                "timeseries_section", "sensitivity_section", "margins_section", "worst_section")
 
     def outcome_section(self):
         report_outcomes.section(self)
@@ -247,6 +248,9 @@ class CampaignReport:
 
     def sensitivity_section(self):
         report_sensitivity.section(self)
+
+    def margins_section(self):
+        report_margins.section(self)
 
     def build(self):
         t0, c0 = time.perf_counter(), time.process_time()

@@ -179,6 +179,28 @@ def test_envelopes_come_from_the_unbiased_rows_and_the_worst_are_drawn_apart(
     assert "fig_envelopes" in html and "fig_worst_signals" in html
 
 
+def test_campaign_margins_separate_low_and_high_failure_rates(files, campaign_report):
+    """The margins section: for each parameter that matters for failure, the 5 % crossing of
+    the logistic fit over that parameter, and trials beyond it fail more often than below."""
+    _, s, html = campaign_report
+    t = io.load_campaign(files["campaign"]).trials
+    mg = s["margins"]
+    assert mg is not None and mg["level"] == 0.05 and mg["factors"]
+    assert any(res["crossing"] is not None for res in mg["factors"].values())
+    pr = s["sensitivity"]["prcc"]["failed"]
+    for name, res in mg["factors"].items():
+        assert pr["p_holm"][name] < 0.05
+        if res["crossing"] is None:
+            continue
+        b0, b1, x0 = res["b0"], res["b1"], res["crossing"]
+        assert 1 / (1 + np.exp(-(b0 + b1 * x0))) == pytest.approx(0.05)
+        lo, hi = res["crossing_ci"]
+        assert (lo is None or lo <= x0) and (hi is None or x0 <= hi)
+        x = np.asarray(t.params[name], float)
+        assert t.failed[x < x0].mean() < t.failed[x >= x0].mean()
+    assert "fig_margins" in html
+
+
 def test_campaign_sensitivity_finds_the_parameters_the_metric_depends_on(files,
                                                                         campaign_report):
     _, s, html = campaign_report
