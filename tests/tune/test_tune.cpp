@@ -28,18 +28,6 @@ using namespace uamc::tune::testing;
 
 namespace {
 
-
-/// The problems of an InputError thrown by loading `tune_text` (empty when it loads).
-std::vector<InputProblem> problems_of(const std::string& tune_text) {
-  Problem p(tune_text);
-  try {
-    (void)p.spec();
-  } catch (const InputError& e) {
-    return e.problems();
-  }
-  return {};
-}
-
 bool has_problem(const std::vector<InputProblem>& ps, const std::string& key, const std::string& expected_part, int line = -1) {
   for (const auto& p : ps)
     if (p.key == key && p.expected.find(expected_part) != std::string::npos && (line < 0 || p.where.line == line)) return true;

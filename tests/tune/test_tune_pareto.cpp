@@ -67,15 +67,6 @@ std::vector<std::string> without_unit(const storage::H5File& f) {
   return missing;
 }
 
-std::vector<InputProblem> problems_of(const std::string& text) {
-  Problem p(text);
-  try {
-    (void)p.spec();
-  } catch (const InputError& e) {
-    return e.problems();
-  }
-  return {};
-}
 
 }  // namespace
 

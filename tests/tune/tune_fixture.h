@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "tune/tuner.h"
 
@@ -60,6 +61,17 @@ struct Problem {
   TuneSpec spec() const { return load_tune_file(dir + "/t.yaml"); }
   std::string out(const char* name) const { return dir + "/" + name; }
 };
+
+/// The problems of an InputError thrown by loading `tune_text` (empty when it loads).
+inline std::vector<InputProblem> problems_of(const std::string& tune_text) {
+  Problem p(tune_text);
+  try {
+    (void)p.spec();
+  } catch (const InputError& e) {
+    return e.problems();
+  }
+  return {};
+}
 
 inline TuneSummary tune_to(const TuneSpec& spec, const std::string& out, bool resume = false, int threads = 2,
                     std::function<void(std::int64_t)> hook = {}) {
