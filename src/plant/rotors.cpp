@@ -36,11 +36,6 @@ RotorSet::RotorSet(const RotorParams& p) : p_(p) {
   A_inv_ = A_.inverse();
 }
 
-Wrench RotorSet::wrench(const Vec4& f) const {
-  const Vec4 w = A_ * f;
-  return {w(0), w.tail<3>()};
-}
-
 Allocation RotorSet::allocate(double u, const Vec3& tau_B) const {
   Allocation a;
   const double lo = p_.f_min, hi = p_.f_max;
@@ -59,16 +54,6 @@ Allocation RotorSet::allocate(double u, const Vec3& tau_B) const {
   // The scales make every rotor fit up to rounding; the clamp removes that last ulp.
   a.f = (f1 + a.yaw_scale * d_y).cwiseMax(lo).cwiseMin(hi);
   return a;
-}
-
-double motor_speed_rate(const RotorParams& p, double speed, double speed_cmd) {
-  double rate = (speed_cmd - speed) / p.motor_time_constant;
-  if (p.motor_rate_limit > 0) rate = std::clamp(rate, -p.motor_rate_limit, p.motor_rate_limit);
-  return rate;
-}
-
-double rotor_speed_for_thrust(const RotorParams& p, double f) {
-  return std::sqrt(std::max(f, 0.0) / p.thrust_coefficient);
 }
 
 }  // namespace uamc

@@ -35,7 +35,9 @@
 // `loe.time` on, rotor `loe.rotor` delivers (1 − loe.fraction) of its thrust and drag torque.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 #include <Eigen/Core>
 
@@ -73,7 +75,10 @@ class RotorSet {
   /// A with [u, τ]ᵀ = A f.
   const Mat4& effectiveness() const { return A_; }
   const Mat4& mixer() const { return A_inv_; }
-  Wrench wrench(const Vec4& f) const;
+  Wrench wrench(const Vec4& f) const {
+    const Vec4 w = A_ * f;
+    return {w(0), w.tail<3>()};
+  }
   /// The mixer with the saturation priority above.
   Allocation allocate(double u, const Vec3& tau_B) const;
 
@@ -85,9 +90,15 @@ class RotorSet {
 };
 
 /// Motor speed derivative of the first-order lag with its optional rate limit.
-double motor_speed_rate(const RotorParams& p, double speed, double speed_cmd);
+inline double motor_speed_rate(const RotorParams& p, double speed, double speed_cmd) {
+  double rate = (speed_cmd - speed) / p.motor_time_constant;
+  if (p.motor_rate_limit > 0) rate = std::clamp(rate, -p.motor_rate_limit, p.motor_rate_limit);
+  return rate;
+}
 
 /// Rotor speed that produces thrust f (f < 0 is treated as 0).
-double rotor_speed_for_thrust(const RotorParams& p, double f);
+inline double rotor_speed_for_thrust(const RotorParams& p, double f) {
+  return std::sqrt(std::max(f, 0.0) / p.thrust_coefficient);
+}
 
 }  // namespace uamc

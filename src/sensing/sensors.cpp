@@ -23,12 +23,14 @@ void Sensors::reset(const SensorParams& p, double dt, const NoiseKey& key) {
   p_ = p;
   key_ = key;
   dt_ = dt;
+  sqrt_period_ = std::sqrt(p.sample_period);
   delay_steps_ = std::lround(p.delay / dt);
-  ring_.assign(static_cast<std::size_t>(delay_steps_ + 1), StateSample{});
+  ring_.assign(static_cast<std::size_t>(delay_steps_ + 1), Recorded{});
   walk_k_ = 0;
   walk_.setZero();
   noise_k_ = -1;
   joint_noise_k_ = -1;
+  last_i_ = -1;
 }
 
 double Sensors::noise(int channel, std::int64_t k) const {
@@ -36,68 +38,85 @@ double Sensors::noise(int channel, std::int64_t k) const {
                          static_cast<std::uint32_t>(RandomStream::kSensorNoise) + 2 * channel);
 }
 
-void Sensors::record(long i, const StateSample& s) { ring_[static_cast<std::size_t>(i % (delay_steps_ + 1))] = s; }
+void Sensors::record(long i, const StateSample& s) {
+  Recorded& r = ring_[static_cast<std::size_t>(i % (delay_steps_ + 1))];
+  r.x = s;
+  if (delay_steps_ > 0) r.q_WB = Quat(s.R_WB);  // only the delayed, interpolated states need it
+}
 
-Vec3 Sensors::bias_walk(double t) {
-  const std::int64_t k = grid_index(t, p_.sample_period);
-  const double sq = std::sqrt(p_.sample_period);
+Vec3 Sensors::bias_walk(double t) { return bias_walk_at(grid_index(t, p_.sample_period)); }
+
+Vec3 Sensors::bias_walk_at(std::int64_t k) {
   for (; walk_k_ < k; ++walk_k_)
-    for (int c = 0; c < 3; ++c) walk_(c) += p_.gyro_bias_walk(c) * sq * noise(kBiasWalk + c, walk_k_);
+    for (int c = 0; c < 3; ++c) walk_(c) += p_.gyro_bias_walk(c) * sqrt_period_ * noise(kBiasWalk + c, walk_k_);
   return walk_;
 }
 
-const StateSample& Sensors::recorded(long j) const {
+const Sensors::Recorded& Sensors::recorded(long j) const {
   return ring_[static_cast<std::size_t>(std::max(j, 0L) % (delay_steps_ + 1))];
 }
 
 StateSample Sensors::measure(long i, double t) {
-  return corrupt(recorded(i - delay_steps_), t);  // the state delay_steps_ steps ago
+  return corrupt(recorded(i - delay_steps_).x, t);  // the state delay_steps_ steps ago
 }
 
 StateSample Sensors::measure_at(long i, double t, const StateSample& now) {
   if (delay_steps_ == 0) return corrupt(now, t);
+  if (i == last_i_ && t == last_t_) return last_;  // RK4's second midpoint stage
+  last_i_ = i;
+  last_t_ = t;
   const long j = i - delay_steps_;
   const double theta = (t - static_cast<double>(i) * dt_) / dt_;
-  if (j < 0 || theta <= 0) return corrupt(recorded(j), t);
-  const StateSample& a = recorded(j);
-  const StateSample& b = recorded(j + 1);
+  if (j < 0 || theta <= 0) return last_ = corrupt(recorded(j).x, t);
+  const Recorded& a = recorded(j);
+  const Recorded& b = recorded(j + 1);
   StateSample x;
-  x.p_W = a.p_W + theta * (b.p_W - a.p_W);
-  x.v_W = a.v_W + theta * (b.v_W - a.v_W);
-  x.w_B = a.w_B + theta * (b.w_B - a.w_B);
-  x.R_WB = Quat(a.R_WB).slerp(theta, Quat(b.R_WB)).toRotationMatrix();
-  return corrupt(x, t);
+  x.p_W = a.x.p_W + theta * (b.x.p_W - a.x.p_W);
+  x.v_W = a.x.v_W + theta * (b.x.v_W - a.x.v_W);
+  x.w_B = a.x.w_B + theta * (b.x.w_B - a.x.w_B);
+  x.R_WB = a.q_WB.slerp(theta, b.q_WB).toRotationMatrix();
+  return last_ = corrupt(x, t);
+}
+
+void Sensors::draw_state_noise(std::int64_t k) {
+  for (int c = 0; c < 3; ++c) {
+    noise_p_(c) = p_.position_sigma(c) * noise(kPosition + c, k);
+    noise_v_(c) = p_.velocity_sigma(c) * noise(kVelocity + c, k);
+    noise_w_(c) = p_.gyro_sigma(c) * noise(kGyro + c, k);
+  }
+  Vec3 dR;
+  for (int c = 0; c < 3; ++c) dR(c) = p_.attitude_sigma(c) * noise(kAttitude + c, k);
+  perturb_R_ = !dR.isZero(0);
+  noise_R_ = perturb_R_ ? so3_exp(dR) : Mat3::Identity();
+  noise_k_ = k;
 }
 
 StateSample Sensors::corrupt(const StateSample& x, double t) {
   const std::int64_t k = grid_index(t, p_.sample_period);
+  const Vec3 walk = bias_walk_at(k);
+  if (k != noise_k_) draw_state_noise(k);
   StateSample m;
-  Vec3 dR;
-  const Vec3 walk = bias_walk(t);
-  if (k != noise_k_) {
-    for (int ch = kPosition; ch < kBiasWalk; ++ch) state_noise_[ch] = noise(ch, k);
-    noise_k_ = k;
-  }
-  const double* n = state_noise_;
   for (int c = 0; c < 3; ++c) {
-    m.p_W(c) = quantise(x.p_W(c) + p_.position_sigma(c) * n[kPosition + c], p_.position_quantum);
-    m.v_W(c) = quantise(x.v_W(c) + p_.velocity_sigma(c) * n[kVelocity + c], p_.velocity_quantum);
-    dR(c) = p_.attitude_sigma(c) * n[kAttitude + c];
-    m.w_B(c) = quantise(x.w_B(c) + p_.gyro_bias(c) + walk(c) + p_.gyro_sigma(c) * n[kGyro + c], p_.gyro_quantum);
+    m.p_W(c) = quantise(x.p_W(c) + noise_p_(c), p_.position_quantum);
+    m.v_W(c) = quantise(x.v_W(c) + noise_v_(c), p_.velocity_quantum);
+    m.w_B(c) = quantise(x.w_B(c) + p_.gyro_bias(c) + walk(c) + noise_w_(c), p_.gyro_quantum);
   }
-  m.R_WB = dR.isZero(0) ? x.R_WB : Mat3(x.R_WB * so3_exp(dR));
+  m.R_WB = perturb_R_ ? Mat3(x.R_WB * noise_R_) : x.R_WB;
   return m;
 }
 
 void Sensors::measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m) {
   const std::int64_t k = grid_index(t, p_.sample_period);
   if (k != joint_noise_k_) {
-    for (int ch = kJoint; ch < kJointRate + 2; ++ch) joint_noise_[ch - kJoint] = noise(ch, k);
+    for (int c = 0; c < 2; ++c) {
+      noise_alpha_(c) = p_.joint_sigma(c) * noise(kJoint + c, k);
+      noise_alpha_dot_(c) = p_.joint_rate_sigma(c) * noise(kJointRate + c, k);
+    }
     joint_noise_k_ = k;
   }
   for (int c = 0; c < 2; ++c) {
-    alpha_m(c) = quantise(alpha(c) + p_.joint_sigma(c) * joint_noise_[c], p_.joint_quantum);
-    alpha_dot_m(c) = alpha_dot(c) + p_.joint_rate_sigma(c) * joint_noise_[kJointRate - kJoint + c];
+    alpha_m(c) = quantise(alpha(c) + noise_alpha_(c), p_.joint_quantum);
+    alpha_dot_m(c) = alpha_dot(c) + noise_alpha_dot_(c);
   }
 }
 

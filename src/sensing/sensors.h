@@ -61,22 +61,39 @@ class Sensors {
   Vec3 bias_walk(double t);
 
  private:
+  // A recorded true state with its attitude as a quaternion (converted once, at record(),
+  // instead of at every stage that interpolates it: the same numbers).
+  struct Recorded {
+    StateSample x;
+    Quat q_WB = Quat::Identity();
+  };
   double noise(int channel, std::int64_t k) const;
-  const StateSample& recorded(long j) const;  // step j's state (the first before step 0)
+  const Recorded& recorded(long j) const;  // step j's state (the first before step 0)
+  Vec3 bias_walk_at(std::int64_t k);       // the walk at grid sample k (advances monotonically)
+  void draw_state_noise(std::int64_t k);   // the state channels' noise terms of grid sample k
   StateSample corrupt(const StateSample& x, double t);  // noise, bias, quantisation at t
   SensorParams p_;
   double dt_ = 0;
+  double sqrt_period_ = 0;  // √sample_period, the walk's step scale
   NoiseKey key_;
   long delay_steps_ = 0;
-  std::vector<StateSample> ring_;  // the last delay_steps_ + 1 true states
-  std::int64_t walk_k_ = 0;        // bias walk accumulated up to grid sample walk_k_
+  std::vector<Recorded> ring_;  // the last delay_steps_ + 1 true states
+  std::int64_t walk_k_ = 0;     // bias walk accumulated up to grid sample walk_k_
   Vec3 walk_ = Vec3::Zero();
-  // The state channels' noise of grid sample noise_k_ (p, v, R, ω: 12 values), drawn once per
-  // grid sample instead of at every stage that reads it (the same numbers).
+  // The state channels' noise terms of grid sample noise_k_, computed once per grid sample
+  // instead of at every stage that reads them (the same numbers): σ n for p, v and ω, and the
+  // attitude perturbation exp(S(σ_R n)) (identity and `perturb_R_` false when σ_R n = 0).
   std::int64_t noise_k_ = -1;
-  double state_noise_[12] = {};
-  std::int64_t joint_noise_k_ = -1;  // the same for the joint channels (α, α̇: 4 values)
-  double joint_noise_[4] = {};
+  Vec3 noise_p_ = Vec3::Zero(), noise_v_ = Vec3::Zero(), noise_w_ = Vec3::Zero();
+  Mat3 noise_R_ = Mat3::Identity();
+  bool perturb_R_ = false;
+  std::int64_t joint_noise_k_ = -1;  // the same for the joint channels (σ n for α, α̇)
+  Vec2 noise_alpha_ = Vec2::Zero(), noise_alpha_dot_ = Vec2::Zero();
+  // The coupled loop's last delayed measurement: with a delay it depends only on (i, t), and
+  // RK4's two midpoint stages ask for the same (i, t).
+  long last_i_ = -1;
+  double last_t_ = 0;
+  StateSample last_;
 };
 
 }  // namespace uamc

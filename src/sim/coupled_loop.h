@@ -46,7 +46,7 @@ class CoupledLoop final : public StageController {
       fault_time = t;
     }
     PlantInput in = base_input;
-    const ActuatorSample act = side_.apply(t, s, out.cmd, xc + motor_offset(), xc_dot + motor_offset(), in);
+    side_.apply(t, s, out.cmd, xc + motor_offset(), xc_dot + motor_offset(), in, stage == 0 ? &act0 : nullptr);
     double* idot = xc_dot + nc_;  // the joint loop's integrals follow x_c
     if (sc_.vehicle.arm.present) {
       Vec2 d, alpha = s.alpha, alpha_dot = s.alpha_dot;
@@ -62,7 +62,6 @@ class CoupledLoop final : public StageController {
       out0 = out;
       r0 = r;
       ar0 = ar;
-      act0 = act;
     }
     return in;
   }
@@ -83,7 +82,7 @@ class CoupledLoop final : public StageController {
   long step = 0;               // the physics step being integrated (for the sensor delay)
   RefSample r0;           // references at stage 0
   ArmRefSample ar0;
-  ActuatorSample act0;    // what the rotors did at stage 0
+  ActuatorSample act0;    // what the rotors did at stage 0 (written by its evaluation)
   ControlOutput out0;     // the controller's output at stage 0
   ControllerFault fault = ControllerFault::kNone;
   double fault_time = 0;

@@ -11,20 +11,41 @@ void PlantSide::initial_states(const ControlCommand& cmd, double* x) const {
   if (num_states() > 0) actuators_.initial_states(cmd.u, cmd.tau_B, x);
 }
 
-ActuatorSample PlantSide::apply(double t, const PlantState& s, const ControlCommand& cmd, const double* x,
-                                double* x_dot, PlantInput& in) const {
-  ActuatorSample a;
-  if (loads_.active()) loads_.apply(t, s, in);  // else in keeps the constant disturbance
-  if (!sc_.actuators.enabled) {
-    // The vehicle's limits: the one place where a command is clamped without rotors.
-    in.u = std::clamp(cmd.u, sc_.vehicle.thrust_min, sc_.vehicle.thrust_max);
-    in.tau_B = cmd.tau_B.cwiseMax(-sc_.vehicle.torque_max).cwiseMin(sc_.vehicle.torque_max);
-    return a;
+void PlantSide::clamp_command(const ControlCommand& cmd, PlantInput& in) const {
+  // The vehicle's limits: the one place where a command is clamped without rotors.
+  in.u = std::clamp(cmd.u, sc_.vehicle.thrust_min, sc_.vehicle.thrust_max);
+  in.tau_B = cmd.tau_B.cwiseMax(-sc_.vehicle.torque_max).cwiseMin(sc_.vehicle.torque_max);
+}
+
+void PlantSide::apply_rotors(double t, const MotorCommand& mixed, const double* x, double* x_dot, PlantInput& in,
+                             ActuatorSample* act) const {
+  Vec4 f;
+  const Wrench w = actuators_.respond(t, mixed, x, x_dot, f);
+  in.u = w.u;
+  in.tau_B = w.tau_B;
+  if (act) {
+    act->alloc = mixed.alloc;
+    act->f = f;
+    act->applied = w;
   }
-  a = actuators_.evaluate(t, cmd.u, cmd.tau_B, x, x_dot);
-  in.u = a.applied.u;
-  in.tau_B = a.applied.tau_B;
-  return a;
+}
+
+void PlantSide::apply(double t, const PlantState& s, const ControlCommand& cmd, const double* x, double* x_dot,
+                      PlantInput& in, ActuatorSample* act) const {
+  if (loads_.active()) loads_.apply(t, s, in);  // else in keeps the constant disturbance
+  if (sc_.actuators.enabled)
+    apply_rotors(t, mix(cmd), x, x_dot, in, act);
+  else
+    clamp_command(cmd, in);
+}
+
+void PlantSide::apply(double t, const PlantState& s, const ControlCommand& cmd, const MotorCommand& mixed,
+                      const double* x, double* x_dot, PlantInput& in, ActuatorSample* act) const {
+  if (loads_.active()) loads_.apply(t, s, in);
+  if (sc_.actuators.enabled)
+    apply_rotors(t, mixed, x, x_dot, in, act);
+  else
+    clamp_command(cmd, in);
 }
 
 bool PlantSide::thrust_clamped(double u_cmd, const PlantInput& in) const {

@@ -28,37 +28,58 @@ class PlantSide {
   bool varies_within_step() const { return num_states() > 0 || loads_.active(); }
   /// Motor speeds in steady state for the command `cmd` (no start-up transient).
   void initial_states(const ControlCommand& cmd, double* x) const;
+  /// The mixer's answer to the command: a function of the command alone, so a loop that
+  /// holds the command over a step mixes once. Only with actuators enabled.
+  MotorCommand mix(const ControlCommand& cmd) const { return actuators_.mix(cmd.u, cmd.tau_B); }
   /// Sets in.u, in.tau_B, in.force_ext_W and in.torque_ext_B for the command at (t, s) with
-  /// motor speeds x, and writes their derivatives to x_dot; returns what the rotors did
-  /// (meaningful only when actuators are enabled).
-  ActuatorSample apply(double t, const PlantState& s, const ControlCommand& cmd, const double* x, double* x_dot,
-                       PlantInput& in) const;
+  /// motor speeds x, and writes their derivatives to x_dot; `act`, when given, receives what
+  /// the rotors did (meaningful only when actuators are enabled).
+  void apply(double t, const PlantState& s, const ControlCommand& cmd, const double* x, double* x_dot, PlantInput& in,
+             ActuatorSample* act = nullptr) const;
+  /// The same with the command's mix already made (`mixed` = mix(cmd); actuators enabled or not).
+  void apply(double t, const PlantState& s, const ControlCommand& cmd, const MotorCommand& mixed, const double* x,
+             double* x_dot, PlantInput& in, ActuatorSample* act = nullptr) const;
+  /// A f_alloc: what the rotors would give for the sample's allocation without lag or fault
+  /// (metrics rms_alloc_err_*).
+  Wrench allocated(const ActuatorSample& a) const { return actuators_.rotors().wrench(a.alloc.f); }
   /// Whether the commanded thrust is outside what can be delivered (metric clamp_fraction).
   bool thrust_clamped(double u_cmd, const PlantInput& in) const;
   bool actuators_enabled() const { return sc_.actuators.enabled; }
 
  private:
+  void clamp_command(const ControlCommand& cmd, PlantInput& in) const;  // the limits without rotors
+  void apply_rotors(double t, const MotorCommand& mixed, const double* x, double* x_dot, PlantInput& in,
+                    ActuatorSample* act) const;
   const Scenario& sc_;
   const Actuators actuators_;
   const ExternalLoads loads_;
 };
 
-/// A sampled-data step with a held command: the joint torques and the command are held while
-/// the motors and the loads are evaluated at every stage (used when varies_within_step()).
+/// A sampled-data step with a held command: the joint torques, the command and its mix are
+/// held while the motors and the loads are evaluated at every stage (used when
+/// varies_within_step()).
 class HeldCommandStage final : public StageController {
  public:
   explicit HeldCommandStage(const PlantSide& side) : side_(side) {}
   int num_states() const override { return side_.num_states(); }
+  /// Holds the command, its mix (PlantSide::mix(cmd), or any value when actuators are off)
+  /// and the inputs (joint torques) for the step.
+  void hold(const ControlCommand& cmd, const MotorCommand& mixed, const PlantInput& in) {
+    cmd_ = cmd;
+    mixed_ = mixed;
+    held_ = in;
+  }
   PlantInput evaluate(int, double t, const PlantState& s, const double* x, double* x_dot) override {
-    PlantInput in = held;
-    side_.apply(t, s, cmd, x, x_dot, in);
+    PlantInput in = held_;
+    side_.apply(t, s, cmd_, mixed_, x, x_dot, in);
     return in;
   }
-  ControlCommand cmd;  // the controller's command over the step
-  PlantInput held;     // the joint torques over the step
 
  private:
   const PlantSide& side_;
+  ControlCommand cmd_;  // the controller's command over the step
+  MotorCommand mixed_;  // its mix
+  PlantInput held_;     // the joint torques over the step
 };
 
 }  // namespace uamc

@@ -133,6 +133,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   }
 
   ControlOutput out;  // the controller's output held over the step (coupled: at stage 0)
+  MotorCommand mixed;  // sampled mode: its mix, held over the step with it
   long i = 0;
   for (;; ++i) {
     t = i * dt;
@@ -201,7 +202,8 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         ctrl->project(xc);
       }
       if (i == 0) side.initial_states(out.cmd, motors);
-      act = side.apply(t, st, out.cmd, motors, motors_dot, in);
+      if (side.actuators_enabled()) mixed = side.mix(out.cmd);  // held over the step with the command
+      side.apply(t, st, out.cmd, mixed, motors, motors_dot, in, &act);
       if (!sc.vehicle.arm.present) {
         in.joint_torque.setZero();
       } else if (sensing) {
@@ -228,8 +230,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         break;
       }
     } else if (side.varies_within_step()) {  // motors and loads per stage, command held
-      held.cmd = out.cmd;
-      held.held = in;
+      held.hold(out.cmd, mixed, in);
       plant.step_coupled(held, motors, dt);
     } else {
       plant.step(in, dt);

@@ -219,9 +219,10 @@ bool TrialObserver::observe(const TrialSample& s, bool log_now, bool last, doubl
   if (last) return true;
   acc_.add(t, dt, pos_err, yaw_err, s.in.u, s.in.tau_B.squaredNorm(), tilt, clamped, s.out.a_hat_at_bound, joint_err);
   if (side_.actuators_enabled()) {
-    const double du = s.out.cmd.u - s.act.allocated.u;
+    const Wrench allocated = side_.allocated(s.act);
+    const double du = s.out.cmd.u - allocated.u;
     acc_.add_actuators(dt, s.act.alloc.saturated, s.act.alloc.f_unconstrained.maxCoeff(), du * du,
-                       (s.out.cmd.tau_B - s.act.allocated.tau_B).squaredNorm());
+                       (s.out.cmd.tau_B - allocated.tau_B).squaredNorm());
   }
   return true;
 }
