@@ -9,6 +9,9 @@
 // | φ, θ, ψ        | euler_zyx(R)         | 3-2-1 Euler angles: roll, pitch, yaw      |
 #pragma once
 
+#include <cmath>
+#include <cstdint>
+
 #include "common/types.h"
 
 namespace uamc {
@@ -41,6 +44,19 @@ double wrap_angle(double x);
 
 /// Tilt angle: the angle between b3 and e3 (0 when level), in [0, π].
 double tilt_angle(const Mat3& R_WB);
+
+/// std::round (halfway cases away from zero), bit for bit, without the libm call that
+/// std::round is on x86-64 without SSE4.1 (the sensors' quantisation rounds at every stage):
+/// trunc through a 64-bit integer, exact for |y| < 2^52, where y − trunc(y) is exact too;
+/// from 2^52 on every double is an integer.
+inline double round_half_away(double y) {
+  if (!(std::abs(y) < 0x1p52)) return y;  // an integer already, ±inf or NaN
+  const auto trunc = [](double x) { return static_cast<double>(static_cast<std::int64_t>(x)); };  // |x| < 2^52
+  const double t = std::copysign(trunc(y), y);  // trunc(y), signed zero kept
+  // |y − t| >= 1/2 iff trunc(2 |y − t|) = 1 (2 |y − t| < 2 is exact): no branch on the
+  // fraction, which is random for a noisy measurement.
+  return t + std::copysign(trunc(2.0 * std::abs(y - t)), y);
+}
 
 /// Exponential map of so(3): exp(S(phi)).
 Mat3 so3_exp(const Vec3& phi);

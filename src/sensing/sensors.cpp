@@ -12,7 +12,7 @@ namespace {
 // Channels of the noise streams (3 components each): never renumber.
 enum Channel { kPosition = 0, kVelocity = 3, kAttitude = 6, kGyro = 9, kBiasWalk = 12, kJoint = 15, kJointRate = 17 };
 
-double quantise(double x, double q) { return q > 0 ? q * std::round(x / q) : x; }
+double quantise(double x, double q) { return q > 0 ? q * round_half_away(x / q) : x; }
 
 // Grid index of time t; the 1e-9 guards t = i dt landing a rounding error below a grid point.
 std::int64_t grid_index(double t, double h) { return static_cast<std::int64_t>(std::floor(t / h + 1e-9)); }

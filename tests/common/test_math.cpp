@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "common/math.h"
 
@@ -48,4 +52,27 @@ TEST_CASE("is_physical_inertia rejects non-PD and triangle-violating tensors", "
   REQUIRE(why.find("positive definite") != std::string::npos);
   REQUIRE_FALSE(is_physical_inertia(Vec3(0.01, 0.01, 0.05).asDiagonal(), &why));
   REQUIRE(why.find("triangle") != std::string::npos);
+}
+
+TEST_CASE("round_half_away gives std::round's bits", "[math]") {
+  // Halfway cases, their neighbours, signed zeros, the 2^52 boundary, infinities, NaN, and
+  // random doubles over many magnitudes: any difference (signed zero included) fails.
+  const auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  std::vector<double> xs = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+                            0x1p52, -0x1p52, 0x1p52 - 0.5, -(0x1p52 - 0.5), 0x1p53 + 2, 1e300, -1e300,
+                            std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::denorm_min(), -std::numeric_limits<double>::denorm_min()};
+  for (double h = 0.5; h < 1e6; h += 1.0)
+    for (double x : {h, -h}) xs.insert(xs.end(), {x, std::nextafter(x, 0.0), std::nextafter(x, 2 * x)});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> mant(-1.0, 1.0);
+  std::uniform_int_distribution<int> expo(-60, 60);
+  for (int k = 0; k < 200000; ++k) xs.push_back(std::ldexp(mant(rng), expo(rng)));
+  std::size_t mismatches = 0;
+  double first = 0;
+  for (double x : xs)
+    if (!same_bits(round_half_away(x), std::round(x)) && mismatches++ == 0) first = x;
+  INFO(mismatches << " of " << xs.size() << " differ, the first at x = " << first);
+  CHECK(mismatches == 0);
+  CHECK(std::isnan(round_half_away(std::numeric_limits<double>::quiet_NaN())));
 }
