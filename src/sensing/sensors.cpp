@@ -57,25 +57,34 @@ const Sensors::Recorded& Sensors::recorded(long j) const {
 }
 
 StateSample Sensors::measure(long i, double t) {
-  return corrupt(recorded(i - delay_steps_).x, t);  // the state delay_steps_ steps ago
+  StateSample m;
+  corrupt(recorded(i - delay_steps_).x, t, m);  // the state delay_steps_ steps ago
+  return m;
 }
 
-StateSample Sensors::measure_at(long i, double t, const StateSample& now) {
-  if (delay_steps_ == 0) return corrupt(now, t);
+const StateSample& Sensors::measure_at(long i, double t, const StateSample& now) {
+  if (delay_steps_ == 0) {
+    corrupt(now, t, last_);
+    return last_;
+  }
   if (i == last_i_ && t == last_t_) return last_;  // RK4's second midpoint stage
   last_i_ = i;
   last_t_ = t;
   const long j = i - delay_steps_;
   const double theta = (t - static_cast<double>(i) * dt_) / dt_;
-  if (j < 0 || theta <= 0) return last_ = corrupt(recorded(j).x, t);
+  if (j < 0 || theta <= 0) {
+    corrupt(recorded(j).x, t, last_);
+    return last_;
+  }
   const Recorded& a = recorded(j);
   const Recorded& b = recorded(j + 1);
-  StateSample x;
+  StateSample& x = between_;
   x.p_W = a.x.p_W + theta * (b.x.p_W - a.x.p_W);
   x.v_W = a.x.v_W + theta * (b.x.v_W - a.x.v_W);
   x.w_B = a.x.w_B + theta * (b.x.w_B - a.x.w_B);
   x.R_WB = a.q_WB.slerp(theta, b.q_WB).toRotationMatrix();
-  return last_ = corrupt(x, t);
+  corrupt(x, t, last_);
+  return last_;
 }
 
 void Sensors::draw_state_noise(std::int64_t k) {
@@ -91,18 +100,19 @@ void Sensors::draw_state_noise(std::int64_t k) {
   noise_k_ = k;
 }
 
-StateSample Sensors::corrupt(const StateSample& x, double t) {
+void Sensors::corrupt(const StateSample& x, double t, StateSample& m) {
   const std::int64_t k = grid_index(t, p_.sample_period);
   const Vec3 walk = bias_walk_at(k);
   if (k != noise_k_) draw_state_noise(k);
-  StateSample m;
   for (int c = 0; c < 3; ++c) {
     m.p_W(c) = quantise(x.p_W(c) + noise_p_(c), p_.position_quantum);
     m.v_W(c) = quantise(x.v_W(c) + noise_v_(c), p_.velocity_quantum);
     m.w_B(c) = quantise(x.w_B(c) + p_.gyro_bias(c) + walk(c) + noise_w_(c), p_.gyro_quantum);
   }
-  m.R_WB = perturb_R_ ? Mat3(x.R_WB * noise_R_) : x.R_WB;
-  return m;
+  if (perturb_R_)
+    m.R_WB.noalias() = x.R_WB * noise_R_;
+  else
+    m.R_WB = x.R_WB;
 }
 
 void Sensors::measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m) {

@@ -52,8 +52,9 @@ class Sensors {
   StateSample measure(long i, double t);
   /// The measurement at a stage time t in [i dt, (i + 1) dt] of step i (the coupled loop),
   /// after record(i, ...); `now` is the stage's true state (used when there is no delay).
-  /// Calls must come in non-decreasing t (the bias walk advances).
-  StateSample measure_at(long i, double t, const StateSample& now);
+  /// Calls must come in non-decreasing t (the bias walk advances). The reference stays valid
+  /// until the next call.
+  const StateSample& measure_at(long i, double t, const StateSample& now);
   /// The joint loop's measurement of (α, α̇) at time t.
   void measure_joints(double t, const Vec2& alpha, const Vec2& alpha_dot, Vec2& alpha_m, Vec2& alpha_dot_m);
   long delay_steps() const { return delay_steps_; }
@@ -71,7 +72,7 @@ class Sensors {
   const Recorded& recorded(long j) const;  // step j's state (the first before step 0)
   Vec3 bias_walk_at(std::int64_t k);       // the walk at grid sample k (advances monotonically)
   void draw_state_noise(std::int64_t k);   // the state channels' noise terms of grid sample k
-  StateSample corrupt(const StateSample& x, double t);  // noise, bias, quantisation at t
+  void corrupt(const StateSample& x, double t, StateSample& m);  // m = x with noise, bias, quantisation at t
   SensorParams p_;
   double dt_ = 0;
   double sqrt_period_ = 0;  // √sample_period, the walk's step scale
@@ -94,6 +95,7 @@ class Sensors {
   long last_i_ = -1;
   double last_t_ = 0;
   StateSample last_;
+  StateSample between_;  // scratch: the interpolated delayed state
 };
 
 }  // namespace uamc
