@@ -105,7 +105,9 @@ void BM_Realism(benchmark::State& state) {
 
 }  // namespace
 
-// Realism on/off ratio, side by side: --benchmark_filter=Realism
+// Realism on/off ratio, side by side: --benchmark_filter=Realism, with
+// --benchmark_enable_random_interleaving=true so that a load spike falls on all four variants
+// alike (README "Speed").
 // Args: {models on, sampled-data controller}.
 BENCHMARK(BM_Realism)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
