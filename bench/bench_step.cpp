@@ -121,7 +121,9 @@ void BM_RealisticIntegrator(benchmark::State& state) {
 // RK4 against dopri5 on the realistic Fig. 5, side by side: --benchmark_filter=RealisticIntegrator
 BENCHMARK(BM_RealisticIntegrator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// Realism on/off ratio, side by side: --benchmark_filter=Realism
+// Realism on/off ratio, side by side: --benchmark_filter=Realism, with
+// --benchmark_enable_random_interleaving=true so that a load spike falls on all four variants
+// alike (README "Speed").
 // Args: {models on, sampled-data controller}.
 BENCHMARK(BM_Realism)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 

@@ -138,6 +138,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   std::optional<Dopri5HeldSteps> held_steps;
   if (dopri5) held_steps.emplace(sc, plant, static_cast<double>(n_steps) * dt);
   ControlOutput out;  // the controller's output held over the step (coupled: at stage 0)
+  MotorCommand mixed;  // sampled mode: its mix, held over the step with it
   long i = 0;
   for (;; ++i) {
     t = i * dt;
@@ -206,7 +207,8 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         ctrl->project(xc);
       }
       if (i == 0) side.initial_states(out.cmd, motors);
-      act = side.apply(t, st, out.cmd, motors, motors_dot, in);
+      if (side.actuators_enabled()) mixed = side.mix(out.cmd);  // held over the step with the command
+      side.apply(t, st, out.cmd, mixed, motors, motors_dot, in, &act);
       if (!sc.vehicle.arm.present) {
         in.joint_torque.setZero();
       } else if (sensing) {
@@ -237,8 +239,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       held.held = in;
       if (!held_steps->advance(held, motors, t, dt, res)) break;
     } else if (side.varies_within_step()) {  // motors and loads per stage, command held
-      held.cmd = out.cmd;
-      held.held = in;
+      held.hold(out.cmd, mixed, in);
       plant.step_coupled(held, motors, dt);
     } else {
       plant.step(in, dt);
