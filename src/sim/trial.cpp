@@ -235,8 +235,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         break;
       }
     } else if (held_steps) {  // error-controlled steps over the held step (sim/dopri5_loop.h)
-      held.cmd = out.cmd;
-      held.held = in;
+      held.hold(out.cmd, mixed, in);
       if (!held_steps->advance(held, motors, t, dt, res)) break;
     } else if (side.varies_within_step()) {  // motors and loads per stage, command held
       held.hold(out.cmd, mixed, in);
