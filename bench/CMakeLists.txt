@@ -14,8 +14,9 @@ if(UAMC_MUJOCO_INCLUDE_DIR AND UAMC_MUJOCO_LIBRARY)
   target_link_libraries(uamc_bench PRIVATE ${UAMC_MUJOCO_LIBRARY})
   target_compile_definitions(uamc_bench PRIVATE UAMC_HAVE_MUJOCO=1)
 endif()
-# Issue 13's stiffness analysis and step-schedule study on model (4) (bench/model4_loop.h).
-foreach(tool stiffness_eigenvalues step_schedule_study)
+# Issue 13's stiffness analysis and step-schedule study on model (4) (bench/model4_loop.h), and
+# the eigenvalues of the Bullet closed loop (loop_eigenvalues).
+foreach(tool stiffness_eigenvalues step_schedule_study loop_eigenvalues)
   add_executable(uamc_${tool} ${tool}.cpp)
   target_link_libraries(uamc_${tool} PRIVATE uamc_campaign uamc_warnings)
   target_compile_definitions(uamc_${tool} PRIVATE UAMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

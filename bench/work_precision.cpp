@@ -36,7 +36,7 @@ Run run(const Scenario& base, const Setting& s) {
   Scenario sc = base;
   sc.physics.integrator = s.integrator;
   sc.physics.dt = sc.controller.dt = s.dt;
-  if (s.integrator == BulletIntegrator::kDopri5) sc.physics.rtol = sc.physics.atol = s.rtol;
+  if (s.integrator == BulletIntegrator::kDopri5 || s.integrator == BulletIntegrator::kArk4) sc.physics.rtol = sc.physics.atol = s.rtol;
   TrialRunner runner;
   const double c0 = thread_cpu_seconds();
   Run r;
@@ -66,6 +66,10 @@ void print_work_precision_table(double duration, const std::string& filter) {
       {"dopri5 rtol 1e-7, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-7},
       {"dopri5 rtol 1e-5, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-5},
       {"dopri5 rtol 1e-6, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-6},
+      {"ark4 rtol 1e-4, samples 0.5 ms", BulletIntegrator::kArk4, 0.0005, 1e-4},
+      {"ark4 rtol 1e-5, samples 0.5 ms", BulletIntegrator::kArk4, 0.0005, 1e-5},
+      {"ark4 rtol 1e-6, samples 0.5 ms", BulletIntegrator::kArk4, 0.0005, 1e-6},
+      {"ark4 rtol 1e-5, samples 0.0625 ms", BulletIntegrator::kArk4, 0.0000625, 1e-5},
   };
   std::printf("\nWork-precision table: %g s per run; reference RK4 at dt/8 = %g ms; error = largest |m - m_ref| / |m_ref|\n"
               "over the metrics (time fractions: largest absolute difference).\n\n",
@@ -101,7 +105,7 @@ void print_work_precision_table(double duration, const std::string& filter) {
       std::printf("| %s | %s | %.2f | %.3f %% | %s | %.1e |", name, s.label.c_str(), r.cpu_ms_per_s, 100 * worst,
                   kMetricDefs[which].name, worst_frac);
       const IntegratorStats& st = r.result.stats;
-      if (s.integrator == BulletIntegrator::kDopri5)
+      if (s.integrator == BulletIntegrator::kDopri5 || s.integrator == BulletIntegrator::kArk4)
         std::printf(" %.0f (%.0f), %.0f, %.3g-%.3g |\n", st.accepted / duration, st.rejected / duration,
                     st.evaluations / duration, 1e3 * st.min_step, 1e3 * st.max_step);
       else

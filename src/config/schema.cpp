@@ -277,18 +277,20 @@ std::vector<Field> build_table() {
   b.add("physics.integrator", UAMC_MEMBER(physics.integrator), finite(), "",
         "integrator: Bullet's semi-implicit Euler (Bullet plant only; the nominal plant takes RK4), "
         "RK4 at physics.dt, or the error-controlled Dormand-Prince 5(4) step of the coupled loop "
-        "(steps chosen by physics.rtol/atol, metrics and logs sampled from its dense output every physics.dt)",
-        {"semi_implicit_euler", "rk4", "dopri5"});
+        "(steps chosen by physics.rtol/atol, metrics and logs sampled from its dense output every physics.dt), "
+        "or ark4: the same error-controlled loop with the additive Runge-Kutta pair ARK4(3)6L[2]SA, the arm's "
+        "joint servo implicit (no stability bound from the joint loop)",
+        {"semi_implicit_euler", "rk4", "dopri5", "ark4"});
   b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s",
-        "physics step (integrator dopri5: the sample period of metrics, limits and logs)");
+        "physics step (integrator dopri5 or ark4: the sample period of metrics, limits and logs)");
   b.add("physics.rtol", UAMC_MEMBER(physics.rtol), positive(), "1",
-        "integrator dopri5: relative tolerance of the local error (weighted RMS norm over every state)");
+        "integrator dopri5 or ark4: relative tolerance of the local error (weighted RMS norm over every state)");
   b.add("physics.atol", UAMC_MEMBER(physics.atol), positive(), "state units",
-        "integrator dopri5: absolute tolerance of the local error, in each state's own unit");
+        "integrator dopri5 or ark4: absolute tolerance of the local error, in each state's own unit");
   b.add("physics.max_step", UAMC_MEMBER(physics.max_step), positive(), "s",
-        "integrator dopri5: largest step");
+        "integrator dopri5 or ark4: largest step");
   b.add("physics.min_step", UAMC_MEMBER(physics.min_step), positive(), "s",
-        "integrator dopri5: smallest step; needing a smaller one ends the trial (outcome step_size_underflow)");
+        "integrator dopri5 or ark4: smallest step; needing a smaller one ends the trial (outcome step_size_underflow)");
   b.add("physics.nominal.lump_arm_mass", UAMC_MEMBER(physics.nominal.lump_arm_mass), finite(), "",
         "nominal plant: m = vehicle.mass + the arm link masses (else vehicle.mass alone)");
   b.add("physics.nominal.use_vehicle_inertia", UAMC_MEMBER(physics.nominal.use_vehicle_inertia),

@@ -91,15 +91,18 @@ std::optional<RuleViolation> exact_needs_nominal(const Scenario& s) {
 }
 
 std::optional<RuleViolation> dopri5_coupled(const Scenario& s) {
-  if (s.physics.integrator != BulletIntegrator::kDopri5) return std::nullopt;
+  if (s.physics.integrator != BulletIntegrator::kDopri5 && s.physics.integrator != BulletIntegrator::kArk4)
+    return std::nullopt;
+  const std::string name = s.physics.integrator == BulletIntegrator::kDopri5 ? "dopri5" : "ark4";
   if (s.controller.sampled || std::abs(s.controller.dt - s.physics.dt) > 1e-9 * s.physics.dt)
-    return RuleViolation{"expected controller.sampled: false and controller.dt = physics.dt with physics.integrator: "
-                         "dopri5 (the error-controlled step integrates the continuous-time loop; controller.sampled = " +
+    return RuleViolation{"expected controller.sampled: false and controller.dt = physics.dt with physics.integrator: " +
+                             name + " (the error-controlled step integrates the continuous-time loop; controller.sampled = " +
                              std::string(s.controller.sampled ? "true" : "false") + ", controller.dt = " +
                              fmt(s.controller.dt) + " s, physics.dt = " + fmt(s.physics.dt) + " s)",
                          "physics.integrator"};
   if (s.sensors.enabled)
-    return RuleViolation{"expected sensors.enabled: false with physics.integrator: dopri5 (the sensor delay and the "
+    return RuleViolation{"expected sensors.enabled: false with physics.integrator: " + name +
+                             " (the sensor delay and the "
                          "held noise live on the fixed physics step); use rk4",
                          "physics.integrator"};
   if (!(s.physics.min_step <= s.physics.max_step))
@@ -232,7 +235,7 @@ std::vector<Rule> build_rules() {
        "and d_f).",
        {"controller.omega_d_dot", "physics.plant"},
        exact_needs_nominal},
-      {"When `physics.integrator` is `dopri5`: `controller.sampled` false, `controller.dt` = `physics.dt`, "
+      {"When `physics.integrator` is `dopri5` or `ark4`: `controller.sampled` false, `controller.dt` = `physics.dt`, "
        "`sensors.enabled` false, `physics.min_step` <= `physics.max_step`.",
        {"physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled",
         "physics.min_step", "physics.max_step"},

@@ -9,6 +9,14 @@
 
 namespace uamc {
 
+/// ∂τ_i/∂α_i, ∂τ_i/∂α̇_i and ∂τ_i/∂(∫e)_i of JointPid::torque (the law is diagonal: joint i's
+/// torque depends on joint i alone): (−kp, −kd, ki), zero where the output saturates.
+struct JointPidGradient {
+  Vec2 d_alpha = Vec2::Zero();
+  Vec2 d_alpha_dot = Vec2::Zero();
+  Vec2 d_integral = Vec2::Zero();
+};
+
 class JointPid {
  public:
   explicit JointPid(const JointControlParams& p) : p_(p) {}
@@ -19,8 +27,15 @@ class JointPid {
   /// receives its derivative (zero while saturated: anti-windup).
   Vec2 torque(const Vec2& alpha, const Vec2& alpha_dot, const ArmRefSample& ref, const Vec2& integral,
               Vec2* integral_dot) const;
+  /// The unsaturated law at α = α̇ = ∫e = 0: kp α_d + kd α̇_d + kff α̈_d, so that the law is
+  /// reference_torque(ref) + gradient · (α, α̇, ∫e) where it does not saturate.
+  Vec2 reference_torque(const ArmRefSample& ref) const;
+  /// The gradient of torque() at the same arguments (for the IMEX step, sim/dopri5_loop.h).
+  JointPidGradient gradient(const Vec2& alpha, const Vec2& alpha_dot, const ArmRefSample& ref,
+                            const Vec2& integral) const;
 
  private:
+  double raw(int i, const Vec2& alpha, const Vec2& alpha_dot, const ArmRefSample& ref, const Vec2& integral) const;
   JointControlParams p_;
   Vec2 integral_ = Vec2::Zero();
 };

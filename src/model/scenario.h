@@ -187,7 +187,9 @@ struct InitialState {
 enum class PlantKind { kBullet, kNominal };
 // kDopri5: the error-controlled Dormand–Prince 5(4) step of the coupled loop
 // (sim/dopri5_loop.h); physics.dt is then the sample period of metrics, limits and logs.
-enum class BulletIntegrator { kSemiImplicitEuler, kRk4, kDopri5 };
+// kArk4: the same loop with the IMEX pair ARK4(3)6L[2]SA (common/ark43.h), the joint servo
+// implicit; physics.rtol/atol/max_step/min_step and the sample grid as for kDopri5.
+enum class BulletIntegrator { kSemiImplicitEuler, kRk4, kDopri5, kArk4 };
 
 /// Nominal model (4): one rigid body with constant a, J, d_f, d_τ (no arm dynamics).
 /// a = 1 / (vehicle mass + arm link masses), J = `inertia_B` (defaults to the vehicle's),

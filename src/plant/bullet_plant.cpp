@@ -99,8 +99,8 @@ Coupled rk4_combine(const Coupled& y0, double c, const CoupledDeriv& k1, const C
 
 // dopri5 is not a step of this class: its loop (sim/dopri5_loop.h) steps the flat state.
 void check_fixed_step(BulletIntegrator i) {
-  if (i == BulletIntegrator::kDopri5)
-    throw std::logic_error("BulletPlant::step: dopri5 is stepped by the trial loop through the flat state");
+  if (i == BulletIntegrator::kDopri5 || i == BulletIntegrator::kArk4)
+    throw std::logic_error("BulletPlant::step: dopri5 and ark4 are stepped by the trial loop through the flat state");
 }
 
 }  // namespace
@@ -287,6 +287,11 @@ void BulletPlant::flat_derivative(const double* y, const PlantInput& in, double*
   Eigen::Map<Vec3>(dy + flat::kW) = k.dw;
   Eigen::Map<Vec2>(dy + flat::kA) = k.da;
   Eigen::Map<Vec2>(dy + flat::kAd) = k.dad;
+}
+
+void BulletPlant::flat_joints(const double* y, Vec2& alpha, Vec2& alpha_dot) const {
+  alpha = Eigen::Map<const Vec2>(y + flat::kA);
+  alpha_dot = Eigen::Map<const Vec2>(y + flat::kAd);
 }
 
 BulletPlant::BulletPlant() : impl_(std::make_unique<Impl>()) {

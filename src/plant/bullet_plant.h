@@ -71,6 +71,7 @@ class BulletPlant final : public Plant {
   void set_flat(const double* y, double t) override;
   PlantState flat_view(const double* y, double t) const override;
   void flat_derivative(const double* y, const PlantInput& in, double* dy) override;
+  void flat_joints(const double* y, Vec2& alpha, Vec2& alpha_dot) const override;
 
   /// Selects the integrator (reset() takes it from PhysicsParams::integrator).
   void set_integrator(BulletIntegrator integrator);

@@ -190,6 +190,11 @@ void NominalPlant::set_flat(const double* y, double t) {
   t_ = t;
 }
 
+void NominalPlant::flat_joints(const double*, Vec2& alpha, Vec2& alpha_dot) const {  // no arm
+  alpha.setZero();
+  alpha_dot.setZero();
+}
+
 PlantState NominalPlant::flat_view(const double* y, double t) const {
   const State s = from_flat(y);
   PlantState ps;  // the stage state as RK4 passes it (R not re-orthonormalised)

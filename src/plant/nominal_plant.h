@@ -57,6 +57,7 @@ class NominalPlant final : public Plant {
   void set_flat(const double* y, double t) override;
   PlantState flat_view(const double* y, double t) const override;
   void flat_derivative(const double* y, const PlantInput& in, double* dy) override;
+  void flat_joints(const double* y, Vec2& alpha, Vec2& alpha_dot) const override;
 
   /// a and J as currently used (d_f, d_τ set from the scenario's DisturbanceParams).
   const TrueModelConstants& constants() const { return constants_; }

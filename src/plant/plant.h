@@ -89,6 +89,15 @@ class Plant {
   /// dy/dt at the flat state y under the inputs `in` (the current payload and gravity).
   /// Leaves state() unchanged; the Bullet plant's multibody holds y afterwards until set_flat.
   virtual void flat_derivative(const double* y, const PlantInput& in, double* dy) = 0;
+  /// The joint angles and rates held in the flat vector y (a linear read: y may be a
+  /// difference or a derivative of flat states). Zero without an arm.
+  virtual void flat_joints(const double* y, Vec2& alpha, Vec2& alpha_dot) const = 0;
+  /// ∂(dy/dt)/∂τ_j at the flat state y: column j (flat_size() values at d_dtau + j ·
+  /// flat_size()) is the response of the derivative to a unit torque at joint j. The
+  /// dynamics are affine in the joint torques (M(q) q̈ = τ − c(q, q̇)), so the difference of
+  /// flat_derivative with and without the unit torque is exact up to rounding. Used by the
+  /// IMEX step (sim/dopri5_loop.h, physics.integrator: ark4). Zero without an arm.
+  void flat_joint_torque_response(const double* y, double* d_dtau);
 };
 
 std::unique_ptr<Plant> make_plant(PlantKind kind);

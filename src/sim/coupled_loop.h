@@ -78,6 +78,22 @@ class CoupledLoop final : public StageController {
     return in0_;
   }
 
+  /// Where the joint loop's two integrals start in the loop's state.
+  int joint_integral_offset() const { return nc_; }
+  /// The joint loop's gradient at (t, s, xc) (exact state feedback: the IMEX step runs
+  /// without sensors); zero without an arm.
+  JointPidGradient joint_gradient(double t, const PlantState& s, const double* xc) const {
+    if (!sc_.vehicle.arm.present) return {};
+    const ArmRefSample ar = evaluate_arm_reference(sc_.arm_motion, sc_.reference, t);
+    return pid_.gradient(s.alpha, s.alpha_dot, ar, Vec2(xc[nc_], xc[nc_ + 1]));
+  }
+
+  /// The joint loop's torque at zero joint state at time t (JointPid::reference_torque).
+  Vec2 joint_reference_torque(double t) const {
+    if (!sc_.vehicle.arm.present) return Vec2::Zero();
+    return pid_.reference_torque(evaluate_arm_reference(sc_.arm_motion, sc_.reference, t));
+  }
+
   PlantInput base_input;  // disturbances
   Sensors* sensors = nullptr;  // the measurement model; null: exact state feedback
   long step = 0;               // the physics step being integrated (for the sensor delay)

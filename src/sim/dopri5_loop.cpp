@@ -8,7 +8,9 @@
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
+#include "common/ark43.h"
 #include "common/dopri5.h"
 #include "reference/reference.h"
 
@@ -27,6 +29,98 @@ std::string step_reason(double t, double h, double min_step, double err) {
      << " s < physics.min_step = " << min_step << " s (error norm " << err << " of the last attempt)";
   return os.str();
 }
+
+/// physics.integrator dopri5: Dormand–Prince 5(4), first same as last.
+struct Dopri5Method {
+  using Result = Dopri5Result<Vec>;
+  void begin_step(double, const Vec&, bool) {}
+  template <class F>
+  Result step(double t, const Vec& y, const Vec& k1, double h, F&& f) const { return dopri5_step(t, y, k1, h, f); }
+  static Vec dense(const Result& r, double theta) { return dopri5_dense(r, theta); }
+  static const Vec& last_stage(const Result& r) { return r.k7; }
+};
+
+/// The joint servo as the implicit part of the IMEX step: g(t, v) = U (Vᵀ v + w(t)), the
+/// plant's response to the joint PID's torque where that torque is linear. U_j = ∂(dy/dt)/∂τ_j
+/// is the response to a unit torque at joint j (Plant::flat_joint_torque_response, the loop's
+/// rows zero); Vᵀ v = ∂τ/∂y v is the PID's gradient (CoupledLoop::joint_gradient: −kp, −kd, ki
+/// on α_j, α̇_j, ∫e_j) and w(t) its reference part (CoupledLoop::joint_reference_torque:
+/// kp α_d + kd α̇_d + kff α̈_d), for the joints that do not saturate at the step's start.
+/// L = U Vᵀ has rank 2, so Y = r + s g(t, Y) is Y = r + s U z with
+/// z = (I₂ − s VᵀU)⁻¹ (Vᵀ r + w(t)) (Woodbury): one 2x2 solve per stage. The measured fast
+/// mode it holds: README, "Why Fig. 4 is slower".
+class JointServoOperator {
+ public:
+  JointServoOperator(Plant& plant, const CoupledLoop& loop, int np, int n)
+      : plant_(plant), loop_(loop), np_(np), n_(n), off_(np + loop.joint_integral_offset()) {}
+  /// L at (t, y). U depends on the configuration only (the dynamics are affine in τ with the
+  /// coefficient M(q)⁻¹), so it is kept while the joint angles and the attitude stay within
+  /// kRefresh of where it was taken and the mass distribution is the same (`mass_changed`:
+  /// the payload switched); any L gives the exact splitting, a stale U only damps the joint
+  /// mode less exactly. The gradient V is taken at every step (the PID may saturate).
+  void linearise(double t, const Vec& y, bool mass_changed) {
+    constexpr double kRefresh = 1e-2;  // rad
+    const PlantState s = plant_.flat_view(y.data(), t);
+    if (mass_changed || !have_u_ || (s.alpha - alpha_u_).lpNorm<Eigen::Infinity>() > kRefresh ||
+        (s.R_WB - R_u_).lpNorm<Eigen::Infinity>() > kRefresh) {
+      double d[2 * Plant::kMaxFlatStates];
+      plant_.flat_joint_torque_response(y.data(), d);
+      for (int j = 0; j < 2; ++j) {
+        U_[j] = Vec::Zero(n_);
+        std::copy(d + j * np_, d + (j + 1) * np_, U_[j].data());
+      }
+      have_u_ = true;
+      alpha_u_ = s.alpha;
+      R_u_ = s.R_WB;
+    }
+    g_ = loop_.joint_gradient(t, s, y.data() + np_);
+    for (int j = 0; j < 2; ++j) VU_.col(j) = vt(U_[j]);
+  }
+  Vec implicit(double t, const Vec& v) const {
+    const Vec2 z = vt(v) + w(t);
+    return U_[0] * z(0) + U_[1] * z(1);
+  }
+  Vec solve(double t, double s, const Vec& r) const {
+    const Vec2 z = (Eigen::Matrix2d::Identity() - s * VU_).inverse() * (vt(r) + w(t));
+    return r + s * (U_[0] * z(0) + U_[1] * z(1));
+  }
+  Vec filter(double s, const Vec& e) const {
+    const Vec2 z = (Eigen::Matrix2d::Identity() - s * VU_).inverse() * (s * vt(e));
+    return e + U_[0] * z(0) + U_[1] * z(1);
+  }
+
+ private:
+  Vec2 w(double t) const {  // the reference part, for the joints whose torque is linear
+    const Vec2 c = loop_.joint_reference_torque(t);
+    return Vec2(g_.d_alpha_dot(0) != 0 ? c(0) : 0.0, g_.d_alpha_dot(1) != 0 ? c(1) : 0.0);
+  }
+  Vec2 vt(const Vec& v) const {
+    Vec2 a, ad;
+    plant_.flat_joints(v.data(), a, ad);
+    return g_.d_alpha.cwiseProduct(a) + g_.d_alpha_dot.cwiseProduct(ad) +
+           g_.d_integral.cwiseProduct(Vec2(v(off_), v(off_ + 1)));
+  }
+  Plant& plant_;
+  const CoupledLoop& loop_;
+  const int np_, n_, off_;  // off_: the joint integrals in the integrated vector
+  JointPidGradient g_;
+  Vec U_[2];
+  Eigen::Matrix2d VU_ = Eigen::Matrix2d::Zero();
+  bool have_u_ = false;
+  Vec2 alpha_u_ = Vec2::Zero();  // where U was taken
+  Mat3 R_u_ = Mat3::Identity();
+};
+
+/// physics.integrator ark4: ARK4(3)6L[2]SA with the joint servo implicit (common/ark43.h).
+struct Ark4Method {
+  using Result = Ark43Result<Vec>;
+  JointServoOperator op;
+  void begin_step(double t, const Vec& y, bool mass_changed) { op.linearise(t, y, mass_changed); }
+  template <class F>
+  Result step(double t, const Vec& y, const Vec& k1, double h, F&& f) const { return ark43_step(t, y, k1, h, f, op); }
+  static Vec dense(const Result& r, double theta) { return ark43_dense(r, theta); }
+  static const Vec& last_stage(const Result& r) { return r.k_end; }
+};
 
 }  // namespace
 
@@ -61,7 +155,10 @@ std::vector<double> dopri5_breakpoints(const Scenario& sc, double end) {
   return b;
 }
 
-double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
+namespace {
+
+template <class Method>
+double run_loop(const Dopri5Trial& tr, TrialResult& res, Method& method) {
   const Scenario& sc = tr.sc;
   const PhysicsParams& ph = sc.physics;
   Plant& plant = tr.plant;
@@ -126,6 +223,7 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
   long k = 0;  // the next sample
   if (!sample(k++, 0.0, y)) return 0.0;
   Vec k1 = f(0.0, y);
+  method.begin_step(0.0, y, true);
   double h = std::min(ph.max_step, dt);
   Dopri5StepControl control;
   while (true) {
@@ -133,7 +231,7 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
     const bool land = t + h >= t_stop - eps;  // this step ends on the stop
     const double hh = land ? t_stop - t : h;
     loop.fault = ControllerFault::kNone;
-    const Dopri5Result<Vec> r = dopri5_step(t, y, k1, hh, f);
+    const typename Method::Result r = method.step(t, y, k1, hh, f);
     const bool faulted = loop.fault != ControllerFault::kNone;
     const double err = faulted ? std::numeric_limits<double>::infinity()
                                : dopri5_error_norm(r.err, y, r.y1, ph.rtol, ph.atol);
@@ -155,7 +253,7 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
     const double t1 = land ? t_stop : t + hh;
     for (; k <= n_samples && static_cast<double>(k) * dt < t1 - eps; ++k) {  // samples inside the step
       const double tk = static_cast<double>(k) * dt;
-      if (!sample(k, tk, dopri5_dense(r, (tk - t) / hh))) return tk;
+      if (!sample(k, tk, Method::dense(r, (tk - t) / hh))) return tk;
     }
     ++stats.accepted;
     if (!land) {
@@ -167,6 +265,7 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
     Vec projected = y;
     tr.ctrl.project(projected.data() + np);
     bool moved = projected != y;  // â held at its bound: the last stage is not f(t, y)
+    bool switched = false;        // the payload switched: the mass distribution changed
     plant.set_flat(projected.data(), t);  // the plant normalises its rotation
     plant.get_flat(projected.data());
     y = projected;
@@ -177,7 +276,7 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
         attached = now_attached;
         plant.set_payload_attached(attached);
         tr.ctrl.set_truth(scenario_truth(sc, attached));
-        moved = true;
+        moved = switched = true;
       }
     }
     if (k <= n_samples && std::abs(static_cast<double>(k) * dt - t) <= eps) {
@@ -186,7 +285,8 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
     }
     if (t >= t_end - eps) return t;
     // First same as last, unless the projection or an event changed the right-hand side.
-    k1 = moved ? f(t, y) : r.k7;
+    k1 = moved ? f(t, y) : Method::last_stage(r);
+    method.begin_step(t, y, switched);
     const double h_next = std::min(control.next_after_accept(hh, err), ph.max_step);
     h = land && hh < h ? std::max(h_next, h) : h_next;  // a step cut by a stop does not shrink the next
     if (h < ph.min_step) {
@@ -198,6 +298,17 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
       return t;
     }
   }
+}
+
+}  // namespace
+
+double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
+  if (tr.sc.physics.integrator == BulletIntegrator::kArk4) {
+    Ark4Method m{JointServoOperator(tr.plant, tr.loop, tr.plant.flat_size(), tr.plant.flat_size() + tr.loop.num_states())};
+    return run_loop(tr, res, m);
+  }
+  Dopri5Method m;
+  return run_loop(tr, res, m);
 }
 
 }  // namespace uamc

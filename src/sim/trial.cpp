@@ -121,10 +121,10 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   loop.base_input = in;
   TrialResult res;
   double t = 0;
-  if (sc.physics.integrator == BulletIntegrator::kDopri5) {
+  if (sc.physics.integrator == BulletIntegrator::kDopri5 || sc.physics.integrator == BulletIntegrator::kArk4) {
     // Error-controlled steps over the plant's flat state; samples from the dense output.
     if (!coupled || sensing)  // refused by the scenario rule dopri5_coupled (config/schema.cpp)
-      throw std::logic_error("physics.integrator dopri5 needs the coupled loop without sensors");
+      throw std::logic_error("physics.integrator dopri5 or ark4 needs the coupled loop without sensors");
     t = run_dopri5_loop({sc, plant, *ctrl, side, loop, obs, cancel}, res);
     if (res.outcome.code == Outcome::kSuccess) res.outcome.time = t;
     res.metrics = obs.finish(t);

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <filesystem>
+#include <utility>
 
 #include "campaign/check.h"
 #include "campaign/replay.h"
@@ -135,27 +136,31 @@ TEST_CASE("replay reproduces a campaign trial's metrics bit for bit", "[campaign
   fs::remove_all(d);
 }
 
-TEST_CASE("a dopri5 campaign is bit-identical for 1 and 2 threads and its trials replay bit for bit",
+TEST_CASE("a dopri5 or ark4 campaign is bit-identical for 1 and 2 threads and its trials replay bit for bit",
           "[campaign][dopri5]") {
-  // The fixture's scenario under the error-controlled step (sim/dopri5_loop.h): its steps
-  // depend on each trial's dispersed parameters, its records must not depend on the threads.
-  std::string scenario = kScenario;
-  const std::string from = "physics: {plant: bullet, dt: 0.001}";
-  scenario.replace(scenario.find(from), from.size(), "physics: {plant: bullet, dt: 0.001, integrator: dopri5}");
-  const Campaign c = load_campaign_from_text(campaign_text(6), "test.yaml", scenario, "s.yaml");
-  REQUIRE(c.base.physics.integrator == BulletIntegrator::kDopri5);
-  const std::string d = temp_dir();
-  const RunSummary a = run_to(c, d + "/t1.h5", 1);
-  const RunSummary b = run_to(c, d + "/t2.h5", 2);
-  REQUIRE(a.complete);
-  REQUIRE(b.complete);
-  CHECK(read_table(d + "/t1.h5") == read_table(d + "/t2.h5"));
-  for (std::int64_t i : {0, 5}) {
-    const ReplayResult r = replay_trial(d + "/t2.h5", i, d + "/trace" + std::to_string(i) + ".h5", false);
-    CHECK(r.recorded);
-    CHECK(r.identical);
+  // The fixture's scenario under the error-controlled steps (sim/dopri5_loop.h): their steps
+  // depend on each trial's dispersed parameters, their records must not depend on the threads.
+  for (const auto& [name, integrator] : {std::pair{"dopri5", BulletIntegrator::kDopri5}, std::pair{"ark4", BulletIntegrator::kArk4}}) {
+    INFO(name);
+    std::string scenario = kScenario;
+    const std::string from = "physics: {plant: bullet, dt: 0.001}";
+    scenario.replace(scenario.find(from), from.size(),
+                     std::string("physics: {plant: bullet, dt: 0.001, integrator: ") + name + "}");
+    const Campaign c = load_campaign_from_text(campaign_text(6), "test.yaml", scenario, "s.yaml");
+    REQUIRE(c.base.physics.integrator == integrator);
+    const std::string d = temp_dir();
+    const RunSummary a = run_to(c, d + "/t1.h5", 1);
+    const RunSummary b = run_to(c, d + "/t2.h5", 2);
+    REQUIRE(a.complete);
+    REQUIRE(b.complete);
+    CHECK(read_table(d + "/t1.h5") == read_table(d + "/t2.h5"));
+    for (std::int64_t i : {0, 5}) {
+      const ReplayResult r = replay_trial(d + "/t2.h5", i, d + "/trace" + std::to_string(i) + ".h5", false);
+      CHECK(r.recorded);
+      CHECK(r.identical);
+    }
+    fs::remove_all(d);
   }
-  fs::remove_all(d);
 }
 
 TEST_CASE("every dataset of a campaign file carries its unit and parameters carry the schema's", "[campaign][format]") {

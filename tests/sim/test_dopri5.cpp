@@ -41,6 +41,12 @@ Scenario with_dopri5(Scenario sc, double sample_dt, double rtol = 1e-6) {
   return sc;
 }
 
+Scenario with_ark4(Scenario sc, double sample_dt, double rtol = 1e-6) {
+  sc = with_dopri5(sc, sample_dt, rtol);
+  sc.physics.integrator = BulletIntegrator::kArk4;
+  return sc;
+}
+
 Scenario with_rk4(Scenario sc, double dt) {
   sc.physics.integrator = BulletIntegrator::kRk4;
   sc.physics.dt = sc.controller.dt = dt;
@@ -98,6 +104,59 @@ TEST_CASE("dopri5 metrics agree with RK4 at dt/8 on the paper's three scenarios 
     // The point of the method: far fewer evaluations than RK4's 4 per 0.5 ms step.
     CHECK(coarse.stats.evaluations < 4 * std::lround(base.run.duration / 0.0005));
   }
+}
+
+TEST_CASE("ark4 metrics agree with RK4 at dt/8 on the paper's three scenarios (2 s)", "[sim][dopri5][ark4]") {
+  // The bounds of the dopri5 case above (the same reasons): 0.1 % on the reference's grid at
+  // rtol 1e-6, 1 % on the 0.5 ms grid at the default rtol 1e-5.
+  for (const Scenario& base : {paper("fig4_figure8_fixed_arm", 2.0), paper("fig5_figure8_moving_arm", 2.0), early_grasp()}) {
+    INFO(base.name);
+    TrialRunner runner;
+    const TrialResult ref = runner.run(with_rk4(base, 0.0000625));
+    REQUIRE(ref.outcome.code == Outcome::kSuccess);
+    const TrialResult fine = runner.run(with_ark4(base, 0.0000625));
+    const TrialResult coarse = runner.run(with_ark4(base, 0.0005, 1e-5));
+    REQUIRE(fine.outcome.code == Outcome::kSuccess);
+    REQUIRE(coarse.outcome.code == Outcome::kSuccess);
+    std::string which;
+    const double e_fine = largest_metric_error(fine.metrics, ref.metrics, which);
+    INFO("same grid: " << 100 * e_fine << " % (" << which << ")");
+    CHECK(e_fine < 1e-3);
+    const double e_coarse = largest_metric_error(coarse.metrics, ref.metrics, which);
+    INFO("0.5 ms grid: " << 100 * e_coarse << " % (" << which << ")");
+    CHECK(e_coarse < 1e-2);
+  }
+}
+
+TEST_CASE("ark4 lifts the joint servo's step bound on Fig. 4", "[sim][dopri5][ark4]") {
+  // With the arm held down, the joint servo's real mode near −1378 1/s (README, "Why Fig. 4
+  // is slower") holds dopri5 at about 2.4 ms on average, 3.5 ms at most; ark4 takes that
+  // mode implicitly, so its steps are set by the rest of the loop.
+  const Scenario base = paper("fig4_figure8_fixed_arm", 5.0);
+  TrialRunner runner;
+  const TrialResult dp = runner.run(with_dopri5(base, 0.0005, 1e-5));
+  const TrialResult ark = runner.run(with_ark4(base, 0.0005, 1e-5));
+  REQUIRE(dp.outcome.code == Outcome::kSuccess);
+  REQUIRE(ark.outcome.code == Outcome::kSuccess);
+  INFO("largest step: dopri5 " << 1e3 * dp.stats.max_step << " ms, ark4 " << 1e3 * ark.stats.max_step << " ms");
+  CHECK(dp.stats.max_step < 4e-3);
+  CHECK(ark.stats.max_step > 2 * dp.stats.max_step);
+  CHECK(ark.stats.accepted < dp.stats.accepted);
+}
+
+TEST_CASE("an ark4 trial is reproducible bit for bit after another trial", "[sim][dopri5][ark4]") {
+  const Scenario sc = with_ark4(early_grasp(), 0.0005, 1e-5);
+  TrialRunner a, b;
+  CaptureSink sa, sb;
+  const TrialResult ra = a.run(sc, &sa);
+  b.run(with_ark4(paper("fig5_figure8_moving_arm", 0.5), 0.0005));  // the runner's plant reused
+  const TrialResult rb = b.run(sc, &sb);
+  REQUIRE(ra.outcome.code == Outcome::kSuccess);
+  CHECK(same_bits(ra.metrics, rb.metrics));
+  CHECK(ra.stats.accepted == rb.stats.accepted);
+  REQUIRE(sa.rows.size() == sb.rows.size());
+  for (std::size_t i = 0; i < sa.rows.size(); ++i)
+    CHECK(std::memcmp(sa.rows[i].data(), sb.rows[i].data(), sizeof(double) * sa.rows[i].size()) == 0);
 }
 
 TEST_CASE("dopri5 agrees with RK4 at dt/8 with the plant-side models on and on the nominal plant", "[sim][dopri5]") {
