@@ -216,6 +216,31 @@ TEST_CASE("V4psi is non-increasing along a dopri5 trial of the nominal figure-8 
   CHECK(sink.rows.back()[v] < 0.1 * sink.rows.front()[v]);
 }
 
+TEST_CASE("V4psi is non-increasing along an ark4 trial of the nominal figure-8 (Theorem 2)", "[sim][ark4][theorem]") {
+  // The dopri5 case above with ark4: on model (4) there is no arm, so the implicit part is
+  // empty and this is the explicit 4(3) pair with its cubic Hermite samples (order 3).
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/nominal_figure8.yaml");
+  sc.run.duration = 10;
+  sc.run.log_period = 0;
+  sc = with_ark4(sc, sc.physics.dt, 1e-8);
+  TrialRunner runner;
+  CaptureSink sink;
+  const TrialResult r = runner.run(sc, &sink);
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  const int v = sink.column("V");
+  REQUIRE(v >= 0);
+  int increases = 0;
+  double worst = 0;
+  for (std::size_t k = 1; k < sink.rows.size(); ++k) {
+    const double prev = sink.rows[k - 1][v], now = sink.rows[k][v];
+    REQUIRE(std::isfinite(now));
+    if (now > prev * (1 + 1e-7)) ++increases, worst = std::max(worst, (now - prev) / prev);
+  }
+  INFO("V(0) = " << sink.rows.front()[v] << ", V(10 s) = " << sink.rows.back()[v] << ", worst increase " << worst);
+  CHECK(increases == 0);
+  CHECK(sink.rows.back()[v] < 0.1 * sink.rows.front()[v]);
+}
+
 TEST_CASE("a dopri5 trial is reproducible bit for bit, with or without its trace and after another trial",
           "[sim][dopri5]") {
   const Scenario sc = with_dopri5(early_grasp(), 0.0005);
@@ -321,6 +346,38 @@ TEST_CASE("the plant's flat state round-trips and its derivative leaves the stat
   CHECK((rk.p_W - eu.p_W).norm() < 1e-6);
   CHECK((rk.v_W - eu.v_W).norm() < 1e-5);
   CHECK((rk.alpha_dot - eu.alpha_dot).norm() < 1e-3);
+}
+
+TEST_CASE("the joint torque response of the flat state is the inverse mass matrix's joint block", "[sim][ark4]") {
+  // Plant::flat_joint_torque_response, which the ark4 step takes implicitly: the α̈ rows of
+  // the response to unit joint torques form a symmetric positive-definite 2x2 block (the
+  // joint block of M⁻¹ of the floating tree), the α rows are zero (α̇ does not jump), and the
+  // response does not depend on the joint rates (the dynamics are affine in τ_j with the
+  // coefficient M(q)⁻¹).
+  Scenario sc = paper("fig5_figure8_moving_arm", 1.0);
+  BulletPlant plant;
+  plant.reset(sc, Vec2(0.3, -0.2), Vec2(0.1, 0.5));
+  double y[Plant::kMaxFlatStates] = {}, d[2 * Plant::kMaxFlatStates] = {}, d2[2 * Plant::kMaxFlatStates] = {};
+  plant.get_flat(y);
+  plant.flat_joint_torque_response(y, d);
+  const int n = plant.flat_size();
+  Eigen::Matrix2d G;
+  for (int j = 0; j < 2; ++j) {
+    Vec2 a, ad;
+    plant.flat_joints(d + j * n, a, ad);
+    CHECK(a.norm() == 0.0);
+    G.col(j) = ad;
+  }
+  INFO("G = " << G);
+  CHECK(std::abs(G(0, 1) - G(1, 0)) < 1e-9 * G.norm());
+  CHECK(G.determinant() > 0);
+  CHECK(G(0, 0) > 0);
+  // Other joint rates: the same response.
+  PlantState s = plant.state();
+  plant.reset(sc, s.alpha, Vec2(-3.0, 4.0));
+  plant.get_flat(y);
+  plant.flat_joint_torque_response(y, d2);
+  for (int i = 0; i < 2 * n; ++i) CHECK(d2[i] == Approx(d[i]).margin(1e-9 * G.norm()));
 }
 
 TEST_CASE("physics.integrator dopri5 is refused with a sampled controller or sensors", "[sim][dopri5][config]") {
