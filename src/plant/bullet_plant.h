@@ -30,6 +30,8 @@
 //  - kDopri5: not stepped here; the trial loop (sim/dopri5_loop.h) takes Dormand–Prince steps
 //    of the flat state (get_flat/set_flat/flat_derivative: the same stage evaluation as RK4's),
 //    and step()/step_coupled() refuse it.
+//  - kArk4: the same, with the IMEX pair of common/ark43.h; flat_joint_torque_response gives
+//    the joint servo's implicit part.
 //  - kSemiImplicitEuler: Bullet's own scheme, v += h a(q, v) (computeAccelerations with dt),
 //    then q += h v⁺ (stepPositionsMultiDof, base orientation by the exponential map).
 //

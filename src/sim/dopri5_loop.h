@@ -20,6 +20,12 @@
 //  - After each accepted step x_c is projected (Controller::project) and the plant normalises
 //    its rotation (set_flat); k1 of the next step is the last stage (first same as last) unless
 //    the projection or an event moved the state.
+//  - physics.integrator: ark4 takes the same loop with the additive Runge–Kutta pair
+//    ARK4(3)6L[2]SA (common/ark43.h) instead: the arm's joint servo (the PID torque where it is
+//    linear, through the plant's response to unit joint torques) is the implicit part, the
+//    rest explicit, so the servo's fast real mode (about −1378 1/s with the arm straight down:
+//    README, "Why Fig. 4 is slower") no longer bounds the step. Samples come from its cubic
+//    Hermite interpolant.
 //  - A stage with a controller fault or a non-finite value rejects the step. When the step
 //    must fall below physics.min_step the trial ends with the fault, non_finite_state or
 //    step_size_underflow outcome, with the reason.

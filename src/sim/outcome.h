@@ -17,7 +17,7 @@ enum class Outcome : int {
   kAHatAtBound = 6,
   kControllerNonFinite = 7,
   kNotRun = 8,
-  kStepSizeUnderflow = 9,  // physics.integrator dopri5: the error control needed a step below physics.min_step
+  kStepSizeUnderflow = 9,  // physics.integrator dopri5 or ark4: the error control needed a step below physics.min_step
 };
 
 inline constexpr std::array<const char*, 10> kOutcomeNames = {

@@ -15,7 +15,7 @@
 
 namespace uamc {
 
-/// Work done by the error-controlled loop (physics.integrator: dopri5; zero otherwise). Not
+/// Work done by the error-controlled loop (physics.integrator: dopri5 or ark4; zero otherwise). Not
 /// recorded: for benchmarks and tests.
 struct IntegratorStats {
   long accepted = 0, rejected = 0, evaluations = 0;  // steps, and plant + loop evaluations
