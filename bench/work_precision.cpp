@@ -126,6 +126,8 @@ void print_dopri5_step_limits(double duration) {
   Scenario soft = base;
   soft.joints.kp /= 10;
   soft.joints.kd /= 10;
+  Scenario ark4 = base;  // the joint servo implicit (physics.integrator: ark4)
+  ark4.physics.integrator = BulletIntegrator::kArk4;
   Scenario nominal = base;
   nominal.physics.plant = PlantKind::kNominal;
   Scenario moving = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml");
@@ -135,6 +137,7 @@ void print_dopri5_step_limits(double duration) {
   for (const auto& [label, sc] : {std::pair<const char*, const Scenario&>{"Fig. 4 as shipped", base},
                                   {"Fig. 4, joint gains kp, kd / 10", soft},
                                   {"Fig. 4 on the nominal plant (no arm dynamics)", nominal},
+                                  {"Fig. 4 with ark4 (the joint servo implicit)", ark4},
                                   {"Fig. 5 (arm moving)", moving}}) {
     TrialRunner runner;
     const TrialResult r = runner.run(sc);
