@@ -89,3 +89,41 @@ TEST_CASE("ARK4(3) stays stable far past the explicit limit of its stiff part", 
   }
   CHECK(!(y.norm() < 1e3));
 }
+
+TEST_CASE("the ARK4(3)6L[2]SA tableaux satisfy the additive order conditions", "[ark43]") {
+  // Every coupled condition up to order 4 for b with both tableaux (Kennedy and Carpenter
+  // 2003, Sec. 2: each A in a tree may be aᴱ or aᴵ), up to order 3 for b̂, and c the row sums.
+  using namespace ark43;
+  using V = Eigen::Matrix<double, kStages, 1>;
+  using M = Eigen::Matrix<double, kStages, kStages>;
+  M E, I;
+  V bv, bh, cv;
+  for (int i = 0; i < kStages; ++i) {
+    bv(i) = b[i];
+    bh(i) = bhat[i];
+    cv(i) = c[i];
+    for (int j = 0; j < kStages; ++j) E(i, j) = ae[i][j], I(i, j) = ai[i][j];
+  }
+  const V one = V::Ones();
+  CHECK((E * one - cv).norm() < 1e-15);
+  CHECK((I * one - cv).norm() < 1e-15);
+  CHECK(I(kStages - 1, kStages - 1) == kGamma);
+  for (int i = 0; i < kStages; ++i) CHECK(I.row(kStages - 1)(i) == b[i]);  // stiffly accurate
+  const V c2 = cv.cwiseProduct(cv), c3 = c2.cwiseProduct(cv);
+  for (const V& w : {bv, bh}) {
+    const bool fourth = &w == &bv;
+    CHECK(std::abs(w.sum() - 1) < 1e-14);
+    CHECK(std::abs(w.dot(cv) - 1.0 / 2) < 1e-14);
+    CHECK(std::abs(w.dot(c2) - 1.0 / 3) < 1e-14);
+    for (const M* A : {&E, &I}) CHECK(std::abs(w.dot(*A * cv) - 1.0 / 6) < 1e-14);
+    if (!fourth) continue;
+    CHECK(std::abs(w.dot(c3) - 1.0 / 4) < 1e-14);
+    for (const M* A : {&E, &I}) {
+      CHECK(std::abs(w.cwiseProduct(cv).dot(*A * cv) - 1.0 / 8) < 1e-14);
+      CHECK(std::abs(w.dot(*A * c2) - 1.0 / 12) < 1e-14);
+      for (const M* B : {&E, &I}) CHECK(std::abs(w.dot(*A * (*B * cv)) - 1.0 / 24) < 1e-14);
+    }
+  }
+  // b̂ is a genuine order-3 weight: it misses an order-4 condition.
+  CHECK(std::abs(bh.dot(c3) - 1.0 / 4) + std::abs(bh.dot(E * (E * cv)) - 1.0 / 24) > 1e-4);
+}
