@@ -276,10 +276,11 @@ std::vector<Field> build_table() {
         {"bullet", "nominal"});
   b.add("physics.integrator", UAMC_MEMBER(physics.integrator), finite(), "",
         "integrator: Bullet's semi-implicit Euler (Bullet plant only; the nominal plant takes RK4), "
-        "RK4 at physics.dt, or the error-controlled Dormand-Prince 5(4) step of the coupled loop "
-        "(steps chosen by physics.rtol/atol, metrics and logs sampled from its dense output every physics.dt), "
-        "or ark4: the same error-controlled loop with the additive Runge-Kutta pair ARK4(3)6L[2]SA, the arm's "
-        "joint servo implicit (no stability bound from the joint loop)",
+        "RK4 at physics.dt, or the error-controlled Dormand-Prince 5(4) step (steps chosen by physics.rtol/atol): "
+        "over the coupled loop, with metrics and logs sampled from its dense output every physics.dt; in the "
+        "sampled loop, over each physics step with the controller's command and the joint torques held; "
+        "or ark4: the coupled loop's error-controlled step with the additive Runge-Kutta pair ARK4(3)6L[2]SA, the "
+        "arm's joint servo implicit (no stability bound from the joint loop)",
         {"semi_implicit_euler", "rk4", "dopri5", "ark4"});
   b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s",
         "physics step (integrator dopri5 or ark4: the sample period of metrics, limits and logs)");
