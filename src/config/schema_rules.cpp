@@ -91,7 +91,21 @@ std::optional<RuleViolation> exact_needs_nominal(const Scenario& s) {
 }
 
 std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
-  if (s.physics.integrator != BulletIntegrator::kDopri5) return std::nullopt;
+  if (s.physics.integrator == BulletIntegrator::kArk4) {  // the coupled loop only, without sensors
+    if (s.controller.sampled || std::abs(s.controller.dt - s.physics.dt) > 1e-9 * s.physics.dt)
+      return RuleViolation{"expected controller.sampled: false and controller.dt = physics.dt with physics.integrator: "
+                           "ark4 (its implicit part is the joint servo of the continuous-time loop; controller.sampled = " +
+                               std::string(s.controller.sampled ? "true" : "false") + ", controller.dt = " +
+                               fmt(s.controller.dt) + " s, physics.dt = " + fmt(s.physics.dt) + " s)",
+                           "physics.integrator"};
+    if (s.sensors.enabled)
+      return RuleViolation{"expected sensors.enabled: false with physics.integrator: ark4 (the continuous-time loop "
+                           "measures at every stage; the sensor delay, held noise and quantisation jump inside a step); "
+                           "use dopri5 with controller.sampled: true, or rk4",
+                           "physics.integrator"};
+  } else if (s.physics.integrator != BulletIntegrator::kDopri5) {
+    return std::nullopt;
+  }
   // The continuous-time (coupled) loop of sim/trial.cpp: controller.sampled false and one
   // control step per physics step. Otherwise the sampled loop runs, with the controller and
   // the sensors on the physics.dt grid and dopri5 stepping the plant over each held step.
@@ -237,7 +251,9 @@ std::vector<Rule> build_rules() {
        exact_needs_nominal},
       {"When `physics.integrator` is `dopri5`: `sensors.enabled` false with the continuous-time loop "
        "(`controller.sampled` false and `controller.dt` = `physics.dt`; with sensors use "
-       "`controller.sampled: true`), and `physics.min_step` <= `physics.max_step`.",
+       "`controller.sampled: true`), and `physics.min_step` <= `physics.max_step`. When it is `ark4`: "
+       "`controller.sampled` false, `controller.dt` = `physics.dt`, `sensors.enabled` false, and "
+       "`physics.min_step` <= `physics.max_step`.",
        {"physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled",
         "physics.min_step", "physics.max_step"},
        dopri5_loop},

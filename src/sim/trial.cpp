@@ -123,7 +123,10 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   TrialResult res;
   double t = 0;
   const bool dopri5 = sc.physics.integrator == BulletIntegrator::kDopri5;
-  if (dopri5 && coupled) {
+  const bool ark4 = sc.physics.integrator == BulletIntegrator::kArk4;
+  if (ark4 && (!coupled || sensing))  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
+    throw std::logic_error("physics.integrator ark4 needs the continuous-time loop without sensors");
+  if ((dopri5 || ark4) && coupled) {
     // Error-controlled steps over the plant's flat state; samples from the dense output.
     if (sensing)  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
       throw std::logic_error("physics.integrator dopri5 with the continuous-time loop needs sensors.enabled: false");

@@ -42,6 +42,12 @@ Scenario with_dopri5(Scenario sc, double sample_dt, double rtol = 1e-6) {
   return sc;
 }
 
+Scenario with_ark4(Scenario sc, double sample_dt, double rtol = 1e-6) {
+  sc = with_dopri5(sc, sample_dt, rtol);
+  sc.physics.integrator = BulletIntegrator::kArk4;
+  return sc;
+}
+
 Scenario with_rk4(Scenario sc, double dt) {
   sc.physics.integrator = BulletIntegrator::kRk4;
   sc.physics.dt = sc.controller.dt = dt;
@@ -101,6 +107,59 @@ TEST_CASE("dopri5 metrics agree with RK4 at dt/8 on the paper's three scenarios 
   }
 }
 
+TEST_CASE("ark4 metrics agree with RK4 at dt/8 on the paper's three scenarios (2 s)", "[sim][dopri5][ark4]") {
+  // The bounds of the dopri5 case above (the same reasons): 0.1 % on the reference's grid at
+  // rtol 1e-6, 1 % on the 0.5 ms grid at the default rtol 1e-5.
+  for (const Scenario& base : {paper("fig4_figure8_fixed_arm", 2.0), paper("fig5_figure8_moving_arm", 2.0), early_grasp()}) {
+    INFO(base.name);
+    TrialRunner runner;
+    const TrialResult ref = runner.run(with_rk4(base, 0.0000625));
+    REQUIRE(ref.outcome.code == Outcome::kSuccess);
+    const TrialResult fine = runner.run(with_ark4(base, 0.0000625));
+    const TrialResult coarse = runner.run(with_ark4(base, 0.0005, 1e-5));
+    REQUIRE(fine.outcome.code == Outcome::kSuccess);
+    REQUIRE(coarse.outcome.code == Outcome::kSuccess);
+    std::string which;
+    const double e_fine = largest_metric_error(fine.metrics, ref.metrics, which);
+    INFO("same grid: " << 100 * e_fine << " % (" << which << ")");
+    CHECK(e_fine < 1e-3);
+    const double e_coarse = largest_metric_error(coarse.metrics, ref.metrics, which);
+    INFO("0.5 ms grid: " << 100 * e_coarse << " % (" << which << ")");
+    CHECK(e_coarse < 1e-2);
+  }
+}
+
+TEST_CASE("ark4 lifts the joint servo's step bound on Fig. 4", "[sim][dopri5][ark4]") {
+  // With the arm held down, the joint servo's real mode near −1378 1/s (README, "Why Fig. 4
+  // is slower") holds dopri5 at about 2.4 ms on average, 3.5 ms at most; ark4 takes that
+  // mode implicitly, so its steps are set by the rest of the loop.
+  const Scenario base = paper("fig4_figure8_fixed_arm", 5.0);
+  TrialRunner runner;
+  const TrialResult dp = runner.run(with_dopri5(base, 0.0005, 1e-5));
+  const TrialResult ark = runner.run(with_ark4(base, 0.0005, 1e-5));
+  REQUIRE(dp.outcome.code == Outcome::kSuccess);
+  REQUIRE(ark.outcome.code == Outcome::kSuccess);
+  INFO("largest step: dopri5 " << 1e3 * dp.stats.max_step << " ms, ark4 " << 1e3 * ark.stats.max_step << " ms");
+  CHECK(dp.stats.max_step < 4e-3);
+  CHECK(ark.stats.max_step > 2 * dp.stats.max_step);
+  CHECK(ark.stats.accepted < dp.stats.accepted);
+}
+
+TEST_CASE("an ark4 trial is reproducible bit for bit after another trial", "[sim][dopri5][ark4]") {
+  const Scenario sc = with_ark4(early_grasp(), 0.0005, 1e-5);
+  TrialRunner a, b;
+  CaptureSink sa, sb;
+  const TrialResult ra = a.run(sc, &sa);
+  b.run(with_ark4(paper("fig5_figure8_moving_arm", 0.5), 0.0005));  // the runner's plant reused
+  const TrialResult rb = b.run(sc, &sb);
+  REQUIRE(ra.outcome.code == Outcome::kSuccess);
+  CHECK(same_bits(ra.metrics, rb.metrics));
+  CHECK(ra.stats.accepted == rb.stats.accepted);
+  REQUIRE(sa.rows.size() == sb.rows.size());
+  for (std::size_t i = 0; i < sa.rows.size(); ++i)
+    CHECK(std::memcmp(sa.rows[i].data(), sb.rows[i].data(), sizeof(double) * sa.rows[i].size()) == 0);
+}
+
 TEST_CASE("dopri5 agrees with RK4 at dt/8 with the plant-side models on and on the nominal plant", "[sim][dopri5]") {
   // Motor lag (the motor speeds are loop states under the error control), a rotor fault at
   // 1 s and a step force at 1.5 s (both breakpoints: jumps of the right-hand side), Dryden
@@ -140,6 +199,31 @@ TEST_CASE("V4psi is non-increasing along a dopri5 trial of the nominal figure-8 
   sc.run.duration = 10;
   sc.run.log_period = 0;  // every sample
   sc = with_dopri5(sc, sc.physics.dt, 1e-8);
+  TrialRunner runner;
+  CaptureSink sink;
+  const TrialResult r = runner.run(sc, &sink);
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  const int v = sink.column("V");
+  REQUIRE(v >= 0);
+  int increases = 0;
+  double worst = 0;
+  for (std::size_t k = 1; k < sink.rows.size(); ++k) {
+    const double prev = sink.rows[k - 1][v], now = sink.rows[k][v];
+    REQUIRE(std::isfinite(now));
+    if (now > prev * (1 + 1e-7)) ++increases, worst = std::max(worst, (now - prev) / prev);
+  }
+  INFO("V(0) = " << sink.rows.front()[v] << ", V(10 s) = " << sink.rows.back()[v] << ", worst increase " << worst);
+  CHECK(increases == 0);
+  CHECK(sink.rows.back()[v] < 0.1 * sink.rows.front()[v]);
+}
+
+TEST_CASE("V4psi is non-increasing along an ark4 trial of the nominal figure-8 (Theorem 2)", "[sim][ark4][theorem]") {
+  // The dopri5 case above with ark4: on model (4) there is no arm, so the implicit part is
+  // empty and this is the explicit 4(3) pair with its cubic Hermite samples (order 3).
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/nominal_figure8.yaml");
+  sc.run.duration = 10;
+  sc.run.log_period = 0;
+  sc = with_ark4(sc, sc.physics.dt, 1e-8);
   TrialRunner runner;
   CaptureSink sink;
   const TrialResult r = runner.run(sc, &sink);
@@ -265,6 +349,38 @@ TEST_CASE("the plant's flat state round-trips and its derivative leaves the stat
   CHECK((rk.alpha_dot - eu.alpha_dot).norm() < 1e-3);
 }
 
+TEST_CASE("the joint torque response of the flat state is the inverse mass matrix's joint block", "[sim][ark4]") {
+  // Plant::flat_joint_torque_response, which the ark4 step takes implicitly: the α̈ rows of
+  // the response to unit joint torques form a symmetric positive-definite 2x2 block (the
+  // joint block of M⁻¹ of the floating tree), the α rows are zero (α̇ does not jump), and the
+  // response does not depend on the joint rates (the dynamics are affine in τ_j with the
+  // coefficient M(q)⁻¹).
+  Scenario sc = paper("fig5_figure8_moving_arm", 1.0);
+  BulletPlant plant;
+  plant.reset(sc, Vec2(0.3, -0.2), Vec2(0.1, 0.5));
+  double y[Plant::kMaxFlatStates] = {}, d[2 * Plant::kMaxFlatStates] = {}, d2[2 * Plant::kMaxFlatStates] = {};
+  plant.get_flat(y);
+  plant.flat_joint_torque_response(y, d);
+  const int n = plant.flat_size();
+  Eigen::Matrix2d G;
+  for (int j = 0; j < 2; ++j) {
+    Vec2 a, ad;
+    plant.flat_joints(d + j * n, a, ad);
+    CHECK(a.norm() == 0.0);
+    G.col(j) = ad;
+  }
+  INFO("G = " << G);
+  CHECK(std::abs(G(0, 1) - G(1, 0)) < 1e-9 * G.norm());
+  CHECK(G.determinant() > 0);
+  CHECK(G(0, 0) > 0);
+  // Other joint rates: the same response.
+  PlantState s = plant.state();
+  plant.reset(sc, s.alpha, Vec2(-3.0, 4.0));
+  plant.get_flat(y);
+  plant.flat_joint_torque_response(y, d2);
+  for (int i = 0; i < 2 * n; ++i) CHECK(d2[i] == Approx(d[i]).margin(1e-9 * G.norm()));
+}
+
 TEST_CASE("dopri5 is refused only for the continuous-time loop with sensors", "[sim][dopri5][config]") {
   const std::string path = std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml";
   CHECK_NOTHROW(load_scenario_file(path, {"physics.integrator=dopri5"}));
@@ -273,6 +389,17 @@ TEST_CASE("dopri5 is refused only for the continuous-time loop with sensors", "[
   CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=dopri5", "sensors.enabled=true"}),
                     Contains("sensors.enabled: false") && Contains("Use controller.sampled: true"));
   CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=dopri5", "physics.min_step=0.1"}),
+                    Contains("physics.min_step <= physics.max_step"));
+}
+
+TEST_CASE("ark4 is refused outside the continuous-time loop and with sensors", "[sim][ark4][config]") {
+  const std::string path = std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml";
+  CHECK_NOTHROW(load_scenario_file(path, {"physics.integrator=ark4"}));
+  CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=ark4", "controller.sampled=true"}),
+                    Contains("controller.sampled: false"));
+  CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=ark4", "sensors.enabled=true"}),
+                    Contains("sensors.enabled: false"));
+  CHECK_THROWS_WITH(load_scenario_file(path, {"physics.integrator=ark4", "physics.min_step=0.1"}),
                     Contains("physics.min_step <= physics.max_step"));
 }
 
