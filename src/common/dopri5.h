@@ -6,7 +6,7 @@
 //   err = h Σ e_i k_i (the difference to the embedded order-4 solution),
 //   y(t + θh) = r1 + θ (r2 + (1 − θ)(r3 + θ (r4 + (1 − θ) r5)))  (order 4 for θ ∈ [0, 1]).
 // Issue 13: the closed loop is stiff only while the controller is far from its reference
-// (README, "What was tried"), so a step controlled by this error estimate takes small steps
+// (docs/SPEED.md), so a step controlled by this error estimate takes small steps
 // there and large ones elsewhere.
 //
 // Y is a fixed-size Eigen vector (no heap allocation in a step). f(t, y) returns dy/dt.

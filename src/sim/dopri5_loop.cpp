@@ -48,7 +48,7 @@ struct Dopri5Method {
 /// kp α_d + kd α̇_d + kff α̈_d), for the joints that do not saturate at the step's start.
 /// L = U Vᵀ has rank 2, so Y = r + s g(t, Y) is Y = r + s U z with
 /// z = (I₂ − s VᵀU)⁻¹ (Vᵀ r + w(t)) (Woodbury): one 2x2 solve per stage. The measured fast
-/// mode it holds: README, "Why Fig. 4 is slower".
+/// mode it holds: docs/SPEED.md, "Why Fig. 4 is slower".
 class JointServoOperator {
  public:
   JointServoOperator(Plant& plant, const CoupledLoop& loop, int np, int n)

@@ -25,7 +25,7 @@
 //    ARK4(3)6L[2]SA (common/ark43.h) instead: the arm's joint servo (the PID torque where it is
 //    linear, through the plant's response to unit joint torques) is the implicit part, the
 //    rest explicit, so the servo's fast real mode (about −1378 1/s with the arm straight down:
-//    README, "Why Fig. 4 is slower") no longer bounds the step. Samples come from its cubic
+//    docs/SPEED.md, "Why Fig. 4 is slower") no longer bounds the step. Samples come from its cubic
 //    Hermite interpolant.
 //  - A stage with a controller fault or a non-finite value rejects the step. When the step
 //    must fall below physics.min_step the trial ends with the fault, non_finite_state or

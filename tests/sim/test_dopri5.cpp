@@ -130,7 +130,7 @@ TEST_CASE("ark4 metrics agree with RK4 at dt/8 on the paper's three scenarios (2
 }
 
 TEST_CASE("ark4 lifts the joint servo's step bound on Fig. 4", "[sim][dopri5][ark4]") {
-  // With the arm held down, the joint servo's real mode near −1378 1/s (README, "Why Fig. 4
+  // With the arm held down, the joint servo's real mode near −1378 1/s (docs/SPEED.md, "Why Fig. 4
   // is slower") holds dopri5 at about 2.4 ms on average, 3.5 ms at most; ark4 takes that
   // mode implicitly, so its steps are set by the rest of the loop.
   const Scenario base = paper("fig4_figure8_fixed_arm", 5.0);
