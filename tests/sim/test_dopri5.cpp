@@ -190,40 +190,20 @@ TEST_CASE("dopri5 agrees with RK4 at dt/8 with the plant-side models on and on t
   }
 }
 
-TEST_CASE("V4psi is non-increasing along a dopri5 trial of the nominal figure-8 (Theorem 2)", "[sim][dopri5][theorem]") {
+TEST_CASE("V4psi is non-increasing along dopri5 and ark4 trials of the nominal figure-8 (Theorem 2)",
+          "[sim][dopri5][ark4][theorem]") {
   // The trace's V (the law's telemetry with the true constants of model (4), omega_d_dot
   // exact) at every sample of the dense output, 10 s. Along the exact flow V̇ <= 0; the
-  // continuous extension is order 4 with the local error held to rtol = atol = 1e-8, so a
-  // relative increase of 1e-7 per sample would be integration error (and is not allowed).
+  // continuous extension is order 4 (dopri5) or 3 (ark4's cubic Hermite) with the local error
+  // held to rtol = atol = 1e-8, so a relative increase of 1e-7 per sample would be integration
+  // error (and is not allowed). On model (4) there is no arm, so ark4's implicit part is empty
+  // and this checks its explicit 4(3) pair with its Hermite samples.
+  const bool ark4 = GENERATE(false, true);
+  INFO((ark4 ? "ark4" : "dopri5"));
   Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/nominal_figure8.yaml");
   sc.run.duration = 10;
   sc.run.log_period = 0;  // every sample
-  sc = with_dopri5(sc, sc.physics.dt, 1e-8);
-  TrialRunner runner;
-  CaptureSink sink;
-  const TrialResult r = runner.run(sc, &sink);
-  REQUIRE(r.outcome.code == Outcome::kSuccess);
-  const int v = sink.column("V");
-  REQUIRE(v >= 0);
-  int increases = 0;
-  double worst = 0;
-  for (std::size_t k = 1; k < sink.rows.size(); ++k) {
-    const double prev = sink.rows[k - 1][v], now = sink.rows[k][v];
-    REQUIRE(std::isfinite(now));
-    if (now > prev * (1 + 1e-7)) ++increases, worst = std::max(worst, (now - prev) / prev);
-  }
-  INFO("V(0) = " << sink.rows.front()[v] << ", V(10 s) = " << sink.rows.back()[v] << ", worst increase " << worst);
-  CHECK(increases == 0);
-  CHECK(sink.rows.back()[v] < 0.1 * sink.rows.front()[v]);
-}
-
-TEST_CASE("V4psi is non-increasing along an ark4 trial of the nominal figure-8 (Theorem 2)", "[sim][ark4][theorem]") {
-  // The dopri5 case above with ark4: on model (4) there is no arm, so the implicit part is
-  // empty and this is the explicit 4(3) pair with its cubic Hermite samples (order 3).
-  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/nominal_figure8.yaml");
-  sc.run.duration = 10;
-  sc.run.log_period = 0;
-  sc = with_ark4(sc, sc.physics.dt, 1e-8);
+  sc = ark4 ? with_ark4(sc, sc.physics.dt, 1e-8) : with_dopri5(sc, sc.physics.dt, 1e-8);
   TrialRunner runner;
   CaptureSink sink;
   const TrialResult r = runner.run(sc, &sink);
