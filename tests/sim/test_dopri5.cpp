@@ -78,54 +78,37 @@ bool same_bits(const TrialMetrics& a, const TrialMetrics& b) {
 
 }  // namespace
 
-TEST_CASE("dopri5 metrics agree with RK4 at dt/8 on the paper's three scenarios (2 s)", "[sim][dopri5]") {
-  // Reference: RK4 at 0.0625 ms, the work-precision table's. Two bounds:
-  //  - samples on the reference's own grid (0.0625 ms): the difference is the integration
-  //    error alone. The local error is held to rtol = atol = 1e-6; over 10 and 100 s the
-  //    table measured at most 0.008 %; 0.1 % leaves a factor over 10.
-  //  - samples every 0.5 ms (the default grid): the metrics' rectangle rule on the coarser
-  //    grid adds its O(dt) quadrature error (0.56 % on Fig. 4's torque effort, the same as
-  //    RK4 at 0.5 ms); the acceptance bound is 1 %.
+TEST_CASE("dopri5 and ark4 metrics agree with RK4 at dt/8 on the paper's three scenarios (2 s)",
+          "[sim][dopri5][ark4]") {
+  // Reference: RK4 at 0.0625 ms, the work-precision table's, run once per scenario for both
+  // methods. Two bounds:
+  //  - samples on the reference's own grid (0.0625 ms), rtol 1e-6: the difference is the
+  //    integration error alone. Over 10 and 100 s the table measured at most 0.008 %; 0.1 %
+  //    leaves a factor over 10.
+  //  - samples every 0.5 ms (the default grid; dopri5 at rtol 1e-6, ark4 at its default 1e-5):
+  //    the metrics' rectangle rule on the coarser grid adds its O(dt) quadrature error (0.56 %
+  //    on Fig. 4's torque effort, the same as RK4 at 0.5 ms); the acceptance bound is 1 %.
   for (const Scenario& base : {paper("fig4_figure8_fixed_arm", 2.0), paper("fig5_figure8_moving_arm", 2.0), early_grasp()}) {
     INFO(base.name);
     TrialRunner runner;
     const TrialResult ref = runner.run(with_rk4(base, 0.0000625));
     REQUIRE(ref.outcome.code == Outcome::kSuccess);
-    const TrialResult fine = runner.run(with_dopri5(base, 0.0000625));
-    const TrialResult coarse = runner.run(with_dopri5(base, 0.0005));
-    REQUIRE(fine.outcome.code == Outcome::kSuccess);
-    REQUIRE(coarse.outcome.code == Outcome::kSuccess);
-    std::string which;
-    const double e_fine = largest_metric_error(fine.metrics, ref.metrics, which);
-    INFO("same grid: " << 100 * e_fine << " % (" << which << ")");
-    CHECK(e_fine < 1e-3);
-    const double e_coarse = largest_metric_error(coarse.metrics, ref.metrics, which);
-    INFO("0.5 ms grid: " << 100 * e_coarse << " % (" << which << ")");
-    CHECK(e_coarse < 1e-2);
-    // The point of the method: far fewer evaluations than RK4's 4 per 0.5 ms step.
-    CHECK(coarse.stats.evaluations < 4 * std::lround(base.run.duration / 0.0005));
-  }
-}
-
-TEST_CASE("ark4 metrics agree with RK4 at dt/8 on the paper's three scenarios (2 s)", "[sim][dopri5][ark4]") {
-  // The bounds of the dopri5 case above (the same reasons): 0.1 % on the reference's grid at
-  // rtol 1e-6, 1 % on the 0.5 ms grid at the default rtol 1e-5.
-  for (const Scenario& base : {paper("fig4_figure8_fixed_arm", 2.0), paper("fig5_figure8_moving_arm", 2.0), early_grasp()}) {
-    INFO(base.name);
-    TrialRunner runner;
-    const TrialResult ref = runner.run(with_rk4(base, 0.0000625));
-    REQUIRE(ref.outcome.code == Outcome::kSuccess);
-    const TrialResult fine = runner.run(with_ark4(base, 0.0000625));
-    const TrialResult coarse = runner.run(with_ark4(base, 0.0005, 1e-5));
-    REQUIRE(fine.outcome.code == Outcome::kSuccess);
-    REQUIRE(coarse.outcome.code == Outcome::kSuccess);
-    std::string which;
-    const double e_fine = largest_metric_error(fine.metrics, ref.metrics, which);
-    INFO("same grid: " << 100 * e_fine << " % (" << which << ")");
-    CHECK(e_fine < 1e-3);
-    const double e_coarse = largest_metric_error(coarse.metrics, ref.metrics, which);
-    INFO("0.5 ms grid: " << 100 * e_coarse << " % (" << which << ")");
-    CHECK(e_coarse < 1e-2);
+    for (const bool ark4 : {false, true}) {
+      INFO((ark4 ? "ark4" : "dopri5"));
+      const TrialResult fine = runner.run(ark4 ? with_ark4(base, 0.0000625) : with_dopri5(base, 0.0000625));
+      const TrialResult coarse = runner.run(ark4 ? with_ark4(base, 0.0005, 1e-5) : with_dopri5(base, 0.0005));
+      REQUIRE(fine.outcome.code == Outcome::kSuccess);
+      REQUIRE(coarse.outcome.code == Outcome::kSuccess);
+      std::string which;
+      const double e_fine = largest_metric_error(fine.metrics, ref.metrics, which);
+      INFO("same grid: " << 100 * e_fine << " % (" << which << ")");
+      CHECK(e_fine < 1e-3);
+      const double e_coarse = largest_metric_error(coarse.metrics, ref.metrics, which);
+      INFO("0.5 ms grid: " << 100 * e_coarse << " % (" << which << ")");
+      CHECK(e_coarse < 1e-2);
+      // The point of dopri5: far fewer evaluations than RK4's 4 per 0.5 ms step.
+      if (!ark4) CHECK(coarse.stats.evaluations < 4 * std::lround(base.run.duration / 0.0005));
+    }
   }
 }
 
