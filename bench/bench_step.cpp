@@ -52,10 +52,19 @@ void BM_BareBulletStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
+// The closed loop's integrator: argument 0 is RK4 at physics.dt (0.5 ms; the default before
+// physics.integrator: auto), 1 the default, auto (ark4 here: the continuous-time loop).
+Scenario closed_loop(double duration, benchmark::State& state) {
+  Scenario sc = fig5(duration);
+  if (state.range(1) == 0) sc.physics.integrator = BulletIntegrator::kRk4;
+  state.SetLabel(state.range(1) == 0 ? "rk4 0.5 ms" : "auto (ark4)");
+  return sc;
+}
+
 // A whole closed-loop trial without logging: plant + controller + joint loop + metrics.
 void BM_ClosedLoopStep(benchmark::State& state) {
   const double kDuration = static_cast<double>(state.range(0));
-  const Scenario sc = fig5(kDuration);
+  const Scenario sc = closed_loop(kDuration, state);
   TrialRunner runner;
   const long n = std::lround(kDuration / sc.physics.dt);
   for (auto _ : state) benchmark::DoNotOptimize(runner.run(sc));
@@ -65,7 +74,7 @@ void BM_ClosedLoopStep(benchmark::State& state) {
 // The same with the full trace written to HDF5 at the scenario's log period (100 Hz).
 void BM_ClosedLoopStepWithTrace(benchmark::State& state) {
   const double kDuration = static_cast<double>(state.range(0));
-  const Scenario sc = fig5(kDuration);
+  const Scenario sc = closed_loop(kDuration, state);
   const long n = std::lround(kDuration / sc.physics.dt);
   const std::string path = std::filesystem::temp_directory_path() / "uamc_bench_trace.h5";
   for (auto _ : state) benchmark::DoNotOptimize(write_trace_file(path, true, sc, ""));
@@ -76,10 +85,12 @@ void BM_ClosedLoopStepWithTrace(benchmark::State& state) {
 // The realism models (actuators, wind, drag, disturbances, sensors) all on, against all off,
 // in the same loop mode. campaigns/scenarios/fig5_flight_realistic.yaml is the fig5 scenario
 // with every model on; `sampled` selects the sampled-data controller, else the continuous-
-// time loop (the sensors work in both: sensing/sensors.h).
+// time loop (the sensors work in both: sensing/sensors.h). RK4 in all four, so that the ratio
+// is the models' (auto would take ark4 for the continuous-time loop without sensors).
 Scenario realistic(double duration, bool on, bool sampled) {
   Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_flight_realistic.yaml");
   sc.run.duration = duration;
+  sc.physics.integrator = BulletIntegrator::kRk4;
   sc.controller.sampled = sampled;
   sc.sensors.enabled = on;
   if (!on) {
@@ -110,7 +121,7 @@ void BM_RealisticIntegrator(benchmark::State& state) {
   const double kDuration = 10;
   Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_flight_realistic.yaml");
   sc.run.duration = kDuration;
-  if (state.range(0) != 0) sc.physics.integrator = BulletIntegrator::kDopri5;
+  sc.physics.integrator = state.range(0) != 0 ? BulletIntegrator::kDopri5 : BulletIntegrator::kRk4;
   TrialRunner runner;
   for (auto _ : state) benchmark::DoNotOptimize(runner.run(sc));
   state.SetItemsProcessed(state.iterations() * std::lround(kDuration / sc.physics.dt));
@@ -127,10 +138,11 @@ BENCHMARK(BM_RealisticIntegrator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
 // Args: {models on, sampled-data controller}.
 BENCHMARK(BM_Realism)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
-// Argument: simulated seconds per iteration (the trace variant amortises file creation).
+// Arguments: simulated seconds per iteration (the trace variant amortises file creation);
+// closed loop: 0 RK4 at 0.5 ms, 1 the default integrator (auto).
 BENCHMARK(BM_BareBulletStep)->Arg(10)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ClosedLoopStep)->Arg(10)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ClosedLoopStepWithTrace)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopStep)->Args({10, 0})->Args({10, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopStepWithTrace)->Args({10, 0})->Args({10, 1})->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   double wp_duration = 100.0;

@@ -280,8 +280,10 @@ std::vector<Field> build_table() {
         "over the coupled loop, with metrics and logs sampled from its dense output every physics.dt; in the "
         "sampled loop, over each physics step with the controller's command and the joint torques held; "
         "or ark4: the coupled loop's error-controlled step with the additive Runge-Kutta pair ARK4(3)6L[2]SA, the "
-        "arm's joint servo implicit (no stability bound from the joint loop)",
-        {"semi_implicit_euler", "rk4", "dopri5", "ark4"});
+        "arm's joint servo implicit (no stability bound from the joint loop); "
+        "or auto: ark4 for the continuous-time loop without sensors, rk4 otherwise, the cheapest within 1 % of "
+        "RK4 at physics.dt / 8 on the paper's scenarios (docs/SPEED.md)",
+        {"semi_implicit_euler", "rk4", "dopri5", "ark4", "auto"});
   b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s",
         "physics step (integrator dopri5 or ark4: the sample period of metrics, limits and logs)");
   b.add("physics.rtol", UAMC_MEMBER(physics.rtol), positive(), "1",

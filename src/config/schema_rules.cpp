@@ -91,8 +91,13 @@ std::optional<RuleViolation> exact_needs_nominal(const Scenario& s) {
 }
 
 std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
+  // The continuous-time (coupled) loop of sim/trial.cpp: controller.sampled false and one
+  // control step per physics step. Otherwise the sampled loop runs, with the controller and
+  // the sensors on the physics.dt grid and dopri5 stepping the plant over each held step.
+  // physics.integrator: auto picks only what these checks accept (resolved_integrator).
+  const bool coupled = continuous_time_loop(s);
   if (s.physics.integrator == BulletIntegrator::kArk4) {  // the coupled loop only, without sensors
-    if (s.controller.sampled || std::abs(s.controller.dt - s.physics.dt) > 1e-9 * s.physics.dt)
+    if (!coupled)
       return RuleViolation{"expected controller.sampled: false and controller.dt = physics.dt with physics.integrator: "
                            "ark4 (its implicit part is the joint servo of the continuous-time loop; controller.sampled = " +
                                std::string(s.controller.sampled ? "true" : "false") + ", controller.dt = " +
@@ -103,14 +108,7 @@ std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
                            "measures at every stage; the sensor delay, held noise and quantisation jump inside a step); "
                            "use dopri5 with controller.sampled: true, or rk4",
                            "physics.integrator"};
-  } else if (s.physics.integrator != BulletIntegrator::kDopri5) {
-    return std::nullopt;
-  }
-  // The continuous-time (coupled) loop of sim/trial.cpp: controller.sampled false and one
-  // control step per physics step. Otherwise the sampled loop runs, with the controller and
-  // the sensors on the physics.dt grid and dopri5 stepping the plant over each held step.
-  const bool coupled = !s.controller.sampled && std::abs(s.controller.dt - s.physics.dt) <= 1e-9 * s.physics.dt;
-  if (coupled && s.sensors.enabled)
+  } else if (s.physics.integrator == BulletIntegrator::kDopri5 && coupled && s.sensors.enabled) {
     return RuleViolation{"expected sensors.enabled: false with physics.integrator: dopri5 and the continuous-time loop "
                          "(controller.sampled: false): that loop measures at every stage, and its sensor delay is "
                          "interpolated between the states of whole physics steps, which lie inside the "
@@ -119,6 +117,9 @@ std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
                          "loop measures at each controller update, and dopri5 steps the plant between) or "
                          "physics.integrator: rk4",
                          "physics.integrator"};
+  }
+  const BulletIntegrator r = resolved_integrator(s);
+  if (r != BulletIntegrator::kDopri5 && r != BulletIntegrator::kArk4) return std::nullopt;
   if (!(s.physics.min_step <= s.physics.max_step))
     return RuleViolation{"expected physics.min_step <= physics.max_step (min_step = " + fmt(s.physics.min_step) +
                              " s, max_step = " + fmt(s.physics.max_step) + " s)",
@@ -253,7 +254,8 @@ std::vector<Rule> build_rules() {
        "(`controller.sampled` false and `controller.dt` = `physics.dt`; with sensors use "
        "`controller.sampled: true`), and `physics.min_step` <= `physics.max_step`. When it is `ark4`: "
        "`controller.sampled` false, `controller.dt` = `physics.dt`, `sensors.enabled` false, and "
-       "`physics.min_step` <= `physics.max_step`.",
+       "`physics.min_step` <= `physics.max_step`. When it is `auto` (the default): `physics.min_step` <= "
+       "`physics.max_step` where auto picks `ark4` (the continuous-time loop without sensors; `rk4` otherwise).",
        {"physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled",
         "physics.min_step", "physics.max_step"},
        dopri5_loop},

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -190,7 +191,12 @@ enum class PlantKind { kBullet, kNominal };
 // in the sampled loop over each physics step with the held inputs.
 // kArk4: the IMEX pair ARK4(3)6L[2]SA (common/ark43.h) over the coupled loop only, the arm's
 // joint servo implicit; physics.rtol/atol/max_step/min_step and the sample grid as for kDopri5.
-enum class BulletIntegrator { kSemiImplicitEuler, kRk4, kDopri5, kArk4 };
+// kAuto (the default): the cheapest setting within 1 % of RK4 at physics.dt / 8 on the paper's
+// scenarios (docs/SPEED.md, "The default"): kArk4 for the continuous-time loop without
+// sensors, kRk4 otherwise (ark4 refuses the sampled loop and sensors; dopri5 there costs
+// 1.5-1.7x RK4). resolved_integrator() below is the one place that decides.
+// Persisted by name; never reorder (the schema lists the names in this order).
+enum class BulletIntegrator { kSemiImplicitEuler, kRk4, kDopri5, kArk4, kAuto };
 
 /// Nominal model (4): one rigid body with constant a, J, d_f, d_τ (no arm dynamics).
 /// a = 1 / (vehicle mass + arm link masses), J = `inertia_B` (defaults to the vehicle's),
@@ -203,9 +209,9 @@ struct NominalModelParams {
 
 struct PhysicsParams {
   PlantKind plant = PlantKind::kBullet;
-  BulletIntegrator integrator = BulletIntegrator::kRk4;
-  double dt = 0.0005;  // physics step, s (chosen by the convergence study in the README)
-  // integrator = kDopri5 only: the error control (Hairer, Nørsett and Wanner, eq. II.4.11)
+  BulletIntegrator integrator = BulletIntegrator::kAuto;
+  double dt = 0.0005;  // physics step, s (kDopri5, kArk4: the sample period); README, "Choosing the physics step"
+  // integrator = kDopri5, kArk4 only: the error control (Hairer, Nørsett and Wanner, eq. II.4.11)
   // and the bounds of the step it chooses.
   double rtol = 1e-5;       // relative tolerance, 1 (README, "Choosing the physics step")
   double atol = 1e-5;       // absolute tolerance, in each state's own unit
@@ -383,6 +389,19 @@ struct Scenario {
   MetricsParams metrics;
   NoiseKey noise_key;
 };
+
+/// The continuous-time closed loop: the law evaluated at every stage of the plant's integrator
+/// (controller.sampled false and controller.dt = physics.dt, within the 1e-9 relative of the
+/// scenario rule that makes controller.dt a multiple of physics.dt).
+inline bool continuous_time_loop(const Scenario& s) {
+  return !s.controller.sampled && std::abs(s.controller.dt - s.physics.dt) <= 1e-9 * s.physics.dt;
+}
+
+/// physics.integrator with kAuto resolved (see BulletIntegrator): what a trial steps with.
+inline BulletIntegrator resolved_integrator(const Scenario& s) {
+  if (s.physics.integrator != BulletIntegrator::kAuto) return s.physics.integrator;
+  return continuous_time_loop(s) && !s.sensors.enabled ? BulletIntegrator::kArk4 : BulletIntegrator::kRk4;
+}
 
 /// Total mass of UAV and arm links (without payload).
 inline double total_mass(const VehicleParams& v) {

@@ -97,6 +97,10 @@ Coupled rk4_combine(const Coupled& y0, double c, const CoupledDeriv& k1, const C
   return r;
 }
 
+// auto picks for a closed loop (resolved_integrator, which the trial applies before reset);
+// the plant stepped on its own, without a controller, takes RK4.
+BulletIntegrator own_step(BulletIntegrator i) { return i == BulletIntegrator::kAuto ? BulletIntegrator::kRk4 : i; }
+
 // dopri5 is not a step of this class: its loop (sim/dopri5_loop.h) steps the flat state.
 void check_fixed_step(BulletIntegrator i) {
   if (i == BulletIntegrator::kDopri5 || i == BulletIntegrator::kArk4)
@@ -312,7 +316,7 @@ void BulletPlant::reset(const Scenario& s, const Vec2& alpha0, const Vec2& alpha
   d.payload = s.payload;
   d.arm = s.vehicle.arm.present;
   d.attached = false;  // a trial starts without the payload
-  d.integrator = s.physics.integrator;
+  d.integrator = own_step(s.physics.integrator);
   d.t = 0.0;
 
   const auto prepare = [&](std::unique_ptr<btMultiBody>& slot, bool arm, bool payload_link) {
@@ -408,7 +412,7 @@ bool BulletPlant::payload_attached() const { return impl_->attached; }
 
 void BulletPlant::set_gravity(double g) { impl_->g = g; }
 
-void BulletPlant::set_integrator(BulletIntegrator integrator) { impl_->integrator = integrator; }
+void BulletPlant::set_integrator(BulletIntegrator integrator) { impl_->integrator = own_step(integrator); }
 
 BulletIntegrator BulletPlant::integrator() const { return impl_->integrator; }
 

@@ -19,7 +19,9 @@
 // | J_v        | vehicle.inertia_B      | B     | kg m²  | UAV inertia (products allowed)    |
 //
 // Integrators (PhysicsParams::integrator):
-//  - kRk4 (default): classical RK4 (common/rk4.h) over Bullet's articulated-body accelerations. At each of the
+//  - kAuto (the default): what the trial's closed loop resolves it to (resolved_integrator in
+//    model/scenario.h); this class, stepped on its own, takes kRk4 for it.
+//  - kRk4: classical RK4 (common/rk4.h) over Bullet's articulated-body accelerations. At each of the
 //    four stages the stage state is written into the multibody, all forces are cleared and
 //    re-applied (thrust and body torques follow the stage attitude), and the ABA is evaluated
 //    with dt = 0, so Bullet never applies (or clamps) a velocity update itself. The base

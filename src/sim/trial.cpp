@@ -75,6 +75,11 @@ ControllerStates rk4_combine(const ControllerStates& y, double c, const Controll
 }  // namespace
 
 TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::atomic<bool>* cancel) {
+  if (sc.physics.integrator == BulletIntegrator::kAuto) {  // the trial steps with what auto picks
+    Scenario resolved = sc;
+    resolved.physics.integrator = resolved_integrator(sc);
+    return run(resolved, sink, cancel);
+  }
   std::unique_ptr<Plant>& slot = sc.physics.plant == PlantKind::kBullet ? bullet_ : nominal_;
   if (!slot) slot = make_plant(sc.physics.plant);
   Plant& plant = *slot;

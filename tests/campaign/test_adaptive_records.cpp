@@ -152,6 +152,7 @@ std::vector<Case> cases() {
   Scenario ns = shipped("nominal_figure8", 2);
   ns.controller.sampled = true;
   c.push_back({"nominal_sampled", ns, true});
+  for (Case& k : c) k.sc.physics.integrator = BulletIntegrator::kRk4;  // pinned under RK4, then the default
   return c;
 }
 

@@ -56,6 +56,7 @@ std::map<std::string, std::string> compute_records() {
     for (int i = 0; i < k.trials; ++i) {
       Scenario sc = factory.make(i);
       sc.run.duration = 3.0;
+      sc.physics.integrator = BulletIntegrator::kRk4;  // pinned under RK4, then the default
       if (k.sampled) {
         sc.controller.sampled = true;
         sc.controller.dt = sc.physics.dt;

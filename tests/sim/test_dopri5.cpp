@@ -366,6 +366,42 @@ TEST_CASE("ark4 is refused outside the continuous-time loop and with sensors", "
                     Contains("physics.min_step <= physics.max_step"));
 }
 
+TEST_CASE("auto is the default; it runs ark4's bits without sensors, rk4's in the sampled loop and with sensors",
+          "[sim][ark4][config]") {
+  const std::string path = std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml";
+  CHECK(Scenario{}.physics.integrator == BulletIntegrator::kAuto);
+  // auto never trips the integrator rules: each of its choices is valid where it makes it.
+  CHECK_NOTHROW(load_scenario_file(path, {"controller.sampled=true"}));
+  CHECK_NOTHROW(load_scenario_file(path, {"sensors.enabled=true"}));
+  CHECK_THROWS_WITH(load_scenario_file(path, {"physics.min_step=0.1"}), Contains("physics.min_step <= physics.max_step"));
+  CHECK_NOTHROW(load_scenario_file(path, {"physics.min_step=0.1", "sensors.enabled=true"}));  // rk4: unused
+
+  struct Case {
+    const char* what;
+    bool sampled, sensors;
+    BulletIntegrator picked;
+  };
+  TrialRunner runner;
+  for (const Case& k : {Case{"continuous-time loop", false, false, BulletIntegrator::kArk4},
+                        Case{"sampled loop", true, false, BulletIntegrator::kRk4},
+                        Case{"continuous-time loop with sensors", false, true, BulletIntegrator::kRk4}}) {
+    INFO(k.what);
+    Scenario sc = paper("fig5_figure8_moving_arm", 1.0);
+    sc.controller.sampled = k.sampled;
+    sc.sensors.enabled = k.sensors;
+    sc.sensors.delay = 0.005;  // a model that changes the flight when sensors are on
+    REQUIRE(sc.physics.integrator == BulletIntegrator::kAuto);
+    CHECK(resolved_integrator(sc) == k.picked);
+    const TrialResult a = runner.run(sc);
+    Scenario explicit_sc = sc;
+    explicit_sc.physics.integrator = k.picked;
+    const TrialResult b = runner.run(explicit_sc);
+    CHECK(a.outcome.code == Outcome::kSuccess);
+    CHECK(same_bits(a.metrics, b.metrics));
+    CHECK((a.stats.accepted > 0) == (k.picked == BulletIntegrator::kArk4));  // the error-controlled loop ran
+  }
+}
+
 namespace {
 
 /// The sampled loop (controller.sampled: true) on the grid (physics_dt, controller_dt).
