@@ -56,18 +56,18 @@ bool is_fraction(int i) {
 void print_work_precision_table(double duration, const std::string& filter) {
   const double kDefaultDt = 0.0005;
   const std::vector<Setting> settings = {
-      {"RK4 0.25 ms", BulletIntegrator::kRk4, 0.00025}, {"RK4 0.5 ms (default)", BulletIntegrator::kRk4, 0.0005},
+      {"RK4 0.25 ms", BulletIntegrator::kRk4, 0.00025}, {"RK4 0.5 ms", BulletIntegrator::kRk4, 0.0005},
       {"RK4 1 ms", BulletIntegrator::kRk4, 0.001},      {"RK4 1.25 ms", BulletIntegrator::kRk4, 0.00125},
       {"RK4 2 ms", BulletIntegrator::kRk4, 0.002},      {"semi-implicit Euler 0.5 ms", BulletIntegrator::kSemiImplicitEuler, 0.0005},
       {"semi-implicit Euler 0.125 ms", BulletIntegrator::kSemiImplicitEuler, 0.000125},
       {"dopri5 rtol 1e-4, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-4},
-      {"dopri5 rtol 1e-5 (its default), samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-5},
+      {"dopri5 rtol 1e-5, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-5},
       {"dopri5 rtol 1e-6, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-6},
       {"dopri5 rtol 1e-7, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-7},
       {"dopri5 rtol 1e-5, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-5},
       {"dopri5 rtol 1e-6, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-6},
       {"ark4 rtol 1e-4, samples 0.5 ms", BulletIntegrator::kArk4, 0.0005, 1e-4},
-      {"ark4 rtol 1e-5, samples 0.5 ms", BulletIntegrator::kArk4, 0.0005, 1e-5},
+      {"ark4 rtol 1e-5, samples 0.5 ms (the default, auto)", BulletIntegrator::kArk4, 0.0005, 1e-5},
       {"ark4 rtol 1e-6, samples 0.5 ms", BulletIntegrator::kArk4, 0.0005, 1e-6},
       {"ark4 rtol 1e-5, samples 0.0625 ms", BulletIntegrator::kArk4, 0.0000625, 1e-5},
   };
