@@ -143,11 +143,13 @@ TEST_CASE("an ark4 trial is reproducible bit for bit after another trial", "[sim
     CHECK(std::memcmp(sa.rows[i].data(), sb.rows[i].data(), sizeof(double) * sa.rows[i].size()) == 0);
 }
 
-TEST_CASE("dopri5 agrees with RK4 at dt/8 with the plant-side models on and on the nominal plant", "[sim][dopri5]") {
+TEST_CASE("dopri5 and ark4 agree with RK4 at dt/8 with the plant-side models on and on the nominal plant",
+          "[sim][dopri5][ark4]") {
   // Motor lag (the motor speeds are loop states under the error control), a rotor fault at
   // 1 s and a step force at 1.5 s (both breakpoints: jumps of the right-hand side), Dryden
   // turbulence with rotor drag (kinks on its 10 ms grid); and model (4), whose flat state
   // holds R. Samples on the reference's grid: the bound of the first test case, 0.1 %.
+  // physics.integrator: auto takes ark4 for all of these (no sensors, continuous-time loop).
   Scenario realism = paper("fig5_figure8_moving_arm", 2.0);
   realism.actuators.enabled = true;
   realism.actuators.loe.rotor = RotorId::k1;
@@ -163,13 +165,16 @@ TEST_CASE("dopri5 agrees with RK4 at dt/8 with the plant-side models on and on t
     INFO(base.name);
     TrialRunner runner;
     const TrialResult ref = runner.run(with_rk4(base, 0.0000625));
-    const TrialResult dp = runner.run(with_dopri5(base, 0.0000625));
     REQUIRE(ref.outcome.code == Outcome::kSuccess);
-    REQUIRE(dp.outcome.code == Outcome::kSuccess);
-    std::string which;
-    const double e = largest_metric_error(dp.metrics, ref.metrics, which);
-    INFO(100 * e << " % (" << which << ")");
-    CHECK(e < 1e-3);
+    for (const bool ark4 : {false, true}) {
+      INFO((ark4 ? "ark4" : "dopri5"));
+      const TrialResult r = runner.run(ark4 ? with_ark4(base, 0.0000625) : with_dopri5(base, 0.0000625));
+      REQUIRE(r.outcome.code == Outcome::kSuccess);
+      std::string which;
+      const double e = largest_metric_error(r.metrics, ref.metrics, which);
+      INFO(100 * e << " % (" << which << ")");
+      CHECK(e < 1e-3);
+    }
   }
 }
 
