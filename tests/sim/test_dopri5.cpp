@@ -112,6 +112,29 @@ TEST_CASE("dopri5 and ark4 metrics agree with RK4 at dt/8 on the paper's three s
   }
 }
 
+TEST_CASE("the default integrator is within 1 % of RK4 at dt/8 for every controller kind (Fig. 5, 2 s)",
+          "[sim][ark4][controllers]") {
+  // auto takes ark4 at rtol 1e-5 with 0.5 ms samples here. The baselines have kinks the
+  // adaptive law has not (saturated position errors, PX4's tilt and integrator limits), and
+  // the error control must step over them: the issue's acceptance bound, 1 %.
+  const ControllerKind kind = GENERATE(ControllerKind::kAdaptiveBackstepping, ControllerKind::kBackstepping,
+                                       ControllerKind::kGeometric, ControllerKind::kGeometricIntegral,
+                                       ControllerKind::kPx4Cascade);
+  Scenario sc = paper("fig5_figure8_moving_arm", 2.0);
+  sc.controller.kind = kind;
+  INFO("controller kind " << static_cast<int>(kind));
+  REQUIRE(resolved_integrator(sc) == BulletIntegrator::kArk4);
+  TrialRunner runner;
+  const TrialResult ref = runner.run(with_rk4(sc, 0.0000625));
+  const TrialResult r = runner.run(sc);
+  REQUIRE(ref.outcome.code == Outcome::kSuccess);
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  std::string which;
+  const double e = largest_metric_error(r.metrics, ref.metrics, which);
+  INFO(100 * e << " % (" << which << ")");
+  CHECK(e < 1e-2);
+}
+
 TEST_CASE("ark4 lifts the joint servo's step bound on Fig. 4", "[sim][dopri5][ark4]") {
   // With the arm held down, the joint servo's real mode near −1378 1/s (docs/SPEED.md, "Why Fig. 4
   // is slower") holds dopri5 at about 2.4 ms on average, 3.5 ms at most; ark4 takes that
