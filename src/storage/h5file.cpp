@@ -368,7 +368,13 @@ void H5File::write_string(const std::string& dataset_path, const std::string& te
   Hid type = vl_utf8_string_type(path_);
   Hid dset = create_dataset(id_, p, type.get(), type.get(), DatasetLayout{}, meta, path_);
   const char* ptr = text.c_str();
-  check(H5Dwrite(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &ptr), "cannot write string", path_, p);
+  // A variable-length string is written through HDF5's type conversion, whose buffer is
+  // 1 MiB by default, allocated zeroed at every write: 256 page faults for one pointer. One
+  // element needs sizeof(hvl_t) bytes; 4 KiB is ample. (Half the fixed cost of a trace file
+  // was these buffers: docs/SPEED.md, "The trace's fixed cost".)
+  Hid dxpl = checked(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "cannot create a property list", path_, p);
+  check(H5Pset_buffer(dxpl.get(), 4096, nullptr, nullptr), "cannot set the conversion buffer", path_, p);
+  check(H5Dwrite(dset.get(), type.get(), H5S_ALL, H5S_ALL, dxpl.get(), &ptr), "cannot write string", path_, p);
   set_attr(p, "crc32", static_cast<std::int64_t>(crc32(text.data(), text.size())));
 }
 
