@@ -3,8 +3,9 @@
 # "The authors' own robustness study": ±30 % masses, ±40 % inertia, ±15 % link lengths,
 # d_f, d_τ ~ U[-0.5, 0.5] per component; the dispersions of fig5_moving_arm_authors.yaml),
 # shortened to 30 s (three laps of the figure-8) with the RMS errors over the last 15 s
-# (SCENARIOS.md: "RMSE ... over the last 15 s") and a 1 ms step, so that one candidate on 32
-# trials costs some 8-12 s on 2 cores. The tuning overrides the trial count and the seed; the
+# (SCENARIOS.md: "RMSE ... over the last 15 s") and physics.dt = 1 ms (under the default
+# integrator auto: ark4, metrics sampled every 1 ms), so that one candidate on 32 trials
+# costs some 1.5-3 s on 2 cores (README, "Tuning gains"). The tuning overrides the trial count and the seed; the
 # held-out trials use another seed and more trials.
 name: tune_fig5_eval
 scenario: scenarios/fig5_figure8_moving_arm.yaml

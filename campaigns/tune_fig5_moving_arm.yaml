@@ -5,8 +5,8 @@
 # with the tilt, thrust-saturation and failure constraints passed to NLopt. The start (Table
 # 3) and the best gains are then compared on 200 held-out trials of another seed, flown at full
 # fidelity: the original campaign fig5_moving_arm_authors.yaml (100 s, metrics over [20, 100] s,
-# the scenario's 0.5 ms step), not the 30-s, 1-ms evaluation campaign.
-#   uamc tune campaigns/tune_fig5_moving_arm.yaml -o tune_fig5.h5      (~20-30 min on 2 cores)
+# the scenario's 0.5 ms sample period), not the 30-s, 1-ms evaluation campaign.
+#   uamc tune campaigns/tune_fig5_moving_arm.yaml -o tune_fig5.h5      (~6 min on 2 cores)
 name: tune_fig5_moving_arm
 campaign: tune_fig5_eval.yaml
 trials: 32
