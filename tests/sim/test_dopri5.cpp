@@ -76,6 +76,17 @@ bool same_bits(const TrialMetrics& a, const TrialMetrics& b) {
   return std::memcmp(a.values.data(), b.values.data(), sizeof(double) * kNumMetrics) == 0;
 }
 
+/// largest_metric_error of `r` against `ref`, both required to succeed; the error and its
+/// metric, labelled `what`, are reported with the assertions that follow.
+double agreement(const TrialResult& r, const TrialResult& ref, const char* what = "") {
+  REQUIRE(ref.outcome.code == Outcome::kSuccess);
+  REQUIRE(r.outcome.code == Outcome::kSuccess);
+  std::string which;
+  const double e = largest_metric_error(r.metrics, ref.metrics, which);
+  UNSCOPED_INFO(what << 100 * e << " % (" << which << ")");
+  return e;
+}
+
 }  // namespace
 
 TEST_CASE("dopri5 and ark4 metrics agree with RK4 at dt/8 on the paper's three scenarios (2 s)",
@@ -97,15 +108,8 @@ TEST_CASE("dopri5 and ark4 metrics agree with RK4 at dt/8 on the paper's three s
       INFO((ark4 ? "ark4" : "dopri5"));
       const TrialResult fine = runner.run(ark4 ? with_ark4(base, 0.0000625) : with_dopri5(base, 0.0000625));
       const TrialResult coarse = runner.run(ark4 ? with_ark4(base, 0.0005, 1e-5) : with_dopri5(base, 0.0005));
-      REQUIRE(fine.outcome.code == Outcome::kSuccess);
-      REQUIRE(coarse.outcome.code == Outcome::kSuccess);
-      std::string which;
-      const double e_fine = largest_metric_error(fine.metrics, ref.metrics, which);
-      INFO("same grid: " << 100 * e_fine << " % (" << which << ")");
-      CHECK(e_fine < 1e-3);
-      const double e_coarse = largest_metric_error(coarse.metrics, ref.metrics, which);
-      INFO("0.5 ms grid: " << 100 * e_coarse << " % (" << which << ")");
-      CHECK(e_coarse < 1e-2);
+      CHECK(agreement(fine, ref, "same grid: ") < 1e-3);
+      CHECK(agreement(coarse, ref, "0.5 ms grid: ") < 1e-2);
       // The point of dopri5: far fewer evaluations than RK4's 4 per 0.5 ms step.
       if (!ark4) CHECK(coarse.stats.evaluations < 4 * std::lround(base.run.duration / 0.0005));
     }
@@ -126,13 +130,7 @@ TEST_CASE("the default integrator is within 1 % of RK4 at dt/8 for every control
   REQUIRE(resolved_integrator(sc) == BulletIntegrator::kArk4);
   TrialRunner runner;
   const TrialResult ref = runner.run(with_rk4(sc, 0.0000625));
-  const TrialResult r = runner.run(sc);
-  REQUIRE(ref.outcome.code == Outcome::kSuccess);
-  REQUIRE(r.outcome.code == Outcome::kSuccess);
-  std::string which;
-  const double e = largest_metric_error(r.metrics, ref.metrics, which);
-  INFO(100 * e << " % (" << which << ")");
-  CHECK(e < 1e-2);
+  CHECK(agreement(runner.run(sc), ref) < 1e-2);
 }
 
 TEST_CASE("ark4 lifts the joint servo's step bound on Fig. 4", "[sim][dopri5][ark4]") {
@@ -191,12 +189,7 @@ TEST_CASE("dopri5 and ark4 agree with RK4 at dt/8 with the plant-side models on 
     REQUIRE(ref.outcome.code == Outcome::kSuccess);
     for (const bool ark4 : {false, true}) {
       INFO((ark4 ? "ark4" : "dopri5"));
-      const TrialResult r = runner.run(ark4 ? with_ark4(base, 0.0000625) : with_dopri5(base, 0.0000625));
-      REQUIRE(r.outcome.code == Outcome::kSuccess);
-      std::string which;
-      const double e = largest_metric_error(r.metrics, ref.metrics, which);
-      INFO(100 * e << " % (" << which << ")");
-      CHECK(e < 1e-3);
+      CHECK(agreement(runner.run(ark4 ? with_ark4(base, 0.0000625) : with_dopri5(base, 0.0000625)), ref) < 1e-3);
     }
   }
 }
@@ -470,12 +463,7 @@ TEST_CASE("sampled dopri5 agrees with the RK4 sampled loop on Fig. 5 (2 s)", "[s
       TrialRunner runner;
       const TrialResult ref = runner.run(sampled(base, BulletIntegrator::kRk4, physics_dt, 0.0005));
       const TrialResult dp = runner.run(sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005));
-      REQUIRE(ref.outcome.code == Outcome::kSuccess);
-      REQUIRE(dp.outcome.code == Outcome::kSuccess);
-      std::string which;
-      const double e = largest_metric_error(dp.metrics, ref.metrics, which);
-      INFO(100 * e << " % (" << which << ")");
-      CHECK(e < 1e-3);
+      CHECK(agreement(dp, ref) < 1e-3);
       // Every physics step ends a step (the held inputs change there).
       CHECK(dp.stats.accepted >= std::lround(base.run.duration / physics_dt));
     }
@@ -494,16 +482,8 @@ TEST_CASE("sampled dopri5 with sensors agrees with the RK4 sampled loop (2 s)", 
     Scenario exact = sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005);
     exact.sensors.enabled = false;
     const TrialResult blind = runner.run(exact);
-    REQUIRE(ref.outcome.code == Outcome::kSuccess);
-    REQUIRE(dp.outcome.code == Outcome::kSuccess);
-    REQUIRE(blind.outcome.code == Outcome::kSuccess);
-    std::string which;
-    const double e = largest_metric_error(dp.metrics, ref.metrics, which);
-    INFO(100 * e << " % (" << which << ")");
-    CHECK(e < 1e-3);
-    const double effect = largest_metric_error(blind.metrics, ref.metrics, which);
-    INFO("sensors off: " << 100 * effect << " % (" << which << ")");
-    CHECK(effect > 1e-2);
+    CHECK(agreement(dp, ref) < 1e-3);
+    CHECK(agreement(blind, ref, "sensors off: ") > 1e-2);
   }
 }
 
