@@ -4,8 +4,11 @@
 #include "campaign/campaign.h"
 
 #include <span>
+#include <sstream>
 
 #include "config/scenario_yaml.h"
+#include "config/schema.h"
+#include "control/controller.h"
 
 namespace uamc {
 
@@ -39,6 +42,28 @@ std::string Campaign::trials_group(std::int64_t k) const {
 
 std::string Campaign::timeseries_group(std::int64_t k) const {
   return controllers.empty() ? "/timeseries" : "/controllers/" + controllers[static_cast<std::size_t>(k)].name + "/timeseries";
+}
+
+std::vector<std::string> unread_dispersions(const Campaign& c) {
+  std::vector<std::string> out;
+  for (const Dispersion& d : c.dispersions)
+    if (d.path == "controller.kind") return out;  // each trial's law is drawn: nothing to say
+  const schema::Field* kind = schema::find_field("controller.kind");
+  const auto check = [&](const Scenario& s, const std::string& who) {
+    for (const Dispersion& d : c.dispersions) {
+      if (law_reads(s.controller.kind, d.path)) continue;
+      // A stream, not a chain of std::string +: g++ 12 reports a false -Wrestrict on those.
+      std::ostringstream w;
+      w << (d.where.file.empty() ? "<input>" : d.where.file);
+      if (d.where.line > 0) w << ':' << d.where.line << ':' << d.where.column;
+      w << ": warning: " << d.key << " varies " << d.path << ", which " << who << " (controller.kind "
+        << kind->enum_names[static_cast<std::size_t>(s.controller.kind)] << ") does not read: its trials vary it for nothing";
+      out.push_back(w.str());
+    }
+  };
+  if (c.controllers.empty()) check(c.base, "the campaign's controller");
+  for (const ControllerEntry& e : c.controllers) check(e.base, "controller " + e.name);
+  return out;
 }
 
 Campaign select_controller(const Campaign& c, std::int64_t k) {

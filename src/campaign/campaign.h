@@ -138,6 +138,13 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
 /// The resolved campaign (every default spelled out) as YAML text.
 std::string emit_campaign_resolved(const Campaign& c);
 
+/// One warning per dispersion that a controller of the campaign does not read
+/// (control/controller.h, law_reads), e.g. "c.yaml:12:5: warning: dispersions[2] varies
+/// controller.k1, which controller geo (controller.kind geometric) does not read: its trials
+/// vary it for nothing". Empty when every controller reads every dispersed key, or when the
+/// campaign disperses controller.kind itself. `uamc run` prints them before it starts.
+std::vector<std::string> unread_dispersions(const Campaign& c);
+
 /// The single-controller campaign that flies controller k's trials: its overrides folded
 /// into the base scenario. Its trials are the same draws as the paired campaign's.
 Campaign select_controller(const Campaign& c, std::int64_t k);

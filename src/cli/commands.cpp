@@ -156,7 +156,10 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     }
     cluster.agree_or_throw(err);
     const Campaign& camp = *loaded;
-    if (cluster.is_root()) warn_assumptions(camp.base, o->campaign + " (base scenario)");
+    if (cluster.is_root()) {
+      warn_assumptions(camp.base, o->campaign + " (base scenario)");
+      for (const std::string& w : unread_dispersions(camp)) std::cerr << w << '\n';
+    }
     RunOptions opt;
     opt.output = o->out;
     opt.overwrite = o->overwrite;

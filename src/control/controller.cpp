@@ -32,4 +32,41 @@ std::unique_ptr<Controller> make_controller(const ControllerParams& params) {
   throw std::invalid_argument("make_controller: unknown ControllerKind");
 }
 
+namespace {
+
+// controller.* keys (without the prefix and any [i]) that only the adaptive law and its
+// non-adaptive setting read, and of those the adaptation gains that `backstepping` zeroes.
+constexpr std::string_view kAdaptiveKeys[] = {"k1", "k2", "k3", "k4", "k_psi", "k_df", "lambda", "k_dtau", "gamma",
+                                              "filter_tau", "omega_d_dot", "a_min", "a_max", "projection_layer",
+                                              "project_a_hat", "u0", "d_f_hat0", "d_tau_hat0"};
+constexpr std::string_view kAdaptationGains[] = {"k_df", "lambda", "k_dtau", "gamma"};
+// controller.geometric.* keys of the integral terms (Goodarzi, Lee and Lee 2013).
+constexpr std::string_view kIntegralKeys[] = {"k_i", "c1", "sigma", "k_ri", "c2"};
+// The guards of eqs. (13) and (14), which the adaptive law and the geometric laws check.
+constexpr std::string_view kGuardKeys[] = {"min_cos_tilt", "min_thrust_term"};
+
+template <std::size_t N>
+bool among(std::string_view key, const std::string_view (&keys)[N]) {
+  for (std::string_view k : keys)
+    if (k == key) return true;
+  return false;
+}
+
+}  // namespace
+
+bool law_reads(ControllerKind kind, std::string_view path) {
+  constexpr std::string_view kPrefix = "controller.";
+  if (path.substr(0, kPrefix.size()) != kPrefix) return true;  // joints.* and the rest
+  std::string_view key = path.substr(kPrefix.size());
+  key = key.substr(0, key.find('['));
+  const bool adaptive = kind == ControllerKind::kAdaptiveBackstepping || kind == ControllerKind::kBackstepping;
+  const bool geometric = kind == ControllerKind::kGeometric || kind == ControllerKind::kGeometricIntegral;
+  if (key.substr(0, 10) == "geometric.")
+    return geometric && (kind == ControllerKind::kGeometricIntegral || !among(key.substr(10), kIntegralKeys));
+  if (key.substr(0, 4) == "px4.") return kind == ControllerKind::kPx4Cascade;
+  if (among(key, kAdaptiveKeys)) return adaptive && !(kind == ControllerKind::kBackstepping && among(key, kAdaptationGains));
+  if (among(key, kGuardKeys)) return adaptive || geometric;
+  return true;
+}
+
 }  // namespace uamc

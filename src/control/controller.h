@@ -14,6 +14,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/signal.h"
@@ -89,5 +90,16 @@ class Controller {
 
 /// The controller the scenario names.
 std::unique_ptr<Controller> make_controller(const ControllerParams& params);
+
+/// Whether the law of `kind` reads the scenario key `path`: a `controller.*` or `joints.*`
+/// path, a component as `path[i]`. False only for a key the law never reads: another law's
+/// gains (`controller.geometric.*`, `controller.px4.*`, the adaptive law's k1 ... gamma and
+/// its estimator settings), the integral gains for plain `geometric`, and λ, k_df, k_dτ and Γ
+/// for `backstepping` (make_controller zeroes them). True for every other path: the keys
+/// every law shares (kind, sampled, dt, the model a_hat0 and j_v_hat0), joints.* (the arm's
+/// loop) and anything outside controller.*. A campaign warns when it disperses a key one of
+/// its controllers does not read (campaign.h, unread_dispersions); tests/control/
+/// test_law_reads.cpp checks that no key declared unread changes a law's state or output.
+bool law_reads(ControllerKind kind, std::string_view path);
 
 }  // namespace uamc

@@ -5,6 +5,7 @@
 // per controller.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -278,4 +279,40 @@ TEST_CASE("bad controllers entries are located and explained", "[campaign][contr
   CHECK(msg.find("dispersed by dispersions[4]") != std::string::npos);
   CHECK(msg.find("controllers[4].set.controller.k4") != std::string::npos);
   CHECK(msg.find("did you mean 'set'?") != std::string::npos);
+}
+
+/// The fixture campaign's text with more dispersion entries (YAML lines) after its five.
+std::string with_dispersions(std::string text, const std::string& lines) {
+  text.insert(text.find("timeseries:"), lines);
+  return text;
+}
+
+TEST_CASE("a campaign warns about each dispersion one of its controllers does not read", "[campaign][controllers][input]") {
+  CHECK(unread_dispersions(paired(4, kTwo)).empty());  // mass, inertia, force, a_hat0: every law reads them
+  const std::string text = with_dispersions(campaign_text(4),
+                                            "  - {path: controller.k1, distribution: uniform, lo: 0.3, hi: 0.5}\n"
+                                            "  - {path: controller.geometric.k_x, distribution: uniform, lo: 15, hi: 25}\n") +
+                           "controllers:\n"
+                           "  - {name: adaptive}\n"
+                           "  - {name: geo, set: {controller.kind: geometric}}\n"
+                           "  - {name: px4, set: {controller.kind: px4_cascade}}\n";
+  const std::vector<std::string> w = unread_dispersions(load_campaign_from_text(text, "paired.yaml", kScenario, "s.yaml"));
+  INFO(join(w, "\n"));
+  REQUIRE(w.size() == 4);
+  const auto count = [&](const std::string& s) {
+    return std::count_if(w.begin(), w.end(), [&](const std::string& x) { return x.find(s) != std::string::npos; });
+  };
+  // Each names the campaign file, line and column of its dispersion entry.
+  CHECK(count("paired.yaml:12:5: warning: dispersions[5] varies controller.k1, which controller geo "
+              "(controller.kind geometric) does not read: its trials vary it for nothing") == 1);
+  CHECK(count("controller.k1, which controller geo ") == 1);
+  CHECK(count("controller.k1, which controller px4 ") == 1);
+  CHECK(count("controller.geometric.k_x, which controller adaptive ") == 1);
+  CHECK(count("controller.geometric.k_x, which controller px4 ") == 1);
+  // A single-controller campaign: its base scenario's law.
+  const std::string one = with_dispersions(campaign_text(4), "  - {path: controller.k4, distribution: uniform, lo: 5, hi: 9}\n") +
+                          "set: {controller.kind: geometric_integral}\n";
+  const std::vector<std::string> w1 = unread_dispersions(load_campaign_from_text(one, "single.yaml", kScenario, "s.yaml"));
+  REQUIRE(w1.size() == 1);
+  CHECK_THAT(w1[0], Catch::Matchers::Contains("controller.k4, which the campaign's controller (controller.kind geometric_integral)"));
 }
