@@ -355,8 +355,9 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
     }
     cluster.agree_or_throw(err);
     const tune::TuneSpec& spec = *loaded;
+    install_interrupt_handlers();
     if (!cluster.is_root()) {
-      tune::serve_tune(cluster, spec, o->threads);
+      tune::serve_tune(cluster, spec, o->threads, &interrupt_flag());
       return 0;
     }
     struct End {  // releases the serving ranks however rank 0 leaves
@@ -378,6 +379,7 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
     opt.threads = o->threads;
     opt.progress = !o->quiet;
     opt.executor = cluster.executor();  // over every rank under mpirun; empty: run_trials here
+    opt.cancel = &interrupt_flag();
     const tune::TuneSummary s = tune::run_tune(spec, opt);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted after " << s.evaluations.size() << " evaluations; they are in " << s.final_path

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <limits>
 
-#include "campaign/interrupt.h"
 #include "campaign/runner.h"
 #include "sim/outcome.h"
 #include "storage/trial_table.h"
@@ -62,8 +61,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
     batch.clear();
     last = Clock::now();
   };
-  std::atomic<bool>& stop = interrupt_flag();
-  if (!todo.empty() && !stop.load()) {
+  if (!todo.empty() && !(opt.cancel && opt.cancel->load())) {
     if (opt.progress) std::fprintf(stderr, "tune: held-out %s gains: %zu trials to run\n", label.c_str(), todo.size());
     auto last_print = Clock::now();
     execute(  // over every MPI rank under mpirun (mpi_tune.h: the payload), else run_trials
@@ -84,7 +82,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
             last_print = Clock::now();
           }
         },
-        &stop, {[&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains)});
+        opt.cancel, {[&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains)});
     flush();
   }
   if (t.n_done() != c.n_trials) return std::nullopt;

@@ -5,6 +5,7 @@
 // the tuning, the candidate's gains, bit-exact) and run the trials rank 0 hands them. In the non-MPI build this is the single-process path.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -42,8 +43,7 @@ inline std::string trial_job(const TuneSpec& spec, const Campaign& c, const std:
 }
 
 /// Ranks other than 0: runs the tuning's trial jobs until rank 0 calls Cluster::end().
-inline void serve_tune(Cluster& cluster, const TuneSpec& spec, int threads) {
-  install_interrupt_handlers();
+inline void serve_tune(Cluster& cluster, const TuneSpec& spec, int threads, const std::atomic<bool>* cancel) {
   std::vector<double> gains;
   cluster.serve(
       [&spec, &gains](const std::string& payload) {
@@ -53,7 +53,7 @@ inline void serve_tune(Cluster& cluster, const TuneSpec& spec, int threads) {
         if (!c || gains.size() != spec.free.size()) throw std::runtime_error("unknown tuning job");
         return DistributedJob{c, [&spec, g = gains](Scenario& s) { apply_gains(spec.free, g, s); }};
       },
-      threads, &interrupt_flag());
+      threads, cancel);
 }
 
 }  // namespace uamc::tune

@@ -122,7 +122,7 @@ void run_grid(storage::H5File& f, const TuneSpec& spec, const TuneOptions& opt, 
     const auto got = static_cast<std::int64_t>(have[c].size());
     if (got >= n) return true;
     const auto t0 = Clock::now();
-    auto more = run_set(spec.campaign, spec, spec.gains_of(cands[c]), threads, opt.executor, got, n - got);
+    auto more = run_set(spec.campaign, spec, spec.gains_of(cands[c]), threads, opt.executor, opt.cancel, got, n - got);
     if (!more) return false;
     append_trials(have[c], *more);
     wall[c] += seconds_since(t0);

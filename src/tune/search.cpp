@@ -6,7 +6,6 @@
 #include <map>
 #include <numeric>
 
-#include "campaign/interrupt.h"
 #include "campaign/runner.h"
 #include "campaign/sampling.h"
 #include "sim/outcome.h"
@@ -16,7 +15,8 @@
 namespace uamc::tune::detail {
 
 std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads,
-                                const TrialExecutor& executor, std::int64_t first, std::int64_t count) {
+                                const TrialExecutor& executor, const std::atomic<bool>* cancel, std::int64_t first,
+                                std::int64_t count) {
   if (count < 0) count = c.n_trials - first;
   const auto n = static_cast<std::size_t>(count);
   TrialSet ts;
@@ -25,8 +25,7 @@ std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const s
   std::vector<std::int64_t> idx(n);
   std::iota(idx.begin(), idx.end(), first);
   std::size_t got = 0;
-  std::atomic<bool>& stop = interrupt_flag();
-  if (stop.load()) return std::nullopt;
+  if (cancel && cancel->load()) return std::nullopt;
   if (n == 0) return ts;
   require_valid_gains(spec.free, gains, c.base, c.base_origins, spec.file);
   execute(  // over every MPI rank under mpirun (mpi_tune.h: the payload), else run_trials
@@ -37,7 +36,7 @@ std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const s
         ts.metrics[k] = r.result.metrics.values;
         ++got;
       },
-      &stop, {[&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains)});
+      cancel, {[&](Scenario& s) { apply_gains(spec.free, gains, s); }, trial_job(spec, c, gains)});
   if (got != n) return std::nullopt;
   return ts;
 }
@@ -177,7 +176,7 @@ const Evaluation* Search::evaluate(const std::vector<double>& x) {
     e.x = x;
     e.gains = spec_.gains_of(x);
     const auto t0 = Clock::now();
-    auto ts = run_set(spec_.campaign, spec_, e.gains, threads_, opt_.executor);
+    auto ts = run_set(spec_.campaign, spec_, e.gains, threads_, opt_.executor, opt_.cancel);
     if (!ts) {
       sum_.interrupted = true;
       stop_all_ = true;

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <limits>
 
-#include "campaign/interrupt.h"
 #include "campaign/output_file.h"
 #include "campaign/result_file.h"
 #include "config/scenario_yaml.h"
@@ -60,7 +59,6 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   storage::AppendTable table = storage::AppendTable::open(f, "/evaluations", detail::eval_columns(spec));
   std::vector<Evaluation> stored = detail::read_evals(spec, table);
 
-  install_interrupt_handlers();
   if (spec.algorithm.name == Algorithm::kGrid) detail::run_grid(f, spec, opt, table, stored, sum);
   else detail::run_search(spec, opt, table, std::move(stored), sum);
   f.set_attr("/", "n_evaluations", static_cast<std::int64_t>(sum.evaluations.size()));

@@ -9,6 +9,7 @@
 // held-out trials and compared pairwise. File layout `uamc-tune`: docs/FORMAT.md.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -29,8 +30,12 @@ struct TuneOptions {
   int threads = 0;        // 0 = OpenMP default
   bool progress = true;   // progress lines on stderr
   /// Called after each evaluation is stored or reused (its sequence number). Tests use it to
-  /// interrupt (set interrupt_flag()).
+  /// interrupt (they set *cancel).
   std::function<void(std::int64_t)> on_evaluation;
+  /// Set (e.g. by SIGINT): the trials in flight are abandoned, the evaluations so far stay
+  /// stored, and the summary says `interrupted` (the file resumes). The CLI passes
+  /// interrupt_flag() after installing its handlers; nullptr: never.
+  const std::atomic<bool>* cancel = nullptr;
   /// How each candidate's trials, and the held-out trials, are run (empty: run_trials in this
   /// process). Under mpirun the CLI passes Cluster::executor (campaign/mpi_runner.h), which
   /// distributes them over every rank with the payload of tune/mpi_tune.h.

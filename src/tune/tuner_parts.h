@@ -37,9 +37,10 @@ void create_layout(storage::H5File& f, const TuneSpec& spec, const std::string& 
 // ---- search.cpp
 /// Runs trials first .. first + count - 1 of `c` with the gains (count < 0: up to the last
 /// trial) through `executor` (every MPI rank under mpirun, else run_trials); nullopt when
-/// interrupted.
+/// `cancel` (TuneOptions::cancel; may be null) is set before or while they run.
 std::optional<TrialSet> run_set(const Campaign& c, const TuneSpec& spec, const std::vector<double>& gains, int threads,
-                                const TrialExecutor& executor, std::int64_t first = 0, std::int64_t count = -1);
+                                const TrialExecutor& executor, const std::atomic<bool>* cancel, std::int64_t first = 0,
+                                std::int64_t count = -1);
 /// Better-than for the best evaluation: feasible first, then lower violation, then lower
 /// objective (false on ties, so the earlier one stays best).
 bool better(const Evaluation& a, const Evaluation& b);

@@ -214,6 +214,19 @@ for sig in INT TERM; do
   [ -e "$T/sig$sig.h5.part" ] && echo "ok: SIG$sig left the .part" || { echo "FAIL: no .part after SIG$sig"; fail=1; }
 done
 
+# SIGINT during a tuning: the same, the evaluations so far in the .part (the tuner stops on
+# the flag the command line passes it, TuneOptions::cancel).
+"$UAMC" tune "$SRC/campaigns/tune_fig5_moving_arm.yaml" -o "$T/tsig.h5" --threads 1 > /dev/null 2> "$T/err.txt" &
+pid=$!
+for _ in $(seq 1 200); do [ -e "$T/tsig.h5.part" ] && break; sleep 0.05; done
+sleep 1
+kill -INT $pid
+wait $pid
+code=$?
+[ "$code" = 130 ] && echo "ok: SIGINT ends a tuning with 130" || { echo "FAIL: SIGINT: tune exited $code"; cat "$T/err.txt"; fail=1; }
+has "Resume with"
+[ -e "$T/tsig.h5.part" ] && echo "ok: the tuning left its .part" || { echo "FAIL: no .part after SIGINT of a tuning"; fail=1; }
+
 expect 0 "--resume of a complete file" -- "$UAMC" run "$SRC/campaigns/ci_smoke.yaml" -o "$T/ci.h5" --trials 4 -q --resume
 grep -q "nothing to do" "$T/out.txt" && echo "ok: nothing to do" || { echo "FAIL: resume of a complete file"; cat "$T/out.txt"; fail=1; }
 

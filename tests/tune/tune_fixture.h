@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign/interrupt.h"
 #include "tune/tuner.h"
 
 namespace uamc::tune::testing {
@@ -81,6 +82,7 @@ inline TuneSummary tune_to(const TuneSpec& spec, const std::string& out, bool re
   o.threads = threads;
   o.progress = false;
   o.on_evaluation = std::move(hook);
+  o.cancel = &interrupt_flag();  // the tests interrupt through the process flag, as the CLI does
   return run_tune(spec, o);
 }
 
