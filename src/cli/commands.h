@@ -18,6 +18,10 @@ using Actions = std::map<CLI::App*, std::function<int()>>;
 Actions register_commands(CLI::App& app, Cluster& cluster);
 /// `uamc report` (cmd_report.cpp).
 void add_report(CLI::App& app, Actions& actions);
+/// `uamc tune`, `uamc worst`, `uamc rare` (cmd_tune.cpp); `tune` distributes over `cluster`.
+void add_tune(CLI::App& app, Actions& actions, Cluster& cluster);
+void add_worst(CLI::App& app, Actions& actions);
+void add_rare(CLI::App& app, Actions& actions);
 /// Runs the subcommand that was parsed; returns the exit code.
 int run_selected(const Actions& actions);
 
