@@ -23,10 +23,8 @@
 
 namespace uamc {
 
-using schema::Constraint;
 using schema::EnumRef;
 using schema::Field;
-using schema::FieldRef;
 using schema::FieldType;
 
 namespace {
