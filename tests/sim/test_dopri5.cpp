@@ -1,7 +1,7 @@
-// The error-controlled loop (physics.integrator: dopri5, sim/dopri5_loop.h): it agrees with
-// the fixed-step reference, its records are reproducible bit for bit, its samples lie on the
-// physics.dt grid whatever its steps, and a step it cannot take is a recorded outcome; in the
-// sampled loop ([sampled]) it is the RK4 sampled loop's model, sensors included.
+// The error-controlled loop (physics.integrator: dopri5 and ark4, sim/dopri5_loop.h): it
+// agrees with the fixed-step reference, its records are reproducible bit for bit, its samples
+// lie on the physics.dt grid whatever its steps, a step it cannot take is a recorded outcome,
+// and auto picks it where it runs. The sampled loop under dopri5: test_dopri5_sampled.cpp.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include "capture_sink.h"
 #include "config/scenario_yaml.h"
+#include "integrator_fixture.h"
 #include "plant/bullet_plant.h"
 #include "sim/dopri5_loop.h"
 #include "sim/trial.h"
@@ -18,76 +19,6 @@ using namespace uamc;
 using namespace uamc::testing;
 using Catch::Matchers::Contains;
 
-namespace {
-
-Scenario paper(const char* name, double duration) {
-  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/" + name + ".yaml");
-  sc.run.duration = duration;
-  return sc;
-}
-
-/// Pick and place with the grasp moved into the first 2 s (the payload event inside the
-/// start-up transient, where the steps are small and changing).
-Scenario early_grasp() {
-  Scenario sc = paper("fig6_pick_and_place", 2.0);
-  sc.reference.get<PickPlaceParams>().t_dip1 = 0.5;
-  sc.reference.get<PickPlaceParams>().t_grasp = 1.0;
-  return sc;
-}
-
-Scenario with_dopri5(Scenario sc, double sample_dt, double rtol = 1e-6) {
-  sc.physics.integrator = BulletIntegrator::kDopri5;
-  sc.physics.dt = sc.controller.dt = sample_dt;
-  sc.physics.rtol = sc.physics.atol = rtol;
-  return sc;
-}
-
-Scenario with_ark4(Scenario sc, double sample_dt, double rtol = 1e-6) {
-  sc = with_dopri5(sc, sample_dt, rtol);
-  sc.physics.integrator = BulletIntegrator::kArk4;
-  return sc;
-}
-
-Scenario with_rk4(Scenario sc, double dt) {
-  sc.physics.integrator = BulletIntegrator::kRk4;
-  sc.physics.dt = sc.controller.dt = dt;
-  return sc;
-}
-
-/// The work-precision table's error (bench/work_precision.cpp): the largest relative
-/// difference over the metrics, the time fractions by absolute difference. So are metrics at
-/// rounding level in both runs (below 1e-9), which are zero in exact arithmetic: with the
-/// actuators on and no rotor saturated in thrust, rms_alloc_err_thrust is about 6e-15 N.
-double largest_metric_error(const TrialMetrics& a, const TrialMetrics& ref, std::string& which) {
-  double worst = 0;
-  for (int i = 0; i < kNumMetrics; ++i) {
-    const std::string n = kMetricDefs[i].name;
-    if (n == "sim_time") continue;
-    const bool fraction = n == "thrust_limit_fraction" || n == "a_hat_bound_fraction" ||
-                          n.find("saturation_fraction") != std::string::npos ||
-                          std::max(std::abs(a[i]), std::abs(ref[i])) < 1e-9;
-    const double e = fraction ? std::abs(a[i] - ref[i]) : std::abs(a[i] - ref[i]) / std::max(std::abs(ref[i]), 1e-300);
-    if (e > worst) worst = e, which = n;
-  }
-  return worst;
-}
-
-bool same_bits(const TrialMetrics& a, const TrialMetrics& b) {
-  return std::memcmp(a.values.data(), b.values.data(), sizeof(double) * kNumMetrics) == 0;
-}
-
-/// largest_metric_error of `r` against `ref`, both required to succeed; the error and its
-/// metric, labelled `what`, are reported with the assertions that follow.
-double agreement(const TrialResult& r, const TrialResult& ref, const char* what = "") {
-  REQUIRE(ref.outcome.code == Outcome::kSuccess);
-  REQUIRE(r.outcome.code == Outcome::kSuccess);
-  std::string which;
-  const double e = largest_metric_error(r.metrics, ref.metrics, which);
-  UNSCOPED_INFO(what << 100 * e << " % (" << which << ")");
-  return e;
-}
-
-}  // namespace
 
 TEST_CASE("dopri5 and ark4 metrics agree with RK4 at dt/8 on the paper's three scenarios (2 s)",
           "[sim][dopri5][ark4]") {
@@ -279,18 +210,6 @@ TEST_CASE("dopri5 breakpoints hold the payload events and stay inside the run", 
   CHECK(dopri5_breakpoints(fault, 10.0) == std::vector<double>{3.0});
 }
 
-TEST_CASE("a dopri5 step below physics.min_step ends the trial with step_size_underflow and its reason",
-          "[sim][dopri5]") {
-  Scenario sc = with_dopri5(paper("fig5_figure8_moving_arm", 1.0), 0.0005, 1e-13);
-  sc.physics.min_step = 1e-4;  // the start-up transient needs steps of a few microseconds at this tolerance
-  TrialRunner runner;
-  const TrialResult r = runner.run(sc);
-  CHECK(r.outcome.code == Outcome::kStepSizeUnderflow);
-  CHECK_THAT(r.outcome.reason, Contains("physics.min_step"));
-  CHECK(r.outcome.time < 0.1);
-  for (double m : r.metrics.values) CHECK_FALSE(std::isinf(m));
-}
-
 TEST_CASE("a diverging dopri5 trial is recorded with its failure reason and time", "[sim][dopri5]") {
   Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/nominal_figure8.yaml");
   sc.run.duration = 5;
@@ -423,117 +342,23 @@ TEST_CASE("auto is the default; it runs ark4's bits without sensors, rk4's in th
   }
 }
 
-namespace {
 
-/// The sampled loop (controller.sampled: true) on the grid (physics_dt, controller_dt).
-Scenario sampled(Scenario sc, BulletIntegrator integrator, double physics_dt, double controller_dt) {
-  sc.controller.sampled = true;
-  sc.physics.integrator = integrator;
-  sc.physics.dt = physics_dt;
-  sc.controller.dt = controller_dt;
-  sc.physics.rtol = sc.physics.atol = 1e-6;
-  return sc;
-}
-
-/// The realistic Fig. 5 with its sensors (noise, bias walk, quantisation, 5 ms delay) and a
-/// constant gyro bias, its wind and rotor drag, and without the rotor model: with the rotors
-/// saturated during the start-up, this loop's metrics over 2 s move by 0.25 % when p(0)
-/// moves by 1e-9 m (RK4 against RK4; measured with uamc sim), so they could not tell a model
-/// difference from the integrators' rounding. Without the rotors the same perturbation moves
-/// them by 2e-5.
-Scenario realistic_sensors() {
-  Scenario sc = paper("fig5_flight_realistic", 2.0);
-  sc.actuators.enabled = false;
-  sc.sensors.gyro_bias = Vec3(0.01, -0.01, 0.005);
-  return sc;
-}
-
-}  // namespace
-
-TEST_CASE("sampled dopri5 agrees with the RK4 sampled loop on Fig. 5 (2 s)", "[sim][dopri5][sampled]") {
-  // The same model (the zero-order hold, x_c's RK4 step per control period, the joint loop
-  // per physics step): only the plant's integration over each held step differs, RK4's
-  // against an error-controlled one at rtol 1e-6. 0.1 %, the bound of the coupled loop's
-  // test on one grid; the rotors (motor speeds integrated in the held steps) on and off.
-  Scenario rotors = paper("fig5_figure8_moving_arm", 2.0);
-  rotors.actuators.enabled = true;
-  for (const Scenario& base : {paper("fig5_figure8_moving_arm", 2.0), rotors})
-    for (const double physics_dt : {0.0005, 0.000125}) {
-      INFO(base.name << (base.actuators.enabled ? " with rotors" : "") << ", physics.dt = " << physics_dt);
-      TrialRunner runner;
-      const TrialResult ref = runner.run(sampled(base, BulletIntegrator::kRk4, physics_dt, 0.0005));
-      const TrialResult dp = runner.run(sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005));
-      CHECK(agreement(dp, ref) < 1e-3);
-      // Every physics step ends a step (the held inputs change there).
-      CHECK(dp.stats.accepted >= std::lround(base.run.duration / physics_dt));
-    }
-}
-
-TEST_CASE("sampled dopri5 with sensors agrees with the RK4 sampled loop (2 s)", "[sim][dopri5][sampled]") {
-  // The same noise realisation, bias walk and delay in whole physics steps: the bound of the
-  // previous test (measured: at most 4e-6 here, 2e-7 there). The sensors must matter: their
-  // effect on the metrics (83 % on the torque effort) is far above it.
-  const Scenario base = realistic_sensors();
-  for (const double physics_dt : {0.0005, 0.000125}) {
-    INFO("physics.dt = " << physics_dt);
-    TrialRunner runner;
-    const TrialResult ref = runner.run(sampled(base, BulletIntegrator::kRk4, physics_dt, 0.0005));
-    const TrialResult dp = runner.run(sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005));
-    Scenario exact = sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005);
-    exact.sensors.enabled = false;
-    const TrialResult blind = runner.run(exact);
-    CHECK(agreement(dp, ref) < 1e-3);
-    CHECK(agreement(blind, ref, "sensors off: ") > 1e-2);
+TEST_CASE("a dopri5 step below physics.min_step ends the trial with step_size_underflow and its reason",
+          "[sim][dopri5][sampled]") {
+  const bool sampled_loop = GENERATE(false, true);
+  INFO((sampled_loop ? "sampled loop" : "continuous-time loop"));
+  Scenario sc;
+  if (!sampled_loop) {  // the start-up transient needs steps of a few microseconds at this tolerance
+    sc = with_dopri5(paper("fig5_figure8_moving_arm", 1.0), 0.0005, 1e-13);
+  } else {  // rtol = atol = 1e-15 cannot be met by any step above 1e-4 s within the first held step
+    sc = sampled(paper("fig5_flight_realistic", 1.0), BulletIntegrator::kDopri5, 0.0005, 0.0005);
+    sc.physics.rtol = sc.physics.atol = 1e-15;
   }
-}
-
-TEST_CASE("sampled dopri5 updates the controller exactly at k controller.dt", "[sim][dopri5][sampled]") {
-  // controller.dt = 4 physics.dt: the commanded thrust (held between updates) changes at the
-  // samples t = k controller.dt only, and at each of them.
-  Scenario sc = sampled(paper("fig5_figure8_moving_arm", 0.5), BulletIntegrator::kDopri5, 0.0005, 0.002);
-  sc.run.log_period = 0;
-  TrialRunner runner;
-  CaptureSink sink;
-  const TrialResult res = runner.run(sc, &sink);
-  REQUIRE(res.outcome.code == Outcome::kSuccess);
-  const int u = sink.column("u_cmd");
-  REQUIRE(u >= 0);
-  REQUIRE(sink.rows.size() == 1001);  // samples 0..1000
-  long updates = 1, off_grid = 0, missed = 0;
-  for (std::size_t k = 1; k < sink.rows.size(); ++k) {
-    const bool changed = sink.rows[k][u] != sink.rows[k - 1][u];
-    const bool on_grid = k % 4 == 0;
-    updates += changed;
-    off_grid += changed && !on_grid;
-    missed += !changed && on_grid;
-  }
-  CHECK(off_grid == 0);
-  CHECK(missed == 0);
-  CHECK(updates == 251);  // t = 0, 2 ms, ..., 500 ms
-}
-
-TEST_CASE("a sampled dopri5 trial with sensors is reproducible bit for bit", "[sim][dopri5][sampled]") {
-  const Scenario sc = sampled(paper("fig5_flight_realistic", 1.0), BulletIntegrator::kDopri5, 0.0005, 0.0005);
-  TrialRunner a, b;
-  CaptureSink sa;
-  const TrialResult ra = a.run(sc, &sa);
-  b.run(sampled(paper("fig6_pick_place_realistic", 0.5), BulletIntegrator::kDopri5, 0.0005, 0.0005));
-  const TrialResult rb = b.run(sc);  // after another trial, without a trace
-  REQUIRE(ra.outcome.code == Outcome::kSuccess);
-  CHECK(same_bits(ra.metrics, rb.metrics));
-  CHECK(ra.stats.accepted == rb.stats.accepted);
-  CHECK(ra.stats.evaluations == rb.stats.evaluations);
-}
-
-TEST_CASE("a sampled dopri5 step below physics.min_step ends the trial with its reason", "[sim][dopri5][sampled]") {
-  // rtol = atol = 1e-15 cannot be met by any step above 1e-4 s within the first held step.
-  Scenario sc = sampled(paper("fig5_flight_realistic", 1.0), BulletIntegrator::kDopri5, 0.0005, 0.0005);
-  sc.physics.rtol = sc.physics.atol = 1e-15;
   sc.physics.min_step = 1e-4;
   TrialRunner runner;
   const TrialResult r = runner.run(sc);
   CHECK(r.outcome.code == Outcome::kStepSizeUnderflow);
   CHECK_THAT(r.outcome.reason, Contains("physics.min_step"));
-  CHECK(r.outcome.time < 0.01);
+  CHECK(r.outcome.time < (sampled_loop ? 0.01 : 0.1));
   for (double m : r.metrics.values) CHECK_FALSE(std::isinf(m));
 }
