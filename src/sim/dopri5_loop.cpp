@@ -83,15 +83,16 @@ class JointServoOperator {
     return U_[0] * z(0) + U_[1] * z(1);
   }
   Vec solve(double t, double s, const Vec& r) const {
-    const Vec2 z = (Eigen::Matrix2d::Identity() - s * VU_).inverse() * (vt(r) + w(t));
+    const Vec2 z = resolvent(s) * (vt(r) + w(t));
     return r + s * (U_[0] * z(0) + U_[1] * z(1));
   }
   Vec filter(double s, const Vec& e) const {
-    const Vec2 z = (Eigen::Matrix2d::Identity() - s * VU_).inverse() * (s * vt(e));
+    const Vec2 z = resolvent(s) * (s * vt(e));
     return e + U_[0] * z(0) + U_[1] * z(1);
   }
 
  private:
+  Eigen::Matrix2d resolvent(double s) const { return (Eigen::Matrix2d::Identity() - s * VU_).inverse(); }  // (I₂ − s VᵀU)⁻¹
   Vec2 w(double t) const {  // the reference part, for the joints whose torque is linear
     const Vec2 c = loop_.joint_reference_torque(t);
     return Vec2(g_.d_alpha_dot(0) != 0 ? c(0) : 0.0, g_.d_alpha_dot(1) != 0 ? c(1) : 0.0);

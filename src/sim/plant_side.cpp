@@ -32,16 +32,12 @@ void PlantSide::apply_rotors(double t, const MotorCommand& mixed, const double* 
 
 void PlantSide::apply(double t, const PlantState& s, const ControlCommand& cmd, const double* x, double* x_dot,
                       PlantInput& in, ActuatorSample* act) const {
-  if (loads_.active()) loads_.apply(t, s, in);  // else in keeps the constant disturbance
-  if (sc_.actuators.enabled)
-    apply_rotors(t, mix(cmd), x, x_dot, in, act);
-  else
-    clamp_command(cmd, in);
+  apply(t, s, cmd, sc_.actuators.enabled ? mix(cmd) : MotorCommand{}, x, x_dot, in, act);
 }
 
 void PlantSide::apply(double t, const PlantState& s, const ControlCommand& cmd, const MotorCommand& mixed,
                       const double* x, double* x_dot, PlantInput& in, ActuatorSample* act) const {
-  if (loads_.active()) loads_.apply(t, s, in);
+  if (loads_.active()) loads_.apply(t, s, in);  // else in keeps the constant disturbance
   if (sc_.actuators.enabled)
     apply_rotors(t, mixed, x, x_dot, in, act);
   else
