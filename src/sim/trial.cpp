@@ -146,7 +146,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   std::optional<Dopri5HeldSteps> held_steps;
   if (dopri5) held_steps.emplace(sc, plant, static_cast<double>(n_steps) * dt);
   ControlOutput out;  // the controller's output held over the step (coupled: at stage 0)
-  MotorCommand mixed;  // sampled mode: its mix, held over the step with it
+  MotorCommand mixed;  // sampled mode: its mix, taken at each controller update and held with it
   long i = 0;
   for (;; ++i) {
     t = i * dt;
@@ -213,9 +213,9 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         });
         next.copy_to(xc);
         ctrl->project(xc);
+        if (side.actuators_enabled()) mixed = side.mix(out.cmd);  // held with the command until the next update
       }
       if (i == 0) side.initial_states(out.cmd, motors);
-      if (side.actuators_enabled()) mixed = side.mix(out.cmd);  // held over the step with the command
       side.apply(t, st, out.cmd, mixed, motors, motors_dot, in, &act);
       if (!sc.vehicle.arm.present) {
         in.joint_torque.setZero();
