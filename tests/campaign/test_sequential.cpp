@@ -169,7 +169,7 @@ TEST_CASE("an interrupted sequential run resumes to the same stopping point and 
   fs::remove_all(d);
 }
 
-TEST_CASE("a rule never met runs to the maximum; count-dependent designs and shards are refused", "[sequential]") {
+TEST_CASE("a rule never met runs to the maximum, and count-dependent designs and shards are refused", "[sequential]") {
   const Campaign c = test_campaign(12, "random", 3);
   const std::string d = temp_dir();
   StoppingRule never;

@@ -144,7 +144,7 @@ TEST_CASE("the motor step response reaches 63.2 % of the step at t = tau_m", "[p
   }
 }
 
-TEST_CASE("actuators: steady motor speeds deliver the allocation; a rotor fault scales that rotor from its time on", "[plant][motors]") {
+TEST_CASE("actuators: steady motor speeds deliver the allocation, and a rotor fault scales that rotor from its time on", "[plant][motors]") {
   RotorParams p = rotors(RotorLayout::kX);
   p.loe.rotor = RotorId::k2;
   p.loe.fraction = 0.3;

@@ -169,7 +169,7 @@ TEST_CASE("rotor drag matches -R D R^T v_air in W, -D v_air in B, and rotates wi
   CHECK((rotor_drag_W(R, Vec3::Constant(0.3), v_air) + 0.3 * v_air).norm() < 1e-14);
 }
 
-TEST_CASE("external loads: the air-relative velocity uses the wind; steps and sinusoids add to the constant part", "[plant][aero]") {
+TEST_CASE("external loads: the air-relative velocity uses the wind, and steps and sinusoids add to the constant part", "[plant][aero]") {
   Scenario sc;
   sc.aero.drag = Vec3(0.5, 0.5, 0.2);
   sc.wind.mean_W = Vec3(3, 0, 0);

@@ -91,7 +91,7 @@ TEST_CASE("helix, circle and Lissajous derivatives up to snap agree with finite 
   }
 }
 
-TEST_CASE("the circle keeps its radius and altitude; the helix climbs at its rate; yaw follows the velocity", "[reference]") {
+TEST_CASE("the circle keeps its radius and altitude, the helix climbs at its rate, and yaw follows the velocity", "[reference]") {
   ReferenceParams ref;
   ref.kind = kind_id<Circle>;
   ref.get<CurveYawParams>().mode = YawMode::kAlongVelocity;

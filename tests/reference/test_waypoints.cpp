@@ -102,7 +102,7 @@ TEST_CASE("two waypoints give the one-piece rest-to-rest polynomial, symmetric a
   CHECK(evaluate_reference(ref, 1.0 + 2 * (1 - tau)).p.x() == Approx(2 - 2 * x).margin(1e-12));
 }
 
-TEST_CASE("yaw from the file follows the yaw column; the other modes ignore it", "[reference][waypoints]") {
+TEST_CASE("yaw from the file follows the yaw column, and the other modes ignore it", "[reference][waypoints]") {
   const ReferenceParams from_file = waypoints_reference(YawMode::kFromFile);
   ReferenceParams constant = waypoints_reference(YawMode::kConstant);
   constant.get<CurveYawParams>().value = 0.25;

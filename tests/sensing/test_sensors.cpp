@@ -83,7 +83,7 @@ TEST_CASE("sensor noise has the configured per-axis sigma, zero mean, and indepe
   CHECK(std::abs(cpv / n / (p.position_sigma(0) * p.velocity_sigma(0))) < 5 / std::sqrt(n));
 }
 
-TEST_CASE("gyro bias: the constant part shifts the mean; the random walk's variance grows as sigma_b^2 t", "[sensing]") {
+TEST_CASE("gyro bias: the constant part shifts the mean, and the random walk's variance grows as sigma_b^2 t", "[sensing]") {
   SensorParams p;
   p.enabled = true;
   p.gyro_bias = Vec3(0.01, -0.02, 0.005);
@@ -123,7 +123,7 @@ TEST_CASE("the transport delay is exact in whole physics steps", "[sensing]") {
   }
 }
 
-TEST_CASE("between steps (the coupled loop) the delayed measurement interpolates the recorded states; no delay gives the stage state", "[sensing]") {
+TEST_CASE("between steps (the coupled loop) the delayed measurement interpolates the recorded states, and no delay gives the stage state", "[sensing]") {
   SensorParams p;
   p.enabled = true;
   p.delay = 0.005;  // 10 steps of 0.5 ms

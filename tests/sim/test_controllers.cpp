@@ -95,7 +95,7 @@ TEST_CASE("each baseline tracks the figure-8, nominal plant and Bullet", "[sim][
   CHECK(late <= early * 1.2 + 1e-3);
 }
 
-TEST_CASE("the integral geometric law removes a constant disturbance and a mass error; the plain law keeps "
+TEST_CASE("the integral geometric law removes a constant disturbance and a mass error, and the plain law keeps "
           "the offset its gains predict",
           "[sim][controllers]") {
   Scenario sc = setpoint(shipped("nominal_figure8"));  // m = 1.9 kg, m̂ = 1/a_hat0 = 1.33 kg

@@ -306,7 +306,7 @@ TEST_CASE("ark4 is refused outside the continuous-time loop and with sensors", "
                     Contains("physics.min_step <= physics.max_step"));
 }
 
-TEST_CASE("auto is the default; it runs ark4's bits without sensors, rk4's in the sampled loop and with sensors",
+TEST_CASE("auto is the default: it runs ark4's bits without sensors, rk4's in the sampled loop and with sensors",
           "[sim][ark4][config]") {
   const std::string path = std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml";
   CHECK(Scenario{}.physics.integrator == BulletIntegrator::kAuto);

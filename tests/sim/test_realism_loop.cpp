@@ -89,7 +89,7 @@ TEST_CASE("sensors with zero noise, bias and delay give the loop's bits, sampled
   }
 }
 
-TEST_CASE("a transport delay and sensor noise degrade tracking; the same noise key replays the same bits (sampled and coupled)",
+TEST_CASE("a transport delay and sensor noise degrade tracking, and the same noise key replays the same bits (sampled and coupled)",
           "[sim][sensors]") {
   const bool sampled = GENERATE(true, false);
   INFO("sampled " << sampled);
