@@ -6,13 +6,17 @@ target_link_libraries(uamc_catch_main PUBLIC Catch2::Catch2)
 target_include_directories(uamc_catch_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # uamc_add_test(NAME src... LIBS libs...): one Catch2 executable, one ctest test per TEST_CASE.
+# `--warn NoTests` makes a ctest test whose name matches no test case fail (exit 2) instead
+# of passing with "No test cases matched"; ctest_runs_every_test_case (below) checks the
+# converse, that every test case is run by some ctest test.
 function(uamc_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE uamc_catch_main uamc_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE UAMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              UAMC_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300)
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS --warn NoTests
+                       PROPERTIES TIMEOUT 300)
 endfunction()
 
 foreach(layer common reference control plant sensing storage config sim campaign tune cli analysis)
@@ -24,3 +28,41 @@ foreach(layer common reference control plant sensing storage config sim campaign
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# ctest_runs_every_test_case: every Catch2 executable (every executable linking
+# uamc_catch_main, however it was added) is asked for its test cases and each ctest test for
+# the cases it runs; the test fails naming any case no ctest test runs and any ctest test
+# that runs none (catch_discover_tests splits a test case name at ';', for one). The same for
+# the pytest suites when they are configured. The list of executables is written once every
+# directory is configured (deferred to the end of the top-level directory).
+function(uamc_collect_catch_executables dir out)
+  set(found)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS targets)
+    get_target_property(type ${t} TYPE)
+    get_target_property(libs ${t} LINK_LIBRARIES)
+    if(type STREQUAL "EXECUTABLE" AND "uamc_catch_main" IN_LIST libs)
+      string(APPEND found "$<TARGET_FILE:${t}>\n")
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(d IN LISTS subdirs)
+    uamc_collect_catch_executables(${d} sub)
+    string(APPEND found "${sub}")
+  endforeach()
+  set(${out} "${found}" PARENT_SCOPE)
+endfunction()
+function(uamc_write_catch_executables)
+  uamc_collect_catch_executables(${PROJECT_SOURCE_DIR} content)
+  file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/tests/catch_executables.txt CONTENT "${content}")
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL uamc_write_catch_executables)
+
+set(_coverage_args --ctest ${CMAKE_CTEST_COMMAND} --build-dir ${PROJECT_BINARY_DIR}
+                   --catch-executables ${PROJECT_BINARY_DIR}/tests/catch_executables.txt)
+if(NOT DEFINED UAMC_ONLY_LAYERS OR analysis IN_LIST UAMC_ONLY_LAYERS)
+  list(APPEND _coverage_args --pytest-root ${CMAKE_CURRENT_SOURCE_DIR} --source-dir ${PROJECT_SOURCE_DIR})
+endif()
+add_test(NAME ctest_runs_every_test_case
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_coverage.py ${_coverage_args})
+set_tests_properties(ctest_runs_every_test_case PROPERTIES TIMEOUT 300)
