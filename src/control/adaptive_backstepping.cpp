@@ -260,7 +260,10 @@ AbcState initial_abc_state(const ControllerParams& k, const MeasuredState& x, co
 }
 
 AbcState project_abc_state(const ControllerParams& k, AbcState s) {
-  if (k.project_a_hat) s.a_hat = std::clamp(s.a_hat, k.a_min, k.a_max);
+  if (!k.project_a_hat) return s;
+  const double a = std::clamp(s.a_hat, k.a_min, k.a_max);
+  if (a != s.a_hat && s.a_hat > 0) s.u *= s.a_hat / a;  // hold â u (eq. 18)
+  s.a_hat = a;
   return s;
 }
 

@@ -78,8 +78,15 @@ double lyapunov_abc(const ControllerParams& k, const AbcState& s, const Measured
 AbcState initial_abc_state(const ControllerParams& k, const MeasuredState& x, const RefSample& r);
 
 /// The projection of â onto [a_min, a_max] when project_a_hat is set (ERRATA.md): the one
-/// place where a state is mapped back into the interval. (Inside evaluate_abc, the boundary
-/// layer ramps the outward rate to zero, so the clamp only removes O(h⁵) overshoot.)
+/// place where a state is mapped back into the interval. It holds the thrust integral â u:
+/// eq. (18) corrected, (dâ/dt) u + â u̇ = e3ᵀ Rᵀ σ, makes â u evolve without â's rate, so
+/// the law's thrust is u = (â u) / â and a state whose â lies past a bound is mapped to
+/// (bound, â u / bound). Clamping â alone would change â u by the overshoot's ratio. The
+/// overshoot is not small: inside the boundary layer â relaxes at about |dâ/dt| / layer
+/// (5000 1/s when â arrives at a_min at 100 1/s with the default layer 0.02), so a step
+/// longer than the layer's time scale carries â past the bound (measured: 0.287 against
+/// a_min = 0.3, which made the thrust jump from 45.1 to 47.1 N; docs/SPEED.md, "The
+/// projection holds â u"). A state with â ≤ 0 keeps its u (the thrust guard fails it).
 AbcState project_abc_state(const ControllerParams& k, AbcState s);
 
 /// The law behind the Controller interface: x_c = AbcState in pack() order, the command and
