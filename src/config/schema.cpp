@@ -286,6 +286,10 @@ std::vector<Field> build_table() {
         {"semi_implicit_euler", "rk4", "dopri5", "ark4", "auto"});
   b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s",
         "physics step (integrator dopri5 or ark4: the sample period of metrics, limits and logs)");
+  b.add("physics.substeps", UAMC_MEMBER(physics.substeps), range(1, 64, false, false), "1",
+        "integrator rk4 or semi_implicit_euler: plant steps per physics.dt, an integer (each physics.dt / substeps "
+        "long); the sample grid of metrics, limits, logs, sensors, the sampled controller and the joint loop stays "
+        "physics.dt, so substeps refine the integration of the same model (`uamc run --verify` flies rk4 with 8)");
   b.add("physics.rtol", UAMC_MEMBER(physics.rtol), positive(), "1",
         "integrator dopri5 or ark4: relative tolerance of the local error (weighted RMS norm over every state)");
   b.add("physics.atol", UAMC_MEMBER(physics.atol), positive(), "state units",

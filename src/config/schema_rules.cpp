@@ -127,6 +127,19 @@ std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
   return std::nullopt;
 }
 
+std::optional<RuleViolation> substeps_rule(const Scenario& s) {
+  const double n = s.physics.substeps;
+  if (n != std::floor(n))
+    return RuleViolation{"expected physics.substeps to be an integer (substeps = " + fmt(n) + ")", "physics.substeps"};
+  const BulletIntegrator r = resolved_integrator(s);
+  if (n != 1 && r != BulletIntegrator::kRk4 && r != BulletIntegrator::kSemiImplicitEuler)
+    return RuleViolation{"expected physics.substeps = 1 unless the integrator is a fixed-step one (rk4, "
+                         "semi_implicit_euler, or auto where it picks rk4): the error-controlled integrators choose "
+                         "their own steps (substeps = " + fmt(n) + ")",
+                         "physics.substeps"};
+  return std::nullopt;
+}
+
 std::optional<RuleViolation> metrics_window(const Scenario& s) {
   const auto& m = s.metrics;
   if (!(m.window_start < s.run.duration))
@@ -259,6 +272,10 @@ std::vector<Rule> build_rules() {
        {"physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled",
         "physics.min_step", "physics.max_step"},
        dopri5_loop},
+      {"`physics.substeps` is an integer, and 1 unless the integrator is `rk4` or `semi_implicit_euler` (or `auto` "
+       "where it picks `rk4`).",
+       {"physics.substeps", "physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled"},
+       substeps_rule},
       {"`metrics.window_start` < `run.duration`; `metrics.window_end` < 0 or in "
        "(`window_start`, `run.duration`]; the window is at least `physics.dt` long.",
        {"metrics.window_start", "metrics.window_end", "run.duration", "physics.dt"},

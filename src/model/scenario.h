@@ -211,6 +211,11 @@ struct PhysicsParams {
   PlantKind plant = PlantKind::kBullet;
   BulletIntegrator integrator = BulletIntegrator::kAuto;
   double dt = 0.0005;  // physics step, s (kDopri5, kArk4: the sample period); README, "Choosing the physics step"
+  // kRk4, kSemiImplicitEuler: plant steps per physics.dt (an integer >= 1, stored as a number
+  // like every scenario value), each dt / substeps long. The sample grid (metrics, limits,
+  // logs, the sensors, the sampled controller, the joint loop) stays dt: substeps refine the
+  // integration of the same model (the reference of `uamc run --verify` takes 8).
+  double substeps = 1;
   // integrator = kDopri5, kArk4 only: the error control (Hairer, Nørsett and Wanner, eq. II.4.11)
   // and the bounds of the step it chooses.
   double rtol = 1e-5;       // relative tolerance, 1 (README, "Choosing the physics step")

@@ -84,7 +84,9 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   if (!slot) slot = make_plant(sc.physics.plant);
   Plant& plant = *slot;
 
-  const double dt = sc.physics.dt;
+  const double dt = sc.physics.dt;  // the sample period
+  const int substeps = static_cast<int>(sc.physics.substeps);  // fixed-step plant steps per sample
+  const double h = dt / substeps;
   const long n_steps = std::lround(sc.run.duration / dt);
   const long ctrl_every = std::max(1L, std::lround(sc.controller.dt / dt));
   const bool coupled = !sc.controller.sampled && ctrl_every == 1;
@@ -236,8 +238,10 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
     }
     if (coupled) {
       std::copy(xc, xc + nc, xc0);
-      plant.step_coupled(loop, xc, dt);
-      ctrl->project(xc);
+      for (int j = 0; j < substeps && loop.fault == ControllerFault::kNone; ++j) {
+        plant.step_coupled(loop, xc, h);
+        ctrl->project(xc);
+      }
       if (loop.fault != ControllerFault::kNone) {
         fail_controller_fault(res, *ctrl, loop.fault, loop.fault_time, xc0, st.R_WB);
         break;
@@ -247,9 +251,9 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       if (!held_steps->advance(held, motors, t, dt, res)) break;
     } else if (side.varies_within_step()) {  // motors and loads per stage, command held
       held.hold(out.cmd, mixed, in);
-      plant.step_coupled(held, motors, dt);
+      for (int j = 0; j < substeps; ++j) plant.step_coupled(held, motors, h);
     } else {
-      plant.step(in, dt);
+      for (int j = 0; j < substeps; ++j) plant.step(in, h);
     }
   }
   if (res.outcome.code == Outcome::kSuccess) res.outcome.time = t;
