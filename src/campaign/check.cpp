@@ -6,6 +6,7 @@
 
 #include "campaign/signal_check.h"
 #include "campaign/stat_expr.h"
+#include "campaign/verify.h"
 #include "common/error.h"
 #include "sim/metrics.h"
 #include "sim/outcome.h"
@@ -67,6 +68,13 @@ class Tables {
       for (std::size_t i = 0; i < col.size(); ++i)
         if ((*status)[i] && (*outcome)[i] == 0) ok.push_back(col[i]);
       return ok;
+    };
+    const std::optional<Verification> v = read_verification(f, group);
+    s.verify_error = [v, path](const std::string& metric) {
+      if (!v)
+        throw InputError(InputProblem{{path, 0, 0}, "verify_error(" + metric + ")", "",
+                                      "a file with a verification: this one holds none (run the campaign with --verify K)"});
+      return v->max_disagreement(metric);
     };
     samples_.emplace(name, std::move(s));
   }

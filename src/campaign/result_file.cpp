@@ -1,4 +1,6 @@
 #include "campaign/result_file.h"
+
+#include "campaign/verify.h"
 #include "storage/append_table.h"
 #include "storage/file_header.h"
 
@@ -339,6 +341,8 @@ void walk(storage::H5File& f, const std::string& g, std::vector<std::string>& da
         if (!bad.empty()) damage.push_back("row" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " of " + p);
       } else if (f.has(p + "/row_crc")) {
         check_series(f, p, damage);
+      } else if (f.has_attr(p, "verify_crc32")) {
+        if (!verification_intact(f, p)) damage.push_back("the verification " + p);
       } else {
         walk(f, p, damage);
       }

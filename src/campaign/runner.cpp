@@ -178,6 +178,11 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
     sum.complete = false;
     sum.interrupted = true;
   }
+  // The verification, last (a resume of a run interrupted there redoes it whole).
+  if (sum.complete && opt.shard.count == 1 && !verify_campaign(f, c, opt.verify, threads, &stop)) {
+    sum.complete = false;
+    sum.interrupted = true;
+  }
   // The end-of-run attributes exist from creation (create_campaign_layout): these updates
   // are in place and allocate nothing, so a full disk cannot fail them.
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();

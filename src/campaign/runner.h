@@ -18,6 +18,7 @@
 #include "campaign/interrupt.h"
 #include "campaign/output_file.h"
 #include "campaign/result_file.h"
+#include "campaign/verify.h"
 
 namespace uamc {
 
@@ -44,6 +45,8 @@ struct RunOptions {
   /// Run only the missing trials with index < prefix (-1: all). The file is complete, and
   /// renamed, only when every trial is done (sequential stopping runs prefixes, sequential.h).
   std::int64_t prefix = -1;
+  /// After the last trial (unsharded): fly the verification (campaign/verify.h).
+  VerifyOptions verify;
 };
 
 struct RunSummary {

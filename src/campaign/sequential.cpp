@@ -89,6 +89,7 @@ bool write_prefix_file(const Campaign& c, const RunOptions& opt, const std::stri
       f.flush();
     }
     if (!replay_worst_k(f, cn, threads, opt.cancel, opt.executor)) return false;
+    if (!verify_campaign(f, cn, opt.verify, threads, opt.cancel)) return false;
     const double own = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     f.set_attr("/", "wall_time_s", src.get_attr_double("/", "wall_time_s") + own);
     f.set_attr("/", "write_time_s", src.get_attr_double("/", "write_time_s"));

@@ -105,10 +105,15 @@ class Parser : ExprCursor {
       t.controller = controller_suffix();
       return t;
     }
+    if (head == "verify_error") {  // campaign/verify.h
+      t.stat = head;
+      t.metric = metric_arg(&t.controller);
+      return t;
+    }
     if (!is_statistic_name(head)) {
       i_ = at;
-      fail("expected failure_rate, failures, trials, STAT(METRIC) (STAT: mean median std min max pNN cvarNN) or "
-           "halfwidthNN/upperNN/lowerNN(...)");
+      fail("expected failure_rate, failures, trials, STAT(METRIC) (STAT: mean median std min max pNN cvarNN), "
+           "verify_error(METRIC) or halfwidthNN/upperNN/lowerNN(...)");
     }
     t.stat = head;
     t.metric = metric_arg(&t.controller);
@@ -175,6 +180,7 @@ double evaluate(const StatTerm& t, const TrialSample& s) {
     if (t.stat == "failure_rate") return s.done ? static_cast<double>(s.failures) / static_cast<double>(s.done) : kNaN;
     if (t.stat == "failures") return static_cast<double>(s.failures);
     if (t.stat == "trials") return static_cast<double>(s.done);
+    if (t.stat == "verify_error") return s.verify_error ? s.verify_error(t.metric) : kNaN;
     return statistic(t.stat, s.successful(t.metric)).value_or(kNaN);
   }
   const bool two_sided = t.bound == "halfwidth";

@@ -5,6 +5,9 @@
 //   term        := COUNT [@CTRL]             failure_rate | failures | trials
 //                | STAT "(" METRIC [@CTRL] ")"  STAT: mean median std min max pNN cvarNN
 //                                            (statistics.h), over the successful trials
+//                | verify_error "(" METRIC [@CTRL] ")"  the largest disagreement of the
+//                                            metric under the reference integration
+//                                            (`uamc run --verify`, campaign/verify.h)
 //                | BOUND "(" inner ")"       BOUND: halfwidthNN upperNN lowerNN, NN the
 //                                            confidence in percent (e.g. halfwidth95)
 //   inner       := failure_rate [@CTRL] | mean(METRIC [@CTRL]) | median(...) | pNN(...)
@@ -54,6 +57,9 @@ struct TrialSample {
   std::int64_t done = 0, failures = 0;
   /// The values of a metric over the successful trials.
   std::function<std::vector<double>(const std::string& metric)> successful;
+  /// The largest disagreement of a metric over the verified trials (campaign/verify.h);
+  /// empty where no verification is known (the term is then NaN).
+  std::function<double(const std::string& metric)> verify_error;
 };
 
 /// The value of a term (NaN when undefined, e.g. a statistic of no successful trials).

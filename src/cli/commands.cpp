@@ -19,6 +19,7 @@
 #include "campaign/runner.h"
 #include "campaign/sequential.h"
 #include "campaign/signal_gate.h"
+#include "campaign/verify.h"
 #include "campaign/trace_file.h"
 #include "config/number.h"
 #include "config/scenario_yaml.h"
@@ -102,7 +103,7 @@ void add_sim(CLI::App& app, Actions& actions) {
 
 void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
-    std::string campaign, out, shard, trials, seed, threads;
+    std::string campaign, out, shard, trials, seed, threads, verify, verify_metric = "rms_pos_err";
     bool overwrite = false, resume = false, quiet = false;
     std::vector<std::string> until;
     std::int64_t check_every = 100, min_trials = 0;
@@ -124,6 +125,10 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
                 "all must hold); --trials is then the maximum");
   c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints (default 100)")->check(CLI::PositiveNumber);
   c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint (default: --check-every)")->check(CLI::PositiveNumber);
+  c->add_option("--verify", o->verify,
+                "after the last trial, fly the K trials with the largest --verify-metric and K random ones again under "
+                "the reference integration (RK4 at physics.dt / 8) and store each metric's disagreement (0 = none)");
+  c->add_option("--verify-metric", o->verify_metric, "with --verify: the metric whose largest values are verified (default rms_pos_err)");
   actions[c] = [o, &cluster, trials_opt, seed_opt, threads_opt, shard_opt]() {
     cluster.refuse_unconnected_launch();
     if (o->until.empty() && (o->min_trials > 0 || o->check_every != 100))
@@ -145,6 +150,13 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
       }
       if (shard_opt->count() > 0) (void)parse_shard(o->shard);
       if (threads_opt->count() > 0) (void)option_integer("--threads", o->threads, 0, kMaxThreads);
+      if (!o->verify.empty()) (void)option_integer("--verify", o->verify, 0, kMaxTrials);
+      if (metric_index(o->verify_metric) < 0)
+        throw InputError(InputProblem{{"--verify-metric", 0, 0}, "", o->verify_metric, "a metric name (docs/FORMAT.md, \"Per-trial metrics\")"});
+      if (!o->verify.empty() && !o->shard.empty() && option_integer("--verify", o->verify, 0, kMaxTrials) > 0)
+        throw InputError(InputProblem{{"--verify", 0, 0}, "", o->verify,
+                                      "no --verify with --shard: a shard does not know the campaign's largest values; "
+                                      "verify the merged file (uamc merge --verify K)"});
       check_output_path(o->out, {o->campaign});
       loaded.emplace(load_campaign(o->campaign, ov));
       check_output_path(o->out, {o->campaign, loaded->scenario_file});
@@ -164,6 +176,8 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     opt.threads = o->threads.empty() ? 0 : static_cast<int>(option_integer("--threads", o->threads, 0, kMaxThreads));
     opt.progress = !o->quiet && cluster.is_root();
     if (!o->shard.empty()) opt.shard = parse_shard(o->shard);
+    opt.verify.k = o->verify.empty() ? 0 : option_integer("--verify", o->verify, 0, kMaxTrials);
+    opt.verify.metric = o->verify_metric;
     install_interrupt_handlers();
     opt.cancel = &interrupt_flag();
     RunSummary s;
@@ -198,6 +212,7 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     std::string until_args;
     for (const auto& u : o->until) until_args += " --until '" + u + "'";
     if (!o->until.empty() && o->check_every != 100) until_args += " --check-every " + std::to_string(o->check_every);
+    if (opt.verify.k > 0) until_args += " --verify " + std::to_string(opt.verify.k) + " --verify-metric " + opt.verify.metric;
     if (o->min_trials > 0) until_args += " --min-trials " + std::to_string(o->min_trials);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted; the " << s.done << " completed trials are in " << s.final_path
@@ -207,6 +222,8 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
                 << (o->seed.empty() ? "" : " --seed " + o->seed) << until_args << " --resume\n";
       return 130;
     }
+    if (opt.verify.k > 0)
+      for (const std::string& l : verification_summary(s.final_path, camp)) std::cout << l << '\n';
     std::cout << "wrote " << s.final_path << '\n';
     return 0;
   };

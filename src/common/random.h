@@ -25,6 +25,7 @@ enum class RandomStream : std::uint32_t {
   kLatinOffset = 1,        // offset of a Latin-hypercube point inside its stratum
   kLatinPermutation = 2,   // Feistel round keys of the Latin-hypercube permutations
   kSobolScramble = 3,      // Owen scrambling bits
+  kVerifySelection = 4,    // the random half of `uamc run --verify` (campaign/verify.h)
   kFirstUser = 256,
   // Processes inside a trial: kFirstUser + 2 k, kFirstUser + 2 k + 1 for the two uniforms of
   // a Box-Muller pair, one pair of streams per scalar process.
