@@ -12,7 +12,7 @@
 namespace uamc {
 
 AbcState& AbcState::operator+=(const AbcState& o) {
-  u += o.u;
+  a_u += o.a_u;
   a_hat += o.a_hat;
   d_f_hat += o.d_f_hat;
   J_v_hat += o.J_v_hat;
@@ -23,7 +23,7 @@ AbcState& AbcState::operator+=(const AbcState& o) {
 
 AbcState AbcState::operator*(double c) const {
   AbcState r;
-  r.u = u * c;
+  r.a_u = a_u * c;
   r.a_hat = a_hat * c;
   r.d_f_hat = d_f_hat * c;
   r.J_v_hat = J_v_hat * c;
@@ -33,7 +33,7 @@ AbcState AbcState::operator*(double c) const {
 }
 
 void AbcState::pack(double* o) const {
-  o[0] = u;
+  o[0] = a_u;
   o[1] = a_hat;
   for (int i = 0; i < 3; ++i) o[2 + i] = d_f_hat(i);
   for (int i = 0; i < 6; ++i) o[5 + i] = J_v_hat(i);
@@ -43,7 +43,7 @@ void AbcState::pack(double* o) const {
 
 AbcState AbcState::unpack(const double* in) {
   AbcState s;
-  s.u = in[0];
+  s.a_u = in[0];
   s.a_hat = in[1];
   for (int i = 0; i < 3; ++i) s.d_f_hat(i) = in[2 + i];
   for (int i = 0; i < 6; ++i) s.J_v_hat(i) = in[5 + i];
@@ -114,7 +114,7 @@ VcOutput<T> virtual_control(const ControllerParams& k, const VcInput<T>& in) {
 }
 
 VcInput<double> primal_input(const AbcState& s, const MeasuredState& x, const RefSample& r) {
-  return {x.p_W, x.v_W, x.R_WB, s.u, s.a_hat, s.d_f_hat, r.p, r.v, r.a, r.j, r.psi, r.psi_dot};
+  return {x.p_W, x.v_W, x.R_WB, s.u(), s.a_hat, s.d_f_hat, r.p, r.v, r.a, r.j, r.psi, r.psi_dot};
 }
 
 inline Dual D(double v, double d) { return Dual(v, d); }
@@ -140,10 +140,10 @@ AbcEvaluation evaluate_abc(const ControllerParams& k, const AbcState& s, const M
   const double c_theta = std::sqrt(R(2, 1) * R(2, 1) + R(2, 2) * R(2, 2));
   const double c_phi = c_theta > 0 ? R(2, 2) / c_theta : 0.0;
   if (c_theta < k.min_cos_tilt || std::abs(c_phi) < k.min_cos_tilt) ev.fault = ControllerFault::kSingularAttitude;
-  if (s.a_hat * s.u < k.min_thrust_term) ev.fault = ControllerFault::kSingularThrust;
+  if (!(s.a_hat > 0) || s.a_u < k.min_thrust_term) ev.fault = ControllerFault::kSingularThrust;
 
   // Update laws (24) with projection of â (hold â at a bound while the law pushes outward).
-  const double u = s.u;
+  const double u = s.a_hat > 0 ? s.u() : 0.0;
   const double a_hat_dot_raw = -k.lambda * vc.sigma2.dot(u * R * e3);
   double a_hat_dot = a_hat_dot_raw;
   if (k.project_a_hat) {
@@ -163,8 +163,9 @@ AbcEvaluation evaluate_abc(const ControllerParams& k, const AbcState& s, const M
     }
   }
   const Vec3 d_f_hat_dot = k.k_df * vc.sigma2;
-  // Eq. (18) corrected: (dâ/dt) u + â u̇ = e3ᵀ Rᵀ σ.
-  const double u_dot = (e3.dot(R.transpose() * vc.sigma) - a_hat_dot * u) / s.a_hat;
+  // Eq. (18) corrected: (dâ/dt) u + â u̇ = e3ᵀ Rᵀ σ, integrated as d(â u)/dt = e3ᵀ Rᵀ σ; u̇ for ω̇_d.
+  const double a_u_dot = e3.dot(R.transpose() * vc.sigma);
+  const double u_dot = (a_u_dot - a_hat_dot * u) / s.a_hat;
 
   // ω̇_d (Remark 1).
   switch (k.omega_d_dot) {
@@ -214,7 +215,7 @@ AbcEvaluation evaluate_abc(const ControllerParams& k, const AbcState& s, const M
                  k.k4 * ev.z4 + PhiPsi * s.J_v_hat - s.d_tau_hat;
 
   // Update laws (35).
-  ev.dot.u = u_dot;
+  ev.dot.a_u = a_u_dot;
   ev.dot.a_hat = a_hat_dot;
   ev.dot.d_f_hat = d_f_hat_dot;
   ev.dot.J_v_hat = -(k.gamma.asDiagonal() * (PhiPsi.transpose() * ev.z4));
@@ -250,7 +251,7 @@ double lyapunov_abc(const ControllerParams& k, const AbcState& s, const Measured
 AbcState initial_abc_state(const ControllerParams& k, const MeasuredState& x, const RefSample& r) {
   AbcState s;
   s.a_hat = k.a_hat0;
-  s.u = k.u0 < 0 ? kGravity / k.a_hat0 : k.u0;
+  s.a_u = k.a_hat0 * (k.u0 < 0 ? kGravity / k.a_hat0 : k.u0);
   s.d_f_hat = k.d_f_hat0;
   s.J_v_hat = k.J_v_hat0;
   s.d_tau_hat = k.d_tau_hat0;
@@ -261,15 +262,13 @@ AbcState initial_abc_state(const ControllerParams& k, const MeasuredState& x, co
 
 AbcState project_abc_state(const ControllerParams& k, AbcState s) {
   if (!k.project_a_hat) return s;
-  const double a = std::clamp(s.a_hat, k.a_min, k.a_max);
-  if (a != s.a_hat && s.a_hat > 0) s.u *= s.a_hat / a;  // hold â u (eq. 18)
-  s.a_hat = a;
+  s.a_hat = std::clamp(s.a_hat, k.a_min, k.a_max);  // â u is held (the state is â u)
   return s;
 }
 
 const std::vector<SignalSpec>& AdaptiveBacksteppingController::state_components() const {
   static const std::vector<SignalSpec> c = {
-      {"u", 1, "N", "", "", "thrust state, eq. (18)"},
+      {"a_u", 1, "m/s^2", "", "", "thrust integral a_hat u, eq. (18): u = a_u / a_hat"},
       {"a_hat", 1, "1/kg", "", "", "estimate of a = 1/m, eq. (24)"},
       {"d_f_hat", 3, "m/s^2", "W", "x,y,z", "force-disturbance estimate per unit mass"},
       {"J_v_hat", 6, "kg m^2", "B", "Jxx,Jyy,Jzz,Jxy,Jyz,Jzx", "inertia estimate, eq. (35)"},
@@ -343,7 +342,7 @@ void AdaptiveBacksteppingController::project(double* xc) const {
 std::string AdaptiveBacksteppingController::fault_context(const double* xc) const {
   const AbcState s = AbcState::unpack(xc);
   std::ostringstream os;
-  os << "a_hat u = " << s.a_hat * s.u << " m/s^2, ";
+  os << "a_hat u = " << s.a_u << " m/s^2, ";
   return os.str();
 }
 

@@ -5,7 +5,9 @@
 //   p, v          p_W, v_W          W   m, m/s        UAV CoM position, velocity
 //   R             R_WB              -   -             body-to-world rotation
 //   ω             w_B               B   rad/s         body angular velocity
-//   u             u                 -   N             thrust along -b3 (a controller STATE, eq. 18)
+//   u             u                 -   N             thrust along -b3: u = (â u) / â (eq. 18)
+//   â u           a_u               -   m/s²          the thrust integral, a controller STATE:
+//                                                      d(â u)/dt = e3ᵀRᵀσ (eq. 18 corrected)
 //   τ             tau_B             B   N m           body torque (eq. 42)
 //   â             a_hat             -   1/kg          estimate of a = 1/m
 //   d̂_f           d_f_hat           W   m/s²          force-disturbance estimate per unit mass
@@ -31,7 +33,14 @@ namespace uamc {
 /// The controller's integrated state (its components, in pack() order, are named by
 /// AdaptiveBacksteppingController::state_components()).
 struct AbcState {
-  double u = 0.0;
+  // â u rather than u: eq. (18) corrected, (dâ/dt) u + â u̇ = e3ᵀRᵀσ, is d(â u)/dt = e3ᵀRᵀσ,
+  // whose right-hand side holds no dâ/dt. Integrating u instead puts −(dâ/dt) u / â into u̇,
+  // and dâ/dt is stiff and only continuous inside the projection's boundary layer (â relaxes
+  // onto a_min at |dâ/dt| / layer, about 5000 1/s): a step across the layer's edge then
+  // integrated u̇ with an error its error estimate did not see (measured: â u 0.7 % low after
+  // â reached a_min on worst3s trial 77, rms_pos_err 0.6 % off; docs/SPEED.md, "The thrust
+  // integral"). In these coordinates â's stiffness stays in â alone and u follows it exactly.
+  double a_u = 0.0;
   double a_hat = 0.0;
   Vec3 d_f_hat = Vec3::Zero();
   Vec6 J_v_hat = Vec6::Zero();
@@ -40,6 +49,9 @@ struct AbcState {
 
   AbcState& operator+=(const AbcState& o);
   AbcState operator*(double s) const;
+
+  /// The thrust along −b3 (N): (â u) / â.
+  double u() const { return a_u / a_hat; }
 
   static constexpr int kSize = 17;  // doubles in pack()/unpack() order
   void pack(double* out) const;
@@ -81,12 +93,12 @@ AbcState initial_abc_state(const ControllerParams& k, const MeasuredState& x, co
 /// place where a state is mapped back into the interval. It holds the thrust integral â u:
 /// eq. (18) corrected, (dâ/dt) u + â u̇ = e3ᵀ Rᵀ σ, makes â u evolve without â's rate, so
 /// the law's thrust is u = (â u) / â and a state whose â lies past a bound is mapped to
-/// (bound, â u / bound). Clamping â alone would change â u by the overshoot's ratio. The
+/// (bound, â u), i.e. u to â u / bound. Clamping â with u held would change â u by the overshoot's ratio. The
 /// overshoot is not small: inside the boundary layer â relaxes at about |dâ/dt| / layer
 /// (5000 1/s when â arrives at a_min at 100 1/s with the default layer 0.02), so a step
 /// longer than the layer's time scale carries â past the bound (measured: 0.287 against
 /// a_min = 0.3, which made the thrust jump from 45.1 to 47.1 N; docs/SPEED.md, "The
-/// projection holds â u"). A state with â ≤ 0 keeps its u (the thrust guard fails it).
+/// projection holds â u").
 AbcState project_abc_state(const ControllerParams& k, AbcState s);
 
 /// The law behind the Controller interface: x_c = AbcState in pack() order, the command and

@@ -36,7 +36,7 @@ inline ClosedLoopRate closed_loop_rate(const ControllerParams& k, const NominalT
   f.ev = evaluate_abc(k, s.c, s.x, r, &truth);
   const Vec3 e3 = Vec3::UnitZ();
   f.p_dot = s.x.v_W;
-  f.v_dot = kGravity * e3 - m.a * s.c.u * s.x.R_WB * e3 + m.d_f;                           // (4b)
+  f.v_dot = kGravity * e3 - m.a * s.c.u() * s.x.R_WB * e3 + m.d_f;                           // (4b)
   f.w_dot = m.J.ldlt().solve(-s.x.w_B.cross(m.J * s.x.w_B) + f.ev.cmd.tau_B + m.d_tau);  // (4d)
   f.w_B = s.x.w_B;
   f.c_dot = f.ev.dot;

@@ -39,8 +39,9 @@ RandomCase random_case(std::mt19937_64& rng) {
   c.s.x.v_W = v3(1.0);
   c.s.x.R_WB = rotation_from_euler_zyx(0.5 * U(rng), 0.5 * U(rng), 3.0 * U(rng));
   c.s.x.w_B = v3(1.0);
-  c.s.c.u = 18.0 + 3.0 * U(rng);
+  const double u = 18.0 + 3.0 * U(rng);
   c.s.c.a_hat = 0.55 + 0.2 * U(rng);
+  c.s.c.a_u = c.s.c.a_hat * u;
   c.s.c.d_f_hat = v3(0.3);
   c.s.c.J_v_hat = inertia_to_Jv(c.m.J) * 0.7 + Vec6::Constant(0.002 * U(rng));
   c.s.c.d_tau_hat = v3(0.03);
@@ -63,7 +64,7 @@ TEST_CASE("virtual control w_d satisfies eq 20 and the yaw law satisfies eq 39",
     const Vec3 sigma = ev.sigma1 + c.k.k_df * ev.sigma2;
     const Mat3 P = Mat3::Identity() - e3 * e3.transpose();
     // (20): â u S(e3) ω_d = −(I − e3e3ᵀ) Rᵀ σ
-    const Vec3 lhs = c.s.c.a_hat * c.s.c.u * skew(e3) * ev.w_d;
+    const Vec3 lhs = c.s.c.a_u * skew(e3) * ev.w_d;
     const Vec3 rhs = -P * c.s.x.R_WB.transpose() * sigma;
     REQUIRE((lhs - rhs).norm() <= 1e-12 * (1.0 + rhs.norm()));
     // (39): e3ᵀ W⁻¹ ω_d = −kψ zψ + ψ̇_d, with ψ̇ = (sφ ω2 + cφ ω3)/cθ for 3-2-1 angles.
@@ -139,7 +140,7 @@ TEST_CASE("paper's printed order in eq 34 breaks the Lyapunov identity", "[contr
     ClosedLoopRate f = closed_loop_rate(c.k, c.m, c.ref, c.s);
     const Vec3 e3 = Vec3::UnitZ();
     const Mat3& R = c.s.x.R_WB;
-    const double au = c.s.c.a_hat * c.s.c.u;
+    const double au = c.s.c.a_u;
     const Vec3 delta = -au * R.transpose() * skew(e3).transpose() * f.ev.z3 + au * skew(e3).transpose() * R.transpose() * f.ev.z3;
     const Vec3 w_dot_wrong = f.w_dot + c.m.J.ldlt().solve(delta);
     // dV/dt changes by z4ᵀ J Δω̇ = z4ᵀ delta.
