@@ -55,9 +55,9 @@ int main(int argc, char** argv) {
     const double t = step * h;
     const Jacobian J = jacobian(L, t, x);
     const AbcState cs = AbcState::unpack(x.data() + kC);
-    std::printf("%s t=%g s: u=%.4g a_hat=%.4g |p - p_d|=%.4g m\n", argv[1], t, cs.u, cs.a_hat,
+    std::printf("%s t=%g s: u=%.4g a_hat=%.4g |p - p_d|=%.4g m\n", argv[1], t, cs.u(), cs.a_hat,
                 (x.segment<3>(kP) - evaluate_reference(L.sc.reference, t).p).norm());
     print_eigenvalues("closed loop, |l| >= 5 1/s", J, 5.0);
-    print_eigenvalues("(u, a_hat) block", J.block<2, 2>(kC, kC), 0.0);
+    print_eigenvalues("(a_u, a_hat) block", J.block<2, 2>(kC, kC), 0.0);
   }
 }

@@ -38,7 +38,7 @@ struct AbcState {
   // and dâ/dt is stiff and only continuous inside the projection's boundary layer (â relaxes
   // onto a_min at |dâ/dt| / layer, about 5000 1/s): a step across the layer's edge then
   // integrated u̇ with an error its error estimate did not see (measured: â u 0.7 % low after
-  // â reached a_min on worst3s trial 77, rms_pos_err 0.6 % off; docs/SPEED.md, "The thrust
+  // â reached a_min on worst3s trial 77, rms_pos_err 0.6 % off; docs/SPEED.md, "The tail: the thrust
   // integral"). In these coordinates â's stiffness stays in â alone and u follows it exactly.
   double a_u = 0.0;
   double a_hat = 0.0;
@@ -97,8 +97,8 @@ AbcState initial_abc_state(const ControllerParams& k, const MeasuredState& x, co
 /// overshoot is not small: inside the boundary layer â relaxes at about |dâ/dt| / layer
 /// (5000 1/s when â arrives at a_min at 100 1/s with the default layer 0.02), so a step
 /// longer than the layer's time scale carries â past the bound (measured: 0.287 against
-/// a_min = 0.3, which made the thrust jump from 45.1 to 47.1 N; docs/SPEED.md, "The
-/// projection holds â u").
+/// a_min = 0.3, which made the thrust jump from 45.1 to 47.1 N; docs/SPEED.md, "The tail:
+/// the thrust integral â u").
 AbcState project_abc_state(const ControllerParams& k, AbcState s);
 
 /// The law behind the Controller interface: x_c = AbcState in pack() order, the command and

@@ -46,3 +46,6 @@ if(UAMC_WITH_MPI)
 endif()
 
 uamc_add_test(test_pinned_records SOURCES test_pinned_records.cpp LIBS uamc_campaign)
+
+# uamc run --verify: the selection, the stored disagreement, check's verify_error gate.
+uamc_add_test(test_verify SOURCES test_verify.cpp LIBS uamc_campaign)
