@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
 #include <sstream>
 
+#include "campaign/censoring.h"
 #include "campaign/signal_check.h"
 #include "campaign/stat_expr.h"
 #include "common/error.h"
@@ -68,6 +70,21 @@ class Tables {
         if ((*status)[i] && (*outcome)[i] == 0) ok.push_back(col[i]);
       return ok;
     };
+    // The censoring rule the file declares for each metric (censoring.h), read now.
+    auto bounds = std::make_shared<std::map<std::string, std::string>>();
+    for (const auto& m : table->metric_names()) {
+      const std::string b = censoring_bound(f, group, m);
+      if (!b.empty()) (*bounds)[m] = b;
+    }
+    s.censored = [table, status, outcome, bounds](const std::string& metric) {
+      std::vector<std::uint8_t> flag;
+      const auto it = bounds->find(metric);
+      const auto col = table->read_metric(metric);
+      const auto bound = it == bounds->end() ? std::vector<double>{} : table->read_metric(it->second);
+      for (std::size_t i = 0; i < col.size(); ++i)
+        if ((*status)[i] && (*outcome)[i] == 0) flag.push_back(!bound.empty() && is_censored(col[i], bound[i]));
+      return flag;
+    };
     samples_.emplace(name, std::move(s));
   }
 
@@ -94,21 +111,29 @@ CheckReport check_requirements(const std::string& path, const std::vector<std::s
   const Tables tables(f, path);
   for (const auto& text : reqs) {
     Requirement r;
-    double value = 0;
+    TermValue value, rhs;
     try {
       r = parse_requirement(text, "--require");
-      value = evaluate(r.term, tables.sample(r.term, text));
-      if (r.rhs) r.bound = evaluate(*r.rhs, tables.sample(*r.rhs, text));
+      value = evaluate_term(r.term, tables.sample(r.term, text));
+      if (r.rhs) {
+        rhs = evaluate_term(*r.rhs, tables.sample(*r.rhs, text));
+        r.bound = rhs.value;
+      } else {
+        rhs.value = rhs.upper = r.bound;
+      }
     } catch (const InputError& e) {
       problems.insert(problems.end(), e.problems().begin(), e.problems().end());
       continue;
     }
-    const bool pass = r.holds(value);
+    const bool pass = r.holds(value, rhs);
     std::ostringstream os;
     os.precision(6);
-    os << (pass ? "PASS " : "FAIL ") << r.term.text() << " = " << value << ' ' << r.op << ' ';
+    os << (pass ? "PASS " : "FAIL ") << r.term.text() << " = " << value.value << ' ' << r.op << ' ';
     if (r.rhs) os << r.rhs->text() << " = ";
     os << r.bound;
+    std::string notes = value.note();
+    if (r.rhs && !rhs.note().empty()) notes += (notes.empty() ? "" : "; ") + r.rhs->text() + ": " + rhs.note();
+    if (!notes.empty()) os << " (" << notes << ")";
     rep.lines.push_back(os.str());
     rep.all_passed &= pass;
   }

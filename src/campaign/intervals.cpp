@@ -28,10 +28,8 @@ ConfidenceInterval clopper_pearson(std::int64_t k, std::int64_t n, double c, boo
   return r;
 }
 
-ConfidenceInterval quantile_interval(std::vector<double> x, double q, double c, bool two_sided) {
-  const std::int64_t n = static_cast<std::int64_t>(x.size());
-  if (n == 0) return {kNaN, kNaN};
-  std::sort(x.begin(), x.end());
+QuantileRanks quantile_ranks(std::int64_t n, double q, double c, bool two_sided) {
+  if (n <= 0) return {0, 1};
   const double a = tail(c, two_sided);
   const boost::math::binomial_distribution<double> bin(static_cast<double>(n), q);
   auto F = [&](std::int64_t j) { return j < 0 ? 0.0 : j >= n ? 1.0 : boost::math::cdf(bin, static_cast<double>(j)); };
@@ -50,8 +48,19 @@ ConfidenceInterval quantile_interval(std::vector<double> x, double q, double c, 
     if (F(mid - 1) >= 1.0 - a) hi = mid;
     else lo = mid + 1;
   }
-  const std::int64_t u = lo;
-  return {l >= 1 ? x[l - 1] : -kInf, u <= n ? x[u - 1] : kInf};
+  return {l, lo};
+}
+
+ConfidenceInterval interval_at_ranks(const std::vector<double>& lower_sorted, const std::vector<double>& upper_sorted,
+                                     const QuantileRanks& r) {
+  const std::int64_t n = static_cast<std::int64_t>(lower_sorted.size());
+  if (n == 0) return {kNaN, kNaN};
+  return {r.lower >= 1 ? lower_sorted[r.lower - 1] : -kInf, r.upper <= n ? upper_sorted[r.upper - 1] : kInf};
+}
+
+ConfidenceInterval quantile_interval(std::vector<double> x, double q, double c, bool two_sided) {
+  std::sort(x.begin(), x.end());
+  return interval_at_ranks(x, x, quantile_ranks(static_cast<std::int64_t>(x.size()), q, c, two_sided));
 }
 
 ConfidenceInterval mean_interval(const std::vector<double>& x, double c, bool two_sided) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "campaign/censoring.h"
 #include "campaign/intervals.h"
 #include "campaign/output_file.h"
 #include "storage/file_header.h"
@@ -109,13 +110,22 @@ bool write_prefix_file(const Campaign& c, const RunOptions& opt, const std::stri
   return true;
 }
 
-std::vector<std::string> value_lines(const std::vector<Requirement>& reqs, const std::vector<double>& values) {
+bool holds(const Requirement& r, const TermValue& v) {
+  TermValue b;
+  b.value = b.upper = r.bound;
+  return r.holds(v, b);
+}
+
+std::vector<std::string> value_lines(const std::vector<Requirement>& reqs, const std::vector<TermValue>& values) {
   std::vector<std::string> lines;
   for (std::size_t k = 0; k < reqs.size(); ++k) {
     std::ostringstream os;
     os.precision(6);
-    os << (reqs[k].holds(values[k]) ? "met    " : "unmet  ") << reqs[k].term.text() << " = " << values[k] << ' ' << reqs[k].op
+    const StatTerm& t = reqs[k].term;
+    os << (holds(reqs[k], values[k]) ? "met    " : "unmet  ") << t.text() << " = " << values[k].value << ' ' << reqs[k].op
        << ' ' << reqs[k].bound;
+    if (t.bound == "upper" || t.bound == "lower") os << " (anytime-valid confidence sequence)";
+    if (!values[k].note().empty()) os << " (" << values[k].note() << ")";
     lines.push_back(os.str());
   }
   return lines;
@@ -137,18 +147,24 @@ void validate_sequential(const Campaign& c, const RunOptions& opt, const Stoppin
   if (!c.controllers.empty())
     problems.push_back({{c.file, 0, 0}, "controllers", "", "--until stops a campaign of one controller; this one names several "
                                                             "(gate the paired file with uamc check instead)"});
-  for (const auto& r : rule.until)
+  for (const auto& r : rule.until) {
     if (r.rhs || !r.term.controller.empty())
       problems.push_back({{"--until", 0, 0}, "", r.text, "expected a statistic compared with a number (@CONTROLLER terms are for uamc check)"});
+    else if (r.term.stat == "mean" && (r.term.bound == "upper" || r.term.bound == "lower"))
+      problems.push_back({{"--until", 0, 0}, "", r.text,
+                          "a bound of a mean has no anytime-valid version (a metric's distribution is unbounded): use a "
+                          "quantile's bound (e.g. upper95(p95(METRIC))) or halfwidthNN(mean(METRIC))"});
+  }
   if (!problems.empty()) throw InputError(problems);
 }
 
-std::vector<double> evaluate_on_prefix(const std::string& path, const std::vector<Requirement>& reqs, std::int64_t n) {
+std::vector<TermValue> evaluate_on_prefix(const std::string& path, const std::vector<Requirement>& reqs, std::int64_t n) {
   storage::H5File f = storage::H5File::open_ro(path);
   const storage::TrialTable t = storage::TrialTable::open(f, "/trials");
   const auto status = t.status();
   const auto outcome = t.read_outcome();
   TrialSample s;
+  s.anytime = true;
   for (std::int64_t i = 0; i < n; ++i) {
     if (!status[i]) throw std::logic_error("evaluate_on_prefix: trial " + std::to_string(i) + " is not done");
     ++s.done;
@@ -161,8 +177,17 @@ std::vector<double> evaluate_on_prefix(const std::string& path, const std::vecto
       if (outcome[i] == 0) ok.push_back(col[i]);
     return ok;
   };
-  std::vector<double> v;
-  for (const auto& r : reqs) v.push_back(evaluate(r.term, s));
+  s.censored = [&](const std::string& metric) {
+    const std::string b = censoring_bound(f, "/trials", metric);
+    const auto col = t.read_metric(metric);
+    const auto bound = b.empty() ? std::vector<double>{} : t.read_metric(b);
+    std::vector<std::uint8_t> flag;
+    for (std::int64_t i = 0; i < n; ++i)
+      if (outcome[i] == 0) flag.push_back(!bound.empty() && is_censored(col[i], bound[i]));
+    return flag;
+  };
+  std::vector<TermValue> v;
+  for (const auto& r : reqs) v.push_back(evaluate_term(r.term, s));
   return v;
 }
 
@@ -213,9 +238,9 @@ SequentialSummary run_campaign_until(const Campaign& c, const RunOptions& opt, c
       if (!f.has_attr("/", "until")) write_rule_attrs(f, rule, c.n_trials);
     }
     first = false;
-    const std::vector<double> v = evaluate_on_prefix(r.final_path, rule.until, n);
+    const std::vector<TermValue> v = evaluate_on_prefix(r.final_path, rule.until, n);
     bool met = true;
-    for (std::size_t k = 0; k < v.size(); ++k) met &= rule.until[k].holds(v[k]);
+    for (std::size_t k = 0; k < v.size(); ++k) met &= holds(rule.until[k], v[k]);
     s.lines = value_lines(rule.until, v);
     if (n == c.n_trials) {  // the maximum: run_campaign completed the file of all trials
       storage::H5File f = storage::H5File::open_rw(r.final_path);

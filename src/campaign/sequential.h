@@ -10,6 +10,15 @@
 // While it runs, OUT.part holds the campaign at its maximum trial count; an interrupted run
 // resumes from it with --resume. Designs whose trial i depends on the trial count (latin_hypercube,
 // saltelli) and shards are refused.
+//
+// What a met rule guarantees. upperNN/lowerNN of the failure rate or of a quantile are
+// anytime-valid (confidence_sequence.h): the bound holds at every checkpoint at once with
+// probability >= NN %, so stopping at the first checkpoint where it is met keeps the level,
+// however many checkpoints there are. halfwidthNN targets use the fixed-n interval at the
+// stopping point: a fixed-width rule in the sense of Chow and Robbins (1965), whose coverage
+// tends to NN % as the target width goes to 0 and is not guaranteed at a finite width (the
+// width at stopping depends on the data). A bound of a mean has no anytime-valid version and
+// is refused; point statistics (p95(...) < x) carry no confidence statement.
 #pragma once
 
 #include <cstdint>
@@ -42,8 +51,9 @@ void validate_sequential(const Campaign& c, const RunOptions& opt, const Stoppin
 SequentialSummary run_campaign_until(const Campaign& c, const RunOptions& opt, const StoppingRule& rule,
                                      const std::function<RunSummary(const Campaign&, const RunOptions&)>& run = run_campaign);
 
-/// The requirement values on the trials [0, n) of a campaign file's table.
-std::vector<double> evaluate_on_prefix(const std::string& path, const std::vector<Requirement>& reqs, std::int64_t n);
+/// The requirement values on the trials [0, n) of a campaign file's table, with the
+/// anytime-valid bounds (TrialSample::anytime).
+std::vector<TermValue> evaluate_on_prefix(const std::string& path, const std::vector<Requirement>& reqs, std::int64_t n);
 
 /// "p_fail < x at 95 %" (zero failures, one-sided Clopper-Pearson) or "p_fail = k/n [lo, hi] at 95 %".
 std::string failure_probability_text(std::int64_t failures, std::int64_t n);

@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "campaign/censoring.h"
+#include "campaign/confidence_sequence.h"
 #include "campaign/intervals.h"
 #include "campaign/statistics.h"
 #include "campaign/expr_cursor.h"
@@ -168,26 +170,104 @@ bool Requirement::holds(double v) const {
        : op == "==" ? v == bound : v != bound;
 }
 
+bool Requirement::holds(const TermValue& a, const TermValue& b) const {
+  if (std::isnan(a.value) || std::isnan(a.upper) || std::isnan(b.value) || std::isnan(b.upper)) return false;
+  if (op == "<") return a.upper < b.value;
+  if (op == "<=") return a.upper <= b.value;
+  if (op == ">") return a.value > b.upper;
+  if (op == ">=") return a.value >= b.upper;
+  if (op == "==") return a.value == a.upper && b.value == b.upper && a.value == b.value;
+  return a.upper < b.value || a.value > b.upper;
+}
+
+std::string TermValue::note() const {
+  if (censored == 0) return "";
+  std::ostringstream os;
+  os.precision(6);
+  os << "censored: " << censored << " of " << n << " trials " << missing << "; ";
+  if (exact()) os << "the bound counts them as +inf above and at their bound below";
+  else if (std::isnan(value)) os << "no value";
+  else os << "the statistic is only known to lie in [" << value << ", " << upper << "]";
+  return os.str();
+}
+
 Requirement parse_requirement(const std::string& text, const std::string& where) { return Parser(text, where).parse(); }
 
-double evaluate(const StatTerm& t, const TrialSample& s) {
+namespace {
+
+/// A metric's successful values with the censored ones at their bound (`at_bound`) and at +inf
+/// (`at_inf`), both sorted.
+struct CensoredSample {
+  std::vector<double> at_bound, at_inf;
+  std::int64_t censored = 0;
+};
+
+CensoredSample censored_sample(const TrialSample& s, const std::string& metric) {
+  CensoredSample c;
+  c.at_bound = s.successful(metric);
+  c.at_inf = c.at_bound;
+  if (s.censored) {
+    const std::vector<std::uint8_t> flag = s.censored(metric);
+    for (std::size_t i = 0; i < c.at_inf.size() && i < flag.size(); ++i)
+      if (flag[i]) {
+        c.at_inf[i] = std::numeric_limits<double>::infinity();
+        ++c.censored;
+      }
+  }
+  std::sort(c.at_bound.begin(), c.at_bound.end());
+  std::sort(c.at_inf.begin(), c.at_inf.end());
+  return c;
+}
+
+}  // namespace
+
+TermValue evaluate_term(const StatTerm& t, const TrialSample& s) {
+  TermValue v;
+  auto exact = [&](double x) {
+    v.value = v.upper = x;
+    return v;
+  };
   if (t.bound.empty()) {
-    if (t.stat == "failure_rate") return s.done ? static_cast<double>(s.failures) / static_cast<double>(s.done) : kNaN;
-    if (t.stat == "failures") return static_cast<double>(s.failures);
-    if (t.stat == "trials") return static_cast<double>(s.done);
-    return statistic(t.stat, s.successful(t.metric)).value_or(kNaN);
+    if (t.stat == "failure_rate") return exact(s.done ? static_cast<double>(s.failures) / static_cast<double>(s.done) : kNaN);
+    if (t.stat == "failures") return exact(static_cast<double>(s.failures));
+    if (t.stat == "trials") return exact(static_cast<double>(s.done));
+  }
+  if (t.stat == "failure_rate") {  // a bound of the failure rate
+    const double c = t.confidence;
+    if (s.anytime && t.bound == "upper") return exact(cs_proportion_upper(s.failures, s.done, c));
+    if (s.anytime && t.bound == "lower") return exact(cs_proportion_lower(s.failures, s.done, c));
+    const ConfidenceInterval iv = clopper_pearson(s.failures, s.done, c, t.bound == "halfwidth");
+    return exact(t.bound == "halfwidth" ? iv.halfwidth() : t.bound == "upper" ? iv.upper : iv.lower);
+  }
+  const CensoredSample x = censored_sample(s, t.metric);
+  v.n = static_cast<std::int64_t>(x.at_bound.size());
+  v.censored = x.censored;
+  if (const CensoredMetric* cm = censoring_of(t.metric)) v.missing = cm->missing;
+  if (t.bound.empty()) {
+    if (t.stat == "std" && x.censored > 0) {  // not monotone in the data: no bound
+      v.value = v.upper = kNaN;
+      return v;
+    }
+    v.value = statistic(t.stat, x.at_bound).value_or(kNaN);
+    v.upper = x.censored > 0 ? statistic(t.stat, x.at_inf).value_or(kNaN) : v.value;
+    return v;
   }
   const bool two_sided = t.bound == "halfwidth";
   ConfidenceInterval iv;
-  if (t.stat == "failure_rate") {
-    iv = clopper_pearson(s.failures, s.done, t.confidence, two_sided);
-  } else if (t.stat == "mean") {
-    iv = mean_interval(s.successful(t.metric), t.confidence, two_sided);
+  if (t.stat == "mean") {
+    iv = x.censored > 0 ? ConfidenceInterval{kNaN, kNaN} : mean_interval(x.at_bound, t.confidence, two_sided);
   } else {
-    const double q = t.stat == "median" ? 50.0 : std::strtod(t.stat.c_str() + 1, nullptr);
-    iv = quantile_interval(s.successful(t.metric), q / 100.0, t.confidence, two_sided);
+    const double q = (t.stat == "median" ? 50.0 : std::strtod(t.stat.c_str() + 1, nullptr)) / 100.0;
+    const QuantileRanks r = s.anytime && !two_sided ? cs_quantile_ranks(v.n, q, t.confidence)
+                                                    : quantile_ranks(v.n, q, t.confidence, two_sided);
+    iv = interval_at_ranks(x.at_bound, x.at_inf, r);
   }
-  return t.bound == "halfwidth" ? iv.halfwidth() : t.bound == "upper" ? iv.upper : iv.lower;
+  return exact(t.bound == "halfwidth" ? iv.halfwidth() : t.bound == "upper" ? iv.upper : iv.lower);
+}
+
+double evaluate(const StatTerm& t, const TrialSample& s) {
+  const TermValue v = evaluate_term(t, s);
+  return v.exact() ? v.value : kNaN;
 }
 
 }  // namespace uamc

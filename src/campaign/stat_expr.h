@@ -16,7 +16,15 @@
 // upperNN/lowerNN are one-sided NN % confidence bounds, halfwidthNN half the width of the
 // two-sided NN % interval, by the methods of intervals.h (Clopper-Pearson for the failure
 // rate, order statistics for quantiles, Student t for the mean). An unbounded interval (too
-// few trials) has halfwidth +inf, so a --until target is then not met.
+// few trials) has halfwidth +inf, so a --until target is then not met. Under `run --until`
+// (TrialSample::anytime) upperNN/lowerNN of the failure rate and of a quantile are the
+// anytime-valid bounds of confidence_sequence.h instead.
+//
+// Censored metrics (censoring.h): a statistic of a metric with censored trials is computed
+// with the censored values at their bound and at +inf; equal, it is exact; else it is only
+// known to lie between the two (TermValue), and a requirement holds only if it holds for
+// every value between. A confidence bound takes its lower end from the first version and its
+// upper end from the second, so it stays a valid (conservative) bound; a mean has none.
 #pragma once
 
 #include <cstdint>
@@ -36,6 +44,21 @@ struct StatTerm {
   std::string text() const;
 };
 
+/// The value of a term. For a censored statistic `value` is its lower end (censored values
+/// at their bound) and `upper` its upper end (at +inf); they are equal when it is exact.
+struct TermValue {
+  double value = 0, upper = 0;
+  std::int64_t n = 0, censored = 0;  // the trials a metric's statistic is over; censored ones
+  std::string missing;               // what a censored trial did not do (censoring.h)
+  bool exact() const { return value == upper || (value != value && upper != upper); }
+  static TermValue number(double x) {  // an exact value (a requirement's right-hand number)
+    TermValue v;
+    v.value = v.upper = x;
+    return v;
+  }
+  /// "" or the censoring note of a check or --until line, e.g. "censored: 3 of 40 trials ...".
+  std::string note() const;
+};
 struct Requirement {
   std::string text;  // as given
   StatTerm term;
@@ -43,6 +66,9 @@ struct Requirement {
   double bound = 0;
   std::optional<StatTerm> rhs;     // a term on the right instead of a number
   bool holds(double value) const;  // value OP bound; false for NaN
+  /// True when `lhs` OP `rhs` holds for every value the two may have (an exact value is one
+  /// point; a censored one lies in [value, upper]); false for NaN.
+  bool holds(const TermValue& lhs, const TermValue& rhs) const;
 };
 
 /// Parses one requirement; `where` names its source in messages (e.g. "--until"). Throws
@@ -54,9 +80,17 @@ struct TrialSample {
   std::int64_t done = 0, failures = 0;
   /// The values of a metric over the successful trials.
   std::function<std::vector<double>(const std::string& metric)> successful;
+  /// Per successful trial (in successful()'s order), 1 where the metric's value is censored
+  /// (censoring.h). Unset: nothing is censored.
+  std::function<std::vector<std::uint8_t>(const std::string& metric)> censored;
+  /// Anytime-valid upperNN/lowerNN (confidence_sequence.h): set by `run --until`.
+  bool anytime = false;
 };
 
-/// The value of a term (NaN when undefined, e.g. a statistic of no successful trials).
+TermValue evaluate_term(const StatTerm& t, const TrialSample& s);
+
+/// The value of a term (NaN when undefined, e.g. a statistic of no successful trials, or
+/// when censoring leaves it unknown).
 double evaluate(const StatTerm& t, const TrialSample& s);
 
 }  // namespace uamc

@@ -41,15 +41,31 @@ double percentile_of(std::vector<double> x, double q) {
   const auto lo = static_cast<std::size_t>(std::floor(pos));
   const std::size_t hi = std::min(lo + 1, x.size() - 1);
   const double frac = pos - static_cast<double>(lo);
+  // The guard changes no finite result (x + 0 * d == x); it keeps an order statistic that
+  // is +inf (a censored value in its upper version, censoring.h) from giving inf * 0 = NaN.
+  if (frac == 0 || x[lo] == x[hi]) return x[lo];
   return x[lo] + (x[hi] - x[lo]) * frac;
 }
 
-double cvar_of(const std::vector<double>& x, double a) {
-  if (x.empty()) return kNaN;
-  const double var = percentile_of(x, 100.0 * a);
+double cvar_tail_mass(double a, std::size_t n) {
+  double tail = (1.0 - a) * static_cast<double>(n);
+  const double r = std::round(tail);
+  if (std::abs(tail - r) <= 1e-9 * std::max(1.0, tail)) tail = r;
+  return tail;
+}
+
+double cvar_of(std::vector<double> x, double a) {
+  if (x.empty() || !(a > 0 && a < 1)) return kNaN;
+  std::sort(x.begin(), x.end());
+  const std::size_t n = x.size();
+  const double tail = cvar_tail_mass(a, n);
+  // VaR = X_(m), m = ceil(a n) = n - floor((1 - a) n) (1-based), at least 1.
+  const std::size_t m = n - std::min(n - 1, static_cast<std::size_t>(std::floor(tail)));
+  const double var = x[m - 1];
+  if (std::isinf(var)) return var;
   double excess = 0;
-  for (double v : x) excess += std::max(v - var, 0.0);
-  return var + excess / static_cast<double>(x.size()) / (1.0 - a);
+  for (std::size_t i = m; i < n; ++i) excess += x[i] - var;  // ascending: one summation order
+  return std::min(var + excess / tail, x[n - 1]);  // the min only absorbs rounding
 }
 
 std::optional<double> statistic(const std::string& name, const std::vector<double>& x) {

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <random>
 
+#include <boost/math/distributions/normal.hpp>
+
 namespace uamc {
 
 namespace {
@@ -130,7 +132,15 @@ SubsetResult subset_simulation(const BatchLimitState& g, int d, const SubsetOpti
   }
   r.p_fail = p;
   r.cov = std::sqrt(var);
+  for (double dj : r.level_cov) r.cov_bound += dj;
   return r;
+}
+
+SubsetInterval subset_interval(const SubsetResult& r, double c) {
+  const double z = boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + c / 2);
+  const double s = std::sqrt(std::log1p(r.cov_bound * r.cov_bound));
+  if (!(r.p_fail > 0) || !std::isfinite(s)) return {0.0, 1.0};
+  return {r.p_fail * std::exp(-z * s), std::min(1.0, r.p_fail * std::exp(z * s))};
 }
 
 }  // namespace uamc

@@ -14,6 +14,15 @@
 // from the chains' estimated indicator autocorrelations (eq. 29). As the paper says, this
 // treats the levels as uncorrelated, so it is an approximation (it tends to be low).
 //
+// Confidence interval (subset_interval): the levels' estimates are positively correlated
+// (each level's chains start from the previous level's samples), and with full correlation
+// the CoV is at most sum_j delta_j (Au and Beck 2001, sec. 5: the upper bound of the c.o.v.
+// of the product when the level estimates are fully correlated). The interval treats
+// log p_fail as normal with that CoV:
+//   [p exp(-z s), p exp(z s)],  s^2 = log(1 + (sum_j delta_j)^2),  z = Phi^-1((1 + c)/2)
+// (log-normal, so the lower end stays positive). Its coverage is checked against the exact
+// p_fail of a linear limit state (test_subset_simulation).
+//
 // Randomness: every number is drawn from (seed, level, chain) streams, and g is evaluated in
 // batches (one sample per chain and step), so the result is the same for any parallel
 // evaluation of a batch.
@@ -36,6 +45,7 @@ struct SubsetOptions {
 struct SubsetResult {
   double p_fail = 0;
   double cov = 0;                       // estimated coefficient of variation of p_fail
+  double cov_bound = 0;                 // sum_j delta_j: the CoV with fully correlated levels
   std::vector<double> thresholds;       // b_1, ..., b_m (0 last when reached)
   std::vector<double> level_cov;        // delta_j
   std::int64_t evaluations = 0;
@@ -46,5 +56,11 @@ struct SubsetResult {
 using BatchLimitState = std::function<std::vector<double>(const std::vector<std::vector<double>>& z)>;
 
 SubsetResult subset_simulation(const BatchLimitState& g, int d, const SubsetOptions& opt);
+
+/// The confidence interval of p_fail at level c (e.g. 0.95) above: [lower, upper].
+struct SubsetInterval {
+  double lower = 0, upper = 0;
+};
+SubsetInterval subset_interval(const SubsetResult& r, double c);
 
 }  // namespace uamc

@@ -190,6 +190,13 @@ void add_rare(CLI::App& app, Actions& actions) {
     std::cout.precision(4);
     std::cout << "p_fail = " << r.p_fail << " (CoV " << r.cov << ", subset simulation: " << r.thresholds.size()
               << " levels, " << r.evaluations << " trials)" << (r.reached ? "" : "; WARNING: the last level did not reach failure") << '\n';
+    if (r.reached) {  // campaign/subset_simulation.h: log-normal with the fully correlated CoV bound
+      const SubsetInterval iv = subset_interval(r, 0.95);
+      std::cout << "  95 % confidence interval [" << iv.lower << ", " << iv.upper << "] (CoV bound " << r.cov_bound
+                << " with fully correlated levels)\n";
+    } else {
+      std::cout << "  no confidence interval: the levels did not reach failure, so p_fail is not estimated\n";
+    }
     std::cout << "  level thresholds of " << o->threshold << " - " << o->metric << ":";
     for (double b : r.thresholds) std::cout << ' ' << b;
     std::cout << '\n';

@@ -8,6 +8,11 @@ uamc_add_test(test_noise_key SOURCES test_noise_key.cpp LIBS uamc_campaign)
 
 uamc_add_test(test_sequential SOURCES test_sequential.cpp LIBS uamc_campaign)
 
+# Anytime-valid bounds, coverage of every interval labelled 95 %, exact CVaR, censoring: pure
+# statistics (no physics), seeded.
+uamc_add_test(test_statistics SOURCES test_confidence_sequence.cpp test_interval_coverage.cpp test_cvar_censoring.cpp
+              LIBS uamc_campaign Boost::headers)
+
 uamc_add_test(test_subset_simulation SOURCES test_subset_simulation.cpp LIBS uamc_campaign Boost::headers)
 
 uamc_add_test(test_signal_gate SOURCES test_signal_gate.cpp LIBS uamc_campaign)

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "campaign/check.h"
+#include "campaign/confidence_sequence.h"
 #include "campaign/intervals.h"
 #include "campaign/sequential.h"
 #include "campaign/stat_expr.h"
@@ -112,7 +113,8 @@ RunOptions options(const std::string& out, int threads) {
 
 StoppingRule rule_upper_failure_rate() {
   StoppingRule r;
-  // No failure in n trials: upper95 = 1 - 0.05^(1/n) = 0.31 at n = 8, 0.17 at 16: stops at 16.
+  // No failure in n trials: the anytime-valid upper95 (confidence_sequence.h) is 0.27 at
+  // n = 16 and 0.19 at 24 (the fixed-n 1 - 0.05^(1/n) would be 0.17 at 16): stops at 24.
   r.until.push_back(parse_requirement("upper95(failure_rate) < 0.2", "--until"));
   r.check_every = 8;
   return r;
@@ -127,19 +129,22 @@ TEST_CASE("a sequentially stopped run is the fixed-N run of its length, for any 
   const SequentialSummary s2 = run_campaign_until(c, options(d + "/seq2.h5", 2), rule_upper_failure_rate());
   REQUIRE(s1.run.complete);
   REQUIRE(s1.met);
-  REQUIRE(s1.stopped_at == 16);  // the test campaign's 2-s trials do not fail
-  CHECK(s2.stopped_at == 16);
+  REQUIRE(cs_proportion_upper(0, 16, 0.95) >= 0.2);
+  REQUIRE(cs_proportion_upper(0, 24, 0.95) < 0.2);
+  REQUIRE(s1.stopped_at == 24);  // the test campaign's 2-s trials do not fail
+  CHECK(s2.stopped_at == 24);
   CHECK_FALSE(fs::exists(in_progress_path(d + "/seq1.h5")));
-  const Campaign fixed = test_campaign(16, "random", 3);
+  const Campaign fixed = test_campaign(24, "random", 3);
   run_campaign(fixed, options(d + "/fixed.h5", 2));
   CHECK(compare_results(d + "/seq1.h5", d + "/fixed.h5").empty());
   CHECK(compare_results(d + "/seq2.h5", d + "/fixed.h5").empty());
   storage::H5File f = storage::H5File::open_ro(d + "/seq1.h5");
-  CHECK(f.get_attr_int64("/", "until_stopped_at") == 16);
+  CHECK(f.get_attr_int64("/", "until_stopped_at") == 24);
+  CHECK(f.get_attr_strings("/", "until_values").front().find("anytime-valid") != std::string::npos);
   CHECK(f.get_attr_int64("/", "until_max_trials") == 32);
-  // check gates on the same expressions.
-  CHECK(check_requirements(d + "/seq1.h5", {"trials == 16", "upper95(failure_rate) < 0.2"}).all_passed);
-  CHECK_FALSE(check_requirements(d + "/seq1.h5", {"upper95(failure_rate) < 0.17"}).all_passed);
+  // check gates on the same expressions, with the fixed-n bound (1 - 0.05^(1/24) = 0.117).
+  CHECK(check_requirements(d + "/seq1.h5", {"trials == 24", "upper95(failure_rate) < 0.2"}).all_passed);
+  CHECK_FALSE(check_requirements(d + "/seq1.h5", {"upper95(failure_rate) < 0.11"}).all_passed);
   fs::remove_all(d);
 }
 
@@ -164,7 +169,7 @@ TEST_CASE("an interrupted sequential run resumes to the same stopping point and 
   CHECK_THROWS_AS(run_campaign_until(c, r, other), InputError);
   const SequentialSummary rest = run_campaign_until(c, r, rule_upper_failure_rate());
   REQUIRE(rest.run.complete);
-  CHECK(rest.stopped_at == 16);
+  CHECK(rest.stopped_at == 24);
   CHECK(compare_results(d + "/int.h5", d + "/ref.h5").empty());
   fs::remove_all(d);
 }

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 #include <boost/math/distributions/normal.hpp>
 
@@ -73,4 +74,40 @@ TEST_CASE("subset simulation is a pure function of its seed", "[subset]") {
   CHECK(a.thresholds == b.thresholds);
   o.seed = 10;
   CHECK(subset_simulation(linear(3.5, 4), 4, o).p_fail != a.p_fail);
+}
+
+TEST_CASE("subset simulation's 95 % interval covers the exact p_fail of a linear limit state", "[subset]") {
+  // Coverage over R independent runs (seeds) for two failure probabilities. With R = 400 the
+  // standard error of a coverage near 0.95 is 0.011; the interval is stated at 95 % and the
+  // test asks for >= 0.93 (two standard errors below the level), so a real undercoverage
+  // (the Au-Beck CoV alone gave 1 miss in 8) fails it. Each run: 500 samples per level of a
+  // 6-dimensional linear limit state, no physics (about 1 ms).
+  const int d = 6, R = 400;
+  for (const double beta : {3.0902323061678132, 4.2648907939228247}) {  // Phi(-beta) = 1e-3, 1e-5
+    const double truth = phi_minus(beta);
+    int covered = 0, below = 0, covered_cov = 0;
+    double width = 0;
+    for (int rep = 0; rep < R; ++rep) {
+      SubsetOptions o;
+      o.n_per_level = 500;
+      o.seed = 7000 + rep;
+      const SubsetResult r = subset_simulation(linear(beta, d), d, o);
+      REQUIRE(r.reached);
+      const SubsetInterval iv = subset_interval(r, 0.95);
+      REQUIRE(iv.lower <= r.p_fail);
+      REQUIRE(r.p_fail <= iv.upper);
+      covered += iv.lower <= truth && truth <= iv.upper;
+      // for comparison: p (1 +- 1.96 CoV) with the Au-Beck CoV that ignores the correlation
+      covered_cov += std::abs(r.p_fail - truth) <= 1.959963984540054 * r.cov * r.p_fail;
+      below += iv.upper < truth;
+      width += std::log(iv.upper / iv.lower);
+    }
+    const double coverage = static_cast<double>(covered) / R;
+    INFO("p_fail " << truth << ": coverage " << coverage << " (" << below << " of " << R - covered
+                   << " misses below the truth), mean log-width " << width / R);
+    std::printf("subset interval: p_fail %.0e, coverage %.4f over %d runs, misses below %d, above %d, mean upper/lower %.2f "
+                "(p +- 1.96 CoV: coverage %.4f)\n",
+                truth, coverage, R, below, R - covered - below, std::exp(width / R), static_cast<double>(covered_cov) / R);
+    CHECK(coverage >= 0.93);
+  }
 }
