@@ -81,7 +81,7 @@ def win_rate(a: TrialTable, b: TrialTable, metric: str, level: float = 0.95) -> 
 
     A trial where exactly one controller failed is won by the other one; a trial where both
     failed, or both have the same value, is a tie. ``rate_b`` = wins of b / trials, with a
-    Wilson interval; ``rate_b_decided`` = wins of b / (wins of a + wins of b)."""
+    Clopper-Pearson interval; ``rate_b_decided`` = wins of b / (wins of a + wins of b)."""
     _, ra, rb = common_rows(a, b)
     fa, fb = a.failed[ra], b.failed[rb]
     xa, xb = a.metrics[metric][ra], b.metrics[metric][rb]
@@ -93,7 +93,7 @@ def win_rate(a: TrialTable, b: TrialTable, metric: str, level: float = 0.95) -> 
     wins_a = int(np.count_nonzero(gt | (fb & ~fa)))
     n = int(ra.size)
     ties = n - wins_a - wins_b
-    ci = S.proportion_ci(wins_b, n, level, "wilson")
+    ci = S.proportion_ci(wins_b, n, level, "clopper-pearson")
     decided = wins_a + wins_b
     return {"n": n, "wins_a": wins_a, "wins_b": wins_b, "ties": ties,
             "rate_b": wins_b / n if n else float("nan"), "rate_b_ci": list(ci),
@@ -294,7 +294,7 @@ def paired_report(path: str, rep, level: float = 0.95, n_boot: int = 2000, seed:
     for n in names:
         p = cmp["per_controller"][n]
         rows.append([esc(n), str(p["n"]), f'{p["failures"]} ({_fmt(p["failure"]["estimate"])})',
-                     _ci(p["failure"]["wilson"])] + [_fmt(p["p95"][m]) for m in ms])
+                     _ci(p["failure"]["clopper_pearson"])] + [_fmt(p["p95"][m]) for m in ms])
     body = [f"<p>{len(names)} controllers flew the same trials (common random numbers: the "
             f"same drawn parameters, trial by trial). Statistics of the metrics are over "
             f"each controller's successful trials.</p>"]
@@ -302,17 +302,18 @@ def paired_report(path: str, rep, level: float = 0.95, n_boot: int = 2000, seed:
         body.append('<p class="warn">The stored parameters differ between the controllers\' '
                     'tables: these are not the same trials; the paired statistics are not '
                     'meaningful.</p>')
-    body.append(_table(["controller", "trials", "failed", f"failure Wilson {lvl} % CI"] +
+    body.append(_table(["controller", "trials", "failed", f"failure Clopper-Pearson {lvl} % CI"] +
                        [f"p95 {esc(m)}" for m in ms], rows))
     body.append(ecdf_figure(tables, ms, rep))
     rep.section("controllers", "Controllers", "".join(body))
 
     body = [f"<p>Each controller against the reference <b>{esc(cmp['reference'])}</b>: "
             f"differences are <i>controller − reference</i> per trial, over the trials both "
-            f"completed (negative: the controller is better). Intervals: {lvl} %, paired "
-            f"bootstrap ({n_boot} resamples of whole trials). Win rate: the fraction of "
+            f"completed (negative: the controller is better). Intervals: paired percentile "
+            f"bootstrap at {lvl} % ({n_boot} resamples of whole trials; approximate, no "
+            f"exact interval exists for these differences). Win rate: the fraction of "
             f"trials where the controller has the lower value (or succeeds where the "
-            f"reference fails), with a Wilson interval.</p>"]
+            f"reference fails), with a Clopper-Pearson interval.</p>"]
     for pr in cmp["pairs"]:
         fa, fb, mc = pr["failure"]["a"], pr["failure"]["b"], pr["failure"]["mcnemar"]
         body.append(f"<h3>{esc(pr['b'])} − {esc(pr['a'])}</h3><p>Failures: {fa['n_failed']} "

@@ -11,7 +11,7 @@ and reports the crossing x* = (logit(level) - b0) / b1 of the chosen level (defa
 with a percentile-bootstrap confidence interval (trials resampled with replacement; a
 resample whose fit has b1 <= 0 or crosses outside the swept range counts as "no crossing"
 and the interval is reported as open on that side). It also writes a plot of the binned
-failure rate with its Wilson intervals, the fitted curve and the margin.
+failure rate with its Clopper-Pearson intervals, the fitted curve and the margin.
 
     /usr/bin/python3 analysis/margin.py results.h5 --factor sensors.delay -o DIR [--level 0.05]
 
@@ -28,6 +28,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import stats as S  # noqa: E402
 from uamc_io import DamagedFileError, UamcFileError, load_campaign  # noqa: E402
 
 
@@ -96,17 +97,15 @@ def margin(x: np.ndarray, failed: np.ndarray, level: float = 0.05, n_boot: int =
     }
 
 
-def wilson(k: int, n: int, z: float = 1.959963984540054):
+def binned_ci(k: int, n: int, level: float = 0.95):
+    """Clopper-Pearson (exact) interval of a bin's failure rate (stats.proportion_ci)."""
     if n == 0:
         return (0.0, 1.0)
-    p = k / n
-    c = (p + z * z / (2 * n)) / (1 + z * z / n)
-    h = z / (1 + z * z / n) * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return (c - h, c + h)
+    return S.proportion_ci(k, n, level, "clopper-pearson")
 
 
 def draw(ax, x, failed, result, factor, unit, bins=10):
-    """The binned failure rate with Wilson intervals, the logistic fit and the margin with its
+    """The binned failure rate with Clopper-Pearson intervals, the logistic fit and the margin with its
     interval, on `ax` (margin.png, and the campaign report's margins section)."""
     edges = np.linspace(x.min(), x.max(), bins + 1)
     for i in range(bins):
@@ -114,7 +113,7 @@ def draw(ax, x, failed, result, factor, unit, bins=10):
         if not m.any():
             continue
         k, n = int(failed[m].sum()), int(m.sum())
-        lo, hi = wilson(k, n)
+        lo, hi = binned_ci(k, n)
         c = 0.5 * (edges[i] + edges[i + 1])
         ax.errorbar([c], [k / n], yerr=[[max(k / n - lo, 0.0)], [max(hi - k / n, 0.0)]], fmt="o", color="k", ms=4)
     if result["b1"] is not None:

@@ -181,6 +181,7 @@ class CampaignReport:
         s["summary"] = {"n_trials": self.tt.n_rows_total, "n_done": tt.n_done,
                         "n_failed": fs["n_failed"], "failure": fs["statement"],
                         "failure_upper_bound": fs["upper_bound"], "wilson": fs["wilson"],
+                        "clopper_pearson": fs["clopper_pearson"],
                         "metrics_on": self.metrics_on, "key_metrics": key_numbers,
                         "checks": checks}
         parts = []

@@ -13,7 +13,9 @@ import re
 import subprocess
 from typing import Dict, List, Optional
 
-_LINE = re.compile(r"^(PASS|FAIL)\s+(.+?)\s+=\s+(\S+)\s+(<=|>=|==|!=|<|>)\s+(\S+)\s*$")
+# "PASS p95(rms_pos_err) = 0.031 < 0.05", optionally followed by a note in parentheses, e.g.
+# "(censored: 3 of 40 trials did not settle ...)" (src/campaign/stat_expr.h)
+_LINE = re.compile(r"^(PASS|FAIL)\s+(.+?)\s+=\s+(\S+)\s+(<=|>=|==|!=|<|>)\s+(\S+)(?:\s+\((.*)\))?\s*$")
 # A gate's line: "PASS G: value V at t = T s ..." or "... worst margin y - bound = V at t = T s"
 _GATE_VALUE = re.compile(r":\s+(?:value|worst margin y - bound =)\s+(\S+)(?:\s+at t = (\S+) s)?")
 _GATE_TRIAL = re.compile(r"trials?: trial (\d+)\)\s*$")
@@ -62,7 +64,7 @@ def run_checks(uamc: Optional[str], path: str, requirements: List[str],
             m = _LINE.match(ln.strip())
             if m:
                 res.update(expression=m.group(2), value=_num(m.group(3)), op=m.group(4),
-                           bound=_num(m.group(5)))
+                           bound=_num(m.group(5)), note=m.group(6))
         else:
             res.update(gate=True, geometry=geometry[k - len(requirements)])
             m = _GATE_VALUE.search(ln)

@@ -62,9 +62,9 @@ def comparison_html(cmp: Dict, name_a: str, name_b: str, units) -> str:
                      f'trials, and the paired statistics below are not meaningful.</p>')
     lvl = int(round(100 * fa["level"]))
     parts.append(table(
-        ["", "failed / n", "failure probability", f"Wilson {lvl} % CI",
+        ["", "failed / n", "failure probability", f"Clopper-Pearson {lvl} % CI",
          f"Clopper-Pearson {lvl} % CI"],
-        [[esc(nm), f"{f['n_failed']} / {f['n']}", fmt(f["estimate"]), fmt_ci(f["wilson"]),
+        [[esc(nm), f"{f['n_failed']} / {f['n']}", fmt(f["estimate"]), fmt_ci(f["clopper_pearson"]),
           fmt_ci(f["clopper_pearson"])] for nm, f in ((name_a, fa), (name_b, fb))]))
     parts.append(f"<p>Exact McNemar test of the paired outcomes: failed only in "
                  f"{esc(name_a)}: {mc['only_a']}, only in {esc(name_b)}: {mc['only_b']}, "

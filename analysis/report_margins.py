@@ -1,6 +1,6 @@
 """Failure rate against the factors that matter most for failure: for the (up to) three
 parameters with the largest |PRCC| on the failure indicator (report_sensitivity.py, significant
-after Holm-Bonferroni), the binned failure rate with Wilson intervals, the logistic fit of the
+after Holm-Bonferroni), the binned failure rate with Clopper-Pearson intervals, the logistic fit of the
 failure rate over that parameter, and where it crosses 5 % with its bootstrap interval
 (margin.py's margin()).
 
@@ -56,7 +56,7 @@ def section(ctx):
                          f"[{fmt(res['swept_range'][0])}, {fmt(res['swept_range'][1])}]"])
         fig.tight_layout()
         figure = rep.figure(fig, "margins", "Failure rate against each factor: binned rate with "
-                            "95 % Wilson intervals, logistic fit, and its 5 % crossing with a "
+                            "95 % Clopper-Pearson intervals, logistic fit, and its 5 % crossing with a "
                             "95 % bootstrap interval")
     rep.summary["margins"] = out
     body = ("<p>Where the failure rate crosses 5 % along each of the parameters that matter "

@@ -19,14 +19,25 @@ import stats as S
 from report_page import (FAIL_COLOR, axis_label, esc, fmt, fmt_ci, pretty_unit, table,
                          wants_log)
 
-#: metric -> the metric that holds its censoring bound (value >= bound: censored)
+#: metric -> the metric that holds its censoring bound (value >= bound: censored), for files
+#: written before the result file declared it (attribute censored_by on the metric's
+#: dataset; src/campaign/censoring.h, the same rule)
 CENSORED_BY = {"settling_time": "sim_time"}
+#: what a censored trial did not do, for the report's words
+CENSORED_MISSING = {"settling_time": "did not settle before the run ended"}
 STAT_KEYS = ("mean", "p5", "median", "p95", "p99", "max", "cvar95")
 
 
+def censoring_bound(tt, m):
+    """The metric holding m's censoring bound: the file's attribute, else CENSORED_BY."""
+    declared = getattr(tt, "metric_meta", {}).get(m, {}).get("censored_by")
+    return str(declared) if declared else CENSORED_BY.get(m)
+
+
 def censored_rows(tt, m) -> np.ndarray:
-    """True where metric m is right-censored (settling_time reached the end of the run)."""
-    bound = CENSORED_BY.get(m)
+    """True where metric m is right-censored (settling_time reached the end of the run):
+    value >= (1 - 1e-9) bound, as censoring.cpp's is_censored."""
+    bound = censoring_bound(tt, m)
     if bound is None or bound not in tt.metrics:
         return np.zeros(len(tt), bool)
     x, b = tt.metrics[m], tt.metrics[bound]
@@ -35,11 +46,16 @@ def censored_rows(tt, m) -> np.ndarray:
 
 
 def constant_metrics(tt, mask, metrics) -> Dict[str, float]:
-    """Metrics whose finite values over the rows in ``mask`` are all equal: {name: value}."""
+    """Metrics whose finite values over the rows in ``mask`` are all equal: {name: value}.
+    A censored metric is never constant: a value that is a bound is not an observation
+    (censored_metrics_note says what is known)."""
     out = {}
     for m in metrics:
         x = tt.metrics[m][mask]
-        x = x[np.isfinite(x)]
+        ok = np.isfinite(x)
+        if censored_rows(tt, m)[mask][ok].any():
+            continue
+        x = x[ok]
         if x.size and np.ptp(x) == 0:
             out[m] = float(x[0])
     return out
@@ -52,12 +68,15 @@ def show(d, key) -> str:
 
 
 def show_ci(d, key) -> str:
+    """An interval as the report prints it; an unbounded end says why: "censored" (it is a
+    censored value), "n too small" (fewer trials than a bound at that level needs)."""
     ci = d["ci"].get(key)
-    if ci is None:
+    if ci is None or (ci[0] is None and ci[1] is None):
         return "–"
-    if ci[1] is None and ci[0] is not None:
-        return f"[{fmt(ci[0])}, censored]"
-    return fmt_ci(ci)
+    why = "censored" if d.get("n_censored") else "n too small"
+    lo = fmt(ci[0]) if ci[0] is not None else "n too small"
+    hi = fmt(ci[1]) if ci[1] is not None else why
+    return f"[{lo}, {hi}]"
 
 
 def section(ctx):
@@ -83,15 +102,17 @@ def section(ctx):
     rep.summary["metrics"] = out
     rep.summary["constant_metrics"] = ctx.constant_metrics
     lvl = int(round(100 * ctx.level))
-    body = (f"<p>Statistics over the <b>{esc(ctx.metrics_on)}</b> with a finite value. "
-            f"Brackets: {lvl} % percentile-bootstrap CIs ({ctx.a.n_boot} resamples). "
-            f"CVaR95 = mean of the worst 5 %.</p>")
+    n_min = S.min_trials_for_quantile_ci(0.95, ctx.level)
+    body = (f"<p>Statistics over the <b>{esc(ctx.metrics_on)}</b> with a finite value, "
+            f"computed as <code>uamc check</code> computes them. Brackets: {lvl} % "
+            f"distribution-free confidence intervals of the percentiles from order "
+            f"statistics (exact binomial ranks: coverage ≥ {lvl} % for any continuous "
+            f"distribution); an end that needs more trials than there are says \"n too "
+            f"small\" (a two-sided {lvl} % interval of p95 needs {n_min} trials). No interval "
+            f"for CVaR95 (no distribution-free one exists for a tail mean); CVaR95 is the "
+            f"exact mean of the worst 5 % of the trials.</p>")
     if any(d["n_censored"] for d in out.values()):
-        body += ("<p class=\"note\"><b>Censoring.</b> A trial that never settles holds the "
-                 "time it reached in <code>settling_time</code>; it is counted as censored "
-                 "(column \"censored\"): its settling time is only known to be longer. A "
-                 "statistic that depends on censored values is shown as a lower bound "
-                 "(≥), and a CI end that does as \"censored\".</p>")
+        body += censoring_note(out)
     body += table(["metric", "unit", "n", "censored", "mean", "sd", "min", "p5", "median",
                    "p95", "p99", "max", "CVaR95"], rows)
     if ctx.constant_metrics:
@@ -101,6 +122,27 @@ def section(ctx):
                            for m, v in ctx.constant_metrics.items()) + ".</p>")
     body += "".join(figs)
     rep.section("metrics", "Metrics", body)
+
+
+def censoring_note(out) -> str:
+    """The censoring paragraph: per censored metric, k of n trials censored and what that
+    leaves known."""
+    parts = []
+    for m, d in out.items():
+        k = d.get("n_censored") or 0
+        if not k:
+            continue
+        what = CENSORED_MISSING.get(m, "hold a bound, not a value")
+        known = ("every statistic of it is only a lower bound" if k == d["n"] else
+                 "a statistic that depends on them is shown as a lower bound (≥), a CI end "
+                 "that does as \"censored\"")
+        parts.append(f"<code>{esc(m)}</code>: <b>censored in {k} of {d['n']} trials</b>, "
+                     f"which {esc(what)} (their value is the time reached, ≥ "
+                     f"{fmt(d.get('censor_bound_min'))} {esc(pretty_unit(d.get('unit', '')))}"
+                     f"); {known}")
+    return ("<p class=\"note\"><b>Censoring.</b> " + "; ".join(parts) +
+            ". <code>uamc check</code> passes a requirement on such a statistic only if it "
+            "holds for every value it may have.</p>")
 
 
 def metric_figure(ctx, m, x, cens, d) -> str:
@@ -142,7 +184,7 @@ def metric_figure(ctx, m, x, cens, d) -> str:
         if d.get("p95") is not None and "p95" not in d.get("bounds", {}):
             ax.axvline(d["p95"], color=FAIL_COLOR, lw=1, label="p95")
             lo, hi = d["ci"]["p95"]
-            if lo is not None and hi is not None and np.isfinite(lo):
+            if lo is not None and hi is not None:
                 ax.axvspan(lo, hi, color=FAIL_COLOR, alpha=0.15, lw=0,
                            label=f"p95 {int(round(100 * ctx.level))} % CI")
     ps.legend_above(ax2, ncol=2)
@@ -165,7 +207,7 @@ def convergence_section(ctx):
                                                                        + 0.5), squeeze=False)
     ax = axes[0, 0]
     ax.fill_between(fr["n"], fr["lo"], fr["hi"], color=FAIL_COLOR, alpha=0.2, lw=0,
-                    label=f"{int(round(100 * ctx.level))} % Wilson CI")
+                    label=f"{int(round(100 * ctx.level))} % Clopper-Pearson CI")
     ax.plot(fr["n"], fr["estimate"], color=FAIL_COLOR, label="failure rate")
     ax.set_ylabel("failure rate (1)")
     ax.set_xscale("log")
@@ -189,12 +231,11 @@ def convergence_section(ctx):
         ps.legend_above(a, ncol=2)
     rep.summary["convergence"] = res
     lvl = int(round(100 * ctx.level))
-    n_min = next((n for n in range(2, 100000) if S.quantile_ci_order(n, 0.95, ctx.level)[0]
-                  >= 0), None)
+    n_min = S.min_trials_for_quantile_ci(0.95, ctx.level)
     res["p95_ci_min_trials"] = n_min
     body = (f"<p>Each estimate recomputed from the first n trials in the campaign's trial "
             f"order (a fixed sequence, so these are the estimates a shorter run would have "
-            f"reported). Bands: {lvl} % Wilson CI of the failure rate, Student t CI of the "
+            f"reported). Bands: {lvl} % Clopper-Pearson CI of the failure rate, Student t CI of the "
             f"mean, and the distribution-free order-statistic CI of p95 (absent until "
             f"n is large enough for one: {n_min} trials at {lvl} %). A band still narrowing at the "
             f"right end means more trials would still change the estimate.</p>")

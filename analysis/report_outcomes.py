@@ -33,7 +33,7 @@ def assumption_summary(tt: TrialTable) -> Dict:
 
 
 def failure_summary(tt: TrialTable, level: float) -> Dict:
-    """Failure probability of a trial table: estimate, Wilson and Clopper-Pearson CIs,
+    """Failure probability of a trial table: estimate, Clopper-Pearson (and Wilson) CIs,
     the one-sided upper bound, the sentence a report prints, and counts by outcome."""
     n = len(tt)
     k = int(np.count_nonzero(tt.failed))
@@ -46,8 +46,8 @@ def failure_summary(tt: TrialTable, level: float) -> Dict:
 
 
 def failure_figure(ctx, fs) -> str:
-    """Failure probability, overall and per reason, with Wilson (thick) and
-    Clopper-Pearson (thin) CIs; with no failure, the one-sided upper bound."""
+    """Failure probability, overall and per reason, with its Clopper-Pearson CI; with no
+    failure, the one-sided upper bound."""
     n = fs["n"]
     if n == 0:
         return ""
@@ -56,7 +56,6 @@ def failure_figure(ctx, fs) -> str:
     fig, ax = plt.subplots(figsize=(7.5, 0.45 * len(rows) + 1.3))
     top = 0.0
     for y, (name, k) in enumerate(rows):
-        w = S.proportion_ci(k, n, ctx.level, "wilson")
         cp = S.proportion_ci(k, n, ctx.level, "clopper-pearson")
         top = max(top, cp[1])
         if k == 0:
@@ -67,8 +66,7 @@ def failure_figure(ctx, fs) -> str:
                         fontsize=8)
             top = max(top, ub)
             continue
-        ax.plot(cp, [y, y], color="0.3", lw=1, marker="|", ms=8)
-        ax.plot(w, [y, y], color=FAIL_COLOR, lw=4, solid_capstyle="butt", alpha=0.7)
+        ax.plot(cp, [y, y], color=FAIL_COLOR, lw=4, solid_capstyle="butt", alpha=0.7)
         ax.plot([k / n], [y], "o", color="k", ms=5)
         ax.annotate(f"{k}/{n}", (k / n, y), xytext=(0, 6), textcoords="offset points",
                     fontsize=8, ha="center")
@@ -79,7 +77,7 @@ def failure_figure(ctx, fs) -> str:
     ax.set_xlabel("failure probability (1)")
     lvl = int(round(100 * ctx.level))
     return ctx.rep.figure(fig, "failure_probability", f"Failure probability k/n (dot) with "
-                          f"its {lvl} % Wilson (thick) and Clopper-Pearson (thin) intervals, "
+                          f"its {lvl} % Clopper-Pearson (exact) interval, "
                           f"overall and per reason; a reason never seen shows the one-sided "
                           f"{lvl} % upper bound 1 − (1 − {ctx.level:g})^(1/n).")
 
@@ -111,8 +109,8 @@ def section(ctx):
     body = table(["outcome", "trials", "fraction"],
                  [[esc(k), str(v), fmt(v / n if n else float("nan"))]
                   for k, v in fs["counts"].items()])
-    body += (f"<p><b>{esc(fs['statement'])}</b>; {lvl} % CIs: Wilson {fmt_ci(fs['wilson'])}, "
-             f"Clopper-Pearson {fmt_ci(fs['clopper_pearson'])}; one-sided {lvl} % upper "
+    body += (f"<p><b>{esc(fs['statement'])}</b>; {lvl} % Clopper-Pearson CI "
+             f"{fmt_ci(fs['clopper_pearson'])}; one-sided {lvl} % upper "
              f"bound {fmt(fs['upper_bound'])}. Failed trials are counted here and left out "
              f"of the metric statistics"
              f"{' (except with --all-trials, as now)' if ctx.a.all_trials else ''}.</p>")

@@ -1,11 +1,24 @@
 """Statistics for uamc campaigns and tuning runs.
 
+The statistics a campaign report shares with ``uamc check`` are defined once, in C++
+(src/campaign/statistics.h, intervals.h), and computed here in the same way and order, so
+the two give the same bits (tests/analysis/test_stats_cpp.py runs both):
+  * percentiles: numpy's "linear" definition, as ``percentile_of``;
+  * CVaR: the exact empirical Rockafellar-Uryasev value (:func:`cvar`);
+  * the mean, summed in the given order;
+  * quantile confidence intervals: distribution-free, from order statistics, the ranks from
+    the exact Binomial(n, q) CDF (:func:`quantile_ranks`); unbounded (None) where n is too
+    small for a bound;
+  * the failure probability's interval: Clopper-Pearson (exact binomial).
+
 From scipy (1.10):
   * binomial confidence intervals: ``scipy.stats.binomtest(k, n).proportion_ci`` with
-    ``method='wilson'`` (Wilson score, no continuity correction) and ``'exact'``
-    (Clopper-Pearson);
+    ``method='exact'`` (Clopper-Pearson; the report's interval) and ``'wilson'`` (Wilson
+    score, kept in summary.json; it covers less than 95 % at some p, e.g. 0.905 at n = 20,
+    p = 0.005);
   * bootstrap confidence intervals: ``scipy.stats.bootstrap`` (percentile method,
-    vectorised statistics, ``paired=True`` for paired and Sobol resampling);
+    vectorised statistics, ``paired=True``), only for paired differences, Sobol indices
+    and margins, where no exact interval exists; they are approximate;
   * Spearman rank correlation and its p-value: ``scipy.stats.spearmanr``;
   * ranks: ``scipy.stats.rankdata``; t and normal distributions: ``scipy.stats.t``;
   * paired t-test and its confidence interval: ``scipy.stats.ttest_rel``;
@@ -14,7 +27,6 @@ From scipy (1.10):
 
 By hand (scipy 1.10 has no function for them):
   * the empirical CDF (``scipy.stats.ecdf`` arrives in 1.11);
-  * CVaR (expected shortfall, upper tail);
   * PRCC, partial rank correlation coefficients (rank-transform, regress the other
     parameters out of both ranks by least squares, correlate the residuals; t-test with
     n - 2 - (k - 1) degrees of freedom);
@@ -52,10 +64,11 @@ def _f(x) -> float:
 # Failure probability
 
 def proportion_ci(k: int, n: int, level: float = DEFAULT_LEVEL,
-                  method: str = "wilson") -> Tuple[float, float]:
+                  method: str = "clopper-pearson") -> Tuple[float, float]:
     """Confidence interval for a binomial proportion k/n (scipy.stats.binomtest).
 
-    ``method``: ``'wilson'`` (score interval) or ``'clopper-pearson'`` (exact)."""
+    ``method``: ``'clopper-pearson'`` (exact, the default and the report's) or ``'wilson'``
+    (score interval; below 95 % coverage at some p)."""
     if n <= 0:
         return _nan_pair()
     m = {"wilson": "wilson", "clopper-pearson": "exact", "exact": "exact",
@@ -106,14 +119,64 @@ def bootstrap_ci(data: Sequence[np.ndarray], statistic, n_boot: int = DEFAULT_N_
 # ----------------------------------------------------------------------------------------
 # Descriptive statistics
 
-def cvar(x, alpha: float = 0.95, axis: int = -1):
-    """Conditional value at risk (expected shortfall) of the upper tail:
-    CVaR_α = VaR_α + E[max(X - VaR_α, 0)] / (1 - α), VaR_α = the α quantile
-    (Rockafellar-Uryasev); equals E[X | X >= VaR_α] for a continuous distribution."""
-    x = np.asarray(x, dtype=float)
-    var = np.quantile(x, alpha, axis=axis, keepdims=True)
-    excess = np.mean(np.maximum(x - var, 0.0), axis=axis)
-    return np.squeeze(var, axis=axis) + excess / (1.0 - alpha)
+def mean(x) -> float:
+    """Mean summed left to right in the given order (as std::accumulate in statistics.cpp)."""
+    x = [float(v) for v in np.asarray(x, dtype=float).ravel()]
+    if not x:
+        return float("nan")
+    s = 0.0
+    for v in x:
+        s += v
+    return s / len(x)
+
+
+def percentile(x, q_percent: float) -> float:
+    """Percentile q (in percent, 0..100) with numpy's "linear" definition, computed as
+    statistics.cpp's percentile_of: sorted, pos = q/100 (n - 1),
+    x[lo] + (x[hi] - x[lo]) frac (an exact order statistic when frac = 0 or they tie)."""
+    x = np.sort(np.asarray(x, dtype=float).ravel())
+    n = x.size
+    if n == 0:
+        return float("nan")
+    pos = q_percent / 100.0 * (n - 1)
+    lo = int(np.floor(pos))
+    hi = min(lo + 1, n - 1)
+    frac = pos - lo
+    a, b = float(x[lo]), float(x[hi])
+    if frac == 0 or a == b:
+        return a
+    return a + (b - a) * frac
+
+
+def cvar_tail_mass(alpha: float, n: int) -> float:
+    """(1 - alpha) n, snapped to the nearest integer within 1e-9 relative (statistics.cpp)."""
+    tail = (1.0 - alpha) * n
+    r = float(round(tail))
+    if abs(tail - r) <= 1e-9 * max(1.0, tail):
+        tail = r
+    return tail
+
+
+def cvar(x, alpha: float = 0.95) -> float:
+    """Conditional value at risk of the upper tail, exact on the sample's empirical
+    distribution (Rockafellar and Uryasev 2002, Thm. 10): the minimum over c of
+    c + sum (x_i - c)_+ / ((1 - alpha) n), attained at VaR = X_(m), m = ceil(alpha n):
+    CVaR = X_(m) + sum_{i > m} (X_(i) - X_(m)) / ((1 - alpha) n), the mean of the worst
+    (1 - alpha) n trials with the fractional atom weighted exactly; never above the maximum.
+    The same operations in the same order as statistics.cpp's cvar_of (the same bits)."""
+    x = np.sort(np.asarray(x, dtype=float).ravel())
+    n = x.size
+    if n == 0 or not 0 < alpha < 1:
+        return float("nan")
+    tail = cvar_tail_mass(alpha, n)
+    m = n - min(n - 1, int(np.floor(tail)))
+    var = float(x[m - 1])
+    if np.isinf(var):
+        return var
+    excess = 0.0
+    for v in x[m:].tolist():
+        excess += v - var
+    return min(var + excess / tail, float(x[-1]))
 
 
 def ecdf(x) -> Tuple[np.ndarray, np.ndarray]:
@@ -122,60 +185,115 @@ def ecdf(x) -> Tuple[np.ndarray, np.ndarray]:
     return x, np.arange(1, x.size + 1) / max(1, x.size)
 
 
-def _pct_stat(sample, axis=-1):
-    """p5, median, p95, p99 and CVaR95 along ``axis`` with one partition (the p95 found for
-    the percentiles is the VaR of the CVaR)."""
-    qs = [q for _, q in PERCENTILES]
-    out = np.quantile(sample, qs, axis=axis)
-    var95 = out[qs.index(0.95)]
-    tail = np.mean(np.maximum(sample - np.expand_dims(var95, axis), 0.0), axis=axis)
-    return np.concatenate([out, (var95 + tail / 0.05)[None, ...]], axis=0)
+def quantile_ranks(n: int, q: float, level: float = DEFAULT_LEVEL,
+                   two_sided: bool = True) -> Tuple[int, int]:
+    """1-based ranks (l, u) of the distribution-free order-statistic interval
+    [X_(l), X_(u)] of the q quantile (intervals.cpp's quantile_ranks): with a = (1 - level)/2
+    (two-sided) or 1 - level (one-sided) and F the Binomial(n, q) CDF,
+    l = max {j : F(j - 1) <= a} (0: unbounded below), u = min {j : F(j - 1) >= 1 - a}
+    (n + 1: unbounded above). P(X_(l) <= xi_q <= X_(u)) = F(u - 1) - F(l - 1) >= level for
+    any continuous distribution (e.g. Hahn and Meeker, Statistical Intervals, sec. 5.2)."""
+    if n <= 0:
+        return 0, 1
+    a = (1.0 - level) / 2.0 if two_sided else 1.0 - level
+    F = sps.binom.cdf(np.arange(n), n, q)  # F(j - 1) for j = 1..n
+    lo = int(np.count_nonzero(F <= a))
+    hit = np.nonzero(F >= 1.0 - a)[0]
+    return lo, int(hit[0]) + 1 if hit.size else n + 1
+
+
+def _at_rank(sorted_x, r: int):
+    """X_(r) of a sorted sample, None where the rank is outside 1..n (an unbounded end)."""
+    return float(sorted_x[r - 1]) if 1 <= r <= len(sorted_x) else None
+
+
+def quantile_interval(x, q: float, level: float = DEFAULT_LEVEL, upper_x=None) -> List:
+    """[lo, hi] of the order-statistic interval of the q quantile; an end is None where n is
+    too small for it. ``upper_x``: another version of the same sample for the upper end
+    (censored values at +inf), as intervals.cpp's interval_at_ranks."""
+    xs = np.sort(np.asarray(x, dtype=float))
+    us = xs if upper_x is None else np.sort(np.asarray(upper_x, dtype=float))
+    lo, hi = quantile_ranks(xs.size, q, level)
+    vlo, vhi = _at_rank(xs, lo), _at_rank(us, hi)
+    return [vlo, vhi if vhi is None or np.isfinite(vhi) else None]
+
+
+def min_trials_for_quantile_ci(q: float, level: float = DEFAULT_LEVEL) -> int:
+    """The smallest n with a two-sided order-statistic interval bounded at both ends."""
+    n = 1
+    while True:
+        lo, hi = quantile_ranks(n, q, level)
+        if lo >= 1 and hi <= n:
+            return n
+        n += 1
+
+
+def _sd(x) -> float:
+    return _f(np.std(x, ddof=1)) if len(x) > 1 else float("nan")
+
+
+#: the statistic of each key of describe(), as statistics.cpp names them
+_QUANTILE_PCT = {"p5": 5.0, "median": 50.0, "p95": 95.0, "p99": 99.0}
+CI_METHODS = {"mean": "Student t (approximate: exact for normal data; covers less for "
+                      "skewed data, e.g. 0.87 at n = 20 for a lognormal)",
+              "quantiles": "distribution-free order-statistic interval (exact binomial ranks)",
+              "cvar95": "none (no distribution-free interval of a tail mean exists)"}
+
+
+def _stats_of(x) -> Dict:
+    out = {"mean": mean(x), "min": _f(np.min(x)), "max": _f(np.max(x)),
+           "cvar95": cvar(x, 0.95)}
+    for k, q in _QUANTILE_PCT.items():
+        out[k] = percentile(x, q)
+    return out
+
+
+def _mean_ci(x, level):
+    n = len(x)
+    if n < 2:
+        return [None, None]
+    m = mean(x)
+    half = sps.t.ppf(0.5 + level / 2, n - 1) * _sd(x) / np.sqrt(n)
+    return [m - half, m + half]
 
 
 def describe(x, level: float = DEFAULT_LEVEL, n_boot: int = DEFAULT_N_BOOT,
              seed: int = 0) -> Dict:
-    """n, mean (with t CI), sd, min, p5, median, p95, p99, max, CVaR95 of the finite
-    values of x; percentile bootstrap CIs for p5, median, p95, p99 and CVaR95."""
+    """n, mean (with a Student t CI), sd, min, p5, median, p95, p99, max, CVaR95 of the
+    finite values of x, computed as `uamc check` computes them; distribution-free
+    order-statistic CIs of p5, median, p95 and p99 (an end is None where n is too small
+    for it: e.g. a two-sided 95 % interval of p95 needs 72 values); no CI of CVaR95.
+    ``n_boot`` and ``seed`` are accepted for old callers and unused: nothing is random."""
+    del n_boot, seed
     x = np.asarray(x, dtype=float)
     n_all = int(x.size)
     x = x[np.isfinite(x)]
     n = int(x.size)
-    out = {"n": n, "n_nonfinite": n_all - n}
-    keys = [k for k, _ in PERCENTILES] + ["cvar95"]
+    out = {"n": n, "n_nonfinite": n_all - n, "level": level, "ci_method": dict(CI_METHODS)}
+    keys = list(_QUANTILE_PCT) + ["cvar95"]
     if n == 0:
         for k in ["mean", "sd", "min", "max"] + keys:
             out[k] = float("nan")
-        out["ci"] = {k: list(_nan_pair()) for k in ["mean"] + keys}
+        out["ci"] = {k: [None, None] for k in ["mean"] + keys}
         return out
-    out["mean"] = _f(np.mean(x))
-    out["sd"] = _f(np.std(x, ddof=1)) if n > 1 else float("nan")
-    out["min"] = _f(np.min(x))
-    out["max"] = _f(np.max(x))
-    point = _pct_stat(x)
-    for k, v in zip(keys, point):
-        out[k] = _f(v)
-    ci = {}
-    if n > 1:
-        half = sps.t.ppf(0.5 + level / 2, n - 1) * out["sd"] / np.sqrt(n)
-        ci["mean"] = [out["mean"] - half, out["mean"] + half]
-    else:
-        ci["mean"] = list(_nan_pair())
-    lo, hi = bootstrap_ci((x,), _pct_stat, n_boot=n_boot, level=level, seed=seed)
-    for i, k in enumerate(keys):
-        ci[k] = [_f(lo[i]), _f(hi[i])] if n > 1 else list(_nan_pair())
+    out.update(_stats_of(x))
+    out["sd"] = _sd(x)
+    ci = {"mean": _mean_ci(x, level), "cvar95": [None, None]}
+    for k, q in _QUANTILE_PCT.items():
+        ci[k] = quantile_interval(x, q / 100.0, level)
     out["ci"] = ci
-    out["level"] = level
     return out
 
 
 def quantile_ci(x, q: float, level: float = DEFAULT_LEVEL, n_boot: int = DEFAULT_N_BOOT,
-                seed: int = 0) -> Tuple[float, Tuple[float, float]]:
-    """Point estimate and percentile bootstrap CI of the q quantile of x."""
+                seed: int = 0) -> Tuple[float, Tuple]:
+    """Point estimate (percent 100 q) and the order-statistic CI of the q quantile of the
+    finite values of x (an end None where n is too small)."""
+    del n_boot, seed
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
-    lo, hi = bootstrap_ci((x,), lambda s, axis=-1: np.quantile(s, q, axis=axis),
-                          n_boot=n_boot, level=level, seed=seed)
-    return _f(np.quantile(x, q)), (_f(lo), _f(hi))
+    lo, hi = quantile_interval(x, q, level)
+    return percentile(x, 100.0 * q), (lo, hi)
 
 
 # ----------------------------------------------------------------------------------------
@@ -508,15 +626,16 @@ def failure_upper_bound(n_failed: int, n: int, level: float = DEFAULT_LEVEL) -> 
 
 def failure_statement(n_failed: int, n: int, level: float = DEFAULT_LEVEL) -> str:
     """How a report states a failure probability: "p_fail < x at 95 %" when no trial
-    failed (never "0"), otherwise the estimate k/n with its Wilson interval."""
+    failed (never "0"), otherwise the estimate k/n with its Clopper-Pearson interval (the
+    exact one, as `uamc run` and `check` use; coverage >= 95 % at every p)."""
     lvl = f"{100 * level:g} %"
     if n <= 0:
         return "no trials"
     if n_failed == 0:
         return f"p_fail < {failure_upper_bound(0, n, level):.3g} at {lvl} (0 failures in {n} trials)"
-    lo, hi = proportion_ci(n_failed, n, level, "wilson")
-    return (f"p_fail = {n_failed / n:.3g} ({n_failed} of {n} trials), {lvl} Wilson CI "
-            f"[{lo:.3g}, {hi:.3g}]")
+    lo, hi = proportion_ci(n_failed, n, level, "clopper-pearson")
+    return (f"p_fail = {n_failed / n:.3g} ({n_failed} of {n} trials), {lvl} Clopper-Pearson "
+            f"CI [{lo:.3g}, {hi:.3g}]")
 
 
 def describe_censored(x, censored, level: float = DEFAULT_LEVEL,
@@ -524,47 +643,43 @@ def describe_censored(x, censored, level: float = DEFAULT_LEVEL,
     """``describe`` of right-censored data: a censored value is only known to be at least
     the value recorded (e.g. a trial that never settles: settling time >= the run length).
 
-    Every statistic is computed twice on the same bootstrap resamples, with each censored
-    value at its recorded bound and at +infinity (a large sentinel). Where both agree the
-    value is exact (a percentile below every censored bound); otherwise the first is a lower
-    bound and ``bounds[key]`` is ``"lower"``. A CI's lower end comes from the first, its upper
-    end from the second (None, unbounded, when the resampled statistic reached a censored
-    value). sd is None when anything is censored."""
+    As `uamc check` does (src/campaign/stat_expr.h): every statistic is computed with each
+    censored value at its recorded bound and at +infinity. Where both agree the value is
+    exact (e.g. a percentile below every censored bound); otherwise the first is a lower
+    bound and ``bounds[key]`` is ``"lower"``. A quantile CI takes its lower end from the
+    first version and its upper end from the second (None, unbounded, when that is a
+    censored value), so it stays a valid interval. sd, the mean's CI and CVaR's are None
+    when anything is censored."""
+    del n_boot, seed
     x = np.asarray(x, dtype=float)
     c = np.asarray(censored, dtype=bool) & np.isfinite(x)
-    lo = describe(x, level, n_boot, seed)
+    lo = describe(x, level)
     n_c = int(np.count_nonzero(c))
     lo["n_censored"] = n_c
     lo["bounds"] = {}
     if n_c == 0:
         return lo
-    big = np.where(c, np.nanmax(np.abs(x[np.isfinite(x)])) * 1e6 + 1e6, x)
-    hi = describe(big, level, n_boot, seed)
-    cut = float(np.min(x[c]))  # anything at or above the smallest bound is not known
-    for k in ["mean", "max", "cvar95"] + [name for name, _ in PERCENTILES]:
-        if not lo[k] == hi[k]:
+    fin = np.isfinite(x)
+    xl, xu = x[fin], np.where(c, np.inf, x)[fin]
+    hi = _stats_of(xu)
+    for k, v in hi.items():
+        if not lo[k] == v:
             lo["bounds"][k] = "lower"
-        if k in lo["ci"]:
-            top = hi["ci"][k][1]
-            lo["ci"][k] = [lo["ci"][k][0], top if (top is not None and top < cut) else None]
+    for k, q in _QUANTILE_PCT.items():
+        lo["ci"][k] = quantile_interval(xl, q / 100.0, level, upper_x=xu)
     lo["sd"] = None
-    lo["ci"]["mean"] = [lo["ci"]["mean"][0], None]
-    lo["censor_bound_min"] = cut
+    lo["ci"]["mean"] = [None, None]
+    lo["censor_bound_min"] = float(np.min(x[c]))
     return lo
 
 
 def quantile_ci_order(n: int, q: float, level: float = DEFAULT_LEVEL) -> Tuple[int, int]:
-    """Distribution-free CI of the q quantile from order statistics: 0-based ranks (l, u)
-    of the sorted sample with P(X_(l) <= ξ_q <= X_(u)) >= level, from the Binomial(n, q)
-    count of values below ξ_q (equal tails). (-1, -1) when n is too small."""
-    if n < 1:
+    """0-based ranks (l, u) of the two-sided order-statistic CI of the q quantile
+    (:func:`quantile_ranks`), or (-1, -1) when n is too small for both ends."""
+    lo, hi = quantile_ranks(n, q, level)
+    if lo < 1 or hi > n:
         return -1, -1
-    a = (1 - level) / 2
-    lo = int(sps.binom.ppf(a, n, q)) - 1          # X_(lo+1) in 1-based ranks
-    hi = int(sps.binom.ppf(1 - a, n, q))          # X_(hi+1)
-    if lo < 0 or hi > n - 1:
-        return -1, -1
-    return lo, hi
+    return lo - 1, hi - 1
 
 
 def running_estimates(x, level: float = DEFAULT_LEVEL, q: float = 0.95,
@@ -595,8 +710,8 @@ def running_estimates(x, level: float = DEFAULT_LEVEL, q: float = 0.95,
 
 
 def running_failure_rate(failed, level: float = DEFAULT_LEVEL, n_points: int = 60) -> Dict:
-    """Failure rate of the first n trials with its Wilson interval, at up to ``n_points``
-    values of n."""
+    """Failure rate of the first n trials with its Clopper-Pearson interval, at up to
+    ``n_points`` values of n."""
     f = np.asarray(failed, dtype=bool)
     N = f.size
     ns = np.unique(np.geomspace(1, N, min(n_points, N)).astype(int)) if N else np.array([], int)
@@ -605,7 +720,7 @@ def running_failure_rate(failed, level: float = DEFAULT_LEVEL, n_points: int = 6
     for i, n in enumerate(ns):
         kk = int(k[n - 1])
         est[i] = kk / n
-        lo[i], hi[i] = proportion_ci(kk, n, level, "wilson")
+        lo[i], hi[i] = proportion_ci(kk, n, level, "clopper-pearson")
     return {"n": ns, "estimate": est, "lo": lo, "hi": hi, "level": level}
 
 

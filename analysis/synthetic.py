@@ -368,7 +368,9 @@ def write_trial_table(g, P, names, metrics, outcome, ftime, status, units=None):
         _ds(gp, nm, P[:, i], unit, f"dispersed scenario parameter {nm}")
     gm = g.create_group("metrics")
     for k, v in metrics.items():
-        _ds(gm, k, v, METRIC_UNITS.get(k, "1"), f"per-trial metric {k}")
+        d = _ds(gm, k, v, METRIC_UNITS.get(k, "1"), f"per-trial metric {k}")
+        if k == "settling_time":   # the censoring rule, as uamc run declares it
+            d.attrs["censored_by"] = "sim_time"
 
 
 def campaign_params(n_trials: int, n_params: int, seed: int, design: str = "monte_carlo",
@@ -399,7 +401,7 @@ def write_campaign(path: str, n_trials: int = 400, n_params: int = 6, seed: int 
                    noise: float = 1.0, metric_seed: Optional[int] = None,
                    with_timeseries: bool = True, name: str = "synthetic",
                    declare_saltelli: bool = True, n_unknown_series: int = 0,
-                   n_worst_rows: int = 0) -> str:
+                   n_worst_rows: int = 0, never_settle: bool = False) -> str:
     """Write a synthetic ``uamc-campaign``. Trials [n - n_not_run, n) are left not run.
     ``scale`` multiplies metrics (a paired 'other controller' with the same seed).
     A Saltelli design is declared by root attributes as uamc run does (saltelli_n_base,
@@ -407,10 +409,13 @@ def write_campaign(path: str, n_trials: int = 400, n_params: int = 6, seed: int 
     extra /timeseries rows have trial_index -1 (not yet known), as in a running campaign.
     ``n_worst_rows`` rows after the every-n-th ones hold the worst trials by rms_pos_err
     (failed ones first), as uamc's worst_k replay writes them; the unknown rows then count
-    as worst-k rows not filled yet."""
+    as worst-k rows not filled yet. ``never_settle``: no trial settles (every settling_time
+    censored at the time reached)."""
     P, names, units = campaign_params(n_trials, n_params, seed, design, layout)
     rng = np.random.default_rng(seed + 1000 if metric_seed is None else metric_seed)
     metrics, outcome, ftime = campaign_metrics(P, names, rng, duration, scale, noise)
+    if never_settle:
+        metrics["settling_time"] = metrics["sim_time"].copy()
     status = np.ones(n_trials, dtype=np.int8)
     if n_not_run:
         status[n_trials - n_not_run:] = 0

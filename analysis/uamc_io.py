@@ -93,7 +93,8 @@ def _read_text(f, name: str) -> Optional[str]:
 
 def _meta(ds) -> Dict[str, str]:
     out = {}
-    for k in ("unit", "description", "frame", "components"):
+    # censored_by: a censored metric's bound metric (docs/FORMAT.md, "Censored metrics")
+    for k in ("unit", "description", "frame", "components", "censored_by"):
         if k in ds.attrs:
             out[k] = str(_to_py(ds.attrs[k]))
     return out

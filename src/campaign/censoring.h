@@ -31,7 +31,7 @@ struct CensoredMetric {
 };
 
 inline constexpr std::array<CensoredMetric, 1> kCensoredMetrics = {{
-    {"settling_time", "sim_time", "did not settle before its run ended"},
+    {"settling_time", "sim_time", "did not settle before the run ended"},
 }};
 
 /// The censoring of `metric`, or nullptr when it is always observed.

@@ -181,9 +181,11 @@ bool Requirement::holds(const TermValue& a, const TermValue& b) const {
 }
 
 std::string TermValue::note() const {
-  if (censored == 0) return "";
   std::ostringstream os;
   os.precision(6);
+  if (needs > n)
+    os << "too few trials: " << n << " successful, and this bound needs at least " << needs << (censored ? "; " : "");
+  if (censored == 0) return os.str();
   os << "censored: " << censored << " of " << n << " trials " << missing << "; ";
   if (exact()) os << "the bound counts them as +inf above and at their bound below";
   else if (std::isnan(value)) os << "no value";
@@ -258,9 +260,27 @@ TermValue evaluate_term(const StatTerm& t, const TrialSample& s) {
     iv = x.censored > 0 ? ConfidenceInterval{kNaN, kNaN} : mean_interval(x.at_bound, t.confidence, two_sided);
   } else {
     const double q = (t.stat == "median" ? 50.0 : std::strtod(t.stat.c_str() + 1, nullptr)) / 100.0;
-    const QuantileRanks r = s.anytime && !two_sided ? cs_quantile_ranks(v.n, q, t.confidence)
-                                                    : quantile_ranks(v.n, q, t.confidence, two_sided);
+    auto ranks = [&](std::int64_t n) {
+      return s.anytime && !two_sided ? cs_quantile_ranks(n, q, t.confidence) : quantile_ranks(n, q, t.confidence, two_sided);
+    };
+    // Does this term's end (both for a half-width) exist at n trials?
+    auto bounded = [&](std::int64_t n) {
+      const QuantileRanks r = ranks(n);
+      return (t.bound == "upper" || r.lower >= 1) && (t.bound == "lower" || r.upper <= n);
+    };
+    const QuantileRanks r = ranks(v.n);
     iv = interval_at_ranks(x.at_bound, x.at_inf, r);
+    if (!bounded(v.n)) {  // the smallest n that is: doubling, then bisection (monotone in n)
+      std::int64_t hi = std::max<std::int64_t>(1, v.n);
+      while (!bounded(hi) && hi < (std::int64_t{1} << 40)) hi *= 2;
+      std::int64_t lo = std::max<std::int64_t>(v.n, hi / 2);
+      while (lo < hi) {
+        const std::int64_t mid = lo + (hi - lo) / 2;
+        if (bounded(mid)) hi = mid;
+        else lo = mid + 1;
+      }
+      v.needs = hi;
+    }
   }
   return exact(t.bound == "halfwidth" ? iv.halfwidth() : t.bound == "upper" ? iv.upper : iv.lower);
 }

@@ -50,13 +50,15 @@ struct TermValue {
   double value = 0, upper = 0;
   std::int64_t n = 0, censored = 0;  // the trials a metric's statistic is over; censored ones
   std::string missing;               // what a censored trial did not do (censoring.h)
+  std::int64_t needs = 0;            // > n: a quantile bound unbounded for want of trials needs this many
   bool exact() const { return value == upper || (value != value && upper != upper); }
   static TermValue number(double x) {  // an exact value (a requirement's right-hand number)
     TermValue v;
     v.value = v.upper = x;
     return v;
   }
-  /// "" or the censoring note of a check or --until line, e.g. "censored: 3 of 40 trials ...".
+  /// "" or the note of a check or --until line: "censored: 3 of 40 trials ..." or "too few
+  /// trials: ...".
   std::string note() const;
 };
 struct Requirement {

@@ -455,3 +455,29 @@ def test_the_report_counts_trials_outside_the_assumptions_and_their_failures():
     assert a["inside_failed"] == int(np.sum(~outside & (outcome != 0)))
     tt.metrics.clear()
     assert RO.failure_summary(tt, 0.95)["assumptions"] is None
+
+
+def test_a_metric_no_trial_observed_is_censored_not_constant(tmp_path_factory):
+    """No successful trial settles: settling_time holds the run length in every trial. The
+    report says it is censored (not "constant settling_time = 20 s"), every statistic of it
+    is a lower bound, and `uamc check` fails the gates the censoring leaves open."""
+    d = tmp_path_factory.mktemp("never_settle")
+    path = str(d / "never.h5")
+    synthetic_mod = __import__("synthetic")
+    synthetic_mod.write_campaign(path, n_trials=60, n_params=4, with_timeseries=False,
+                                 never_settle=True, duration=20.0)
+    uamc = os.path.join(os.environ.get("UAMC_BINARY_DIR", ""), "uamc")
+    extra = ["--uamc", uamc, "--require", "max(settling_time) < 20.5",
+             "--require", "p95(settling_time) < 21"] if os.access(uamc, os.X_OK) else []
+    _, s, html = build(tmp_path_factory, path, *extra)
+    assert "settling_time" not in s["constant_metrics"]
+    m = s["metrics"]["settling_time"]
+    assert m["n_censored"] == m["n"] > 0
+    assert {"mean", "median", "p95", "max", "cvar95"} <= set(m["bounds"])
+    assert m["ci"]["p95"][1] is None                      # unbounded: censored
+    assert f"censored in {m['n']} of {m['n']} trials" in html
+    assert "constant over these trials (not drawn): <code>settling_time</code>" not in html.lower()
+    if extra:
+        res = s["summary"]["checks"]["results"]
+        assert [r["passed"] for r in res] == [False, False]
+        assert all("censored" in (r.get("note") or "") for r in res)

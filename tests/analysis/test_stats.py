@@ -68,39 +68,53 @@ def test_failure_ci_of_an_empty_sample_is_nan():
 # ----------------------------------------------------------------------------------------
 # Quantiles, bootstrap, ECDF, CVaR
 
-def test_normal_p95_is_within_its_bootstrap_ci_which_covers_the_true_quantile():
+def test_normal_p95_is_within_its_order_statistic_ci_which_covers_the_true_quantile():
     sigma = 2.0
     x = np.random.default_rng(7).normal(0.0, sigma, 5000)
-    d = S.describe(x, n_boot=1000, seed=3)
+    d = S.describe(x)
     true95 = sps.norm.ppf(0.95) * sigma  # 1.645 sigma
     lo, hi = d["ci"]["p95"]
     assert lo <= d["p95"] <= hi
     assert lo <= true95 <= hi
     assert hi - lo < 0.3  # ~ 4 standard errors of the p95 at n = 5000
+    # the interval's ends are sample values at the binomial ranks
+    l, u = S.quantile_ranks(5000, 0.95)
+    srt = np.sort(x)
+    assert (lo, hi) == (srt[l - 1], srt[u - 1])
     assert d["p95"] == pytest.approx(np.quantile(x, 0.95))
     assert d["median"] == pytest.approx(np.median(x))
     assert d["sd"] == pytest.approx(np.std(x, ddof=1))
     assert d["mean"] == pytest.approx(x.mean())
     assert d["ci"]["mean"][0] < 0 < d["ci"]["mean"][1]
+    assert d["ci"]["cvar95"] == [None, None]   # no distribution-free interval of a tail mean
 
 
-def test_bootstrap_quantile_ci_coverage_is_near_nominal():
+def test_quantile_ci_coverage_is_at_least_nominal_for_skewed_and_small_samples():
+    # Distribution-free: the lognormal at n = 50 is covered as the normal at n = 400. 2000
+    # repetitions: s.e. of a coverage near 0.95 is 0.005; the exact coverage of these ranks
+    # is >= 0.95 (binomial sum), so >= 0.94 leaves two standard errors.
     rng = np.random.default_rng(11)
-    true95 = sps.norm.ppf(0.95)
-    hits, reps = 0, 120
-    for r in range(reps):
-        x = rng.normal(size=400)
-        _, (lo, hi) = S.quantile_ci(x, 0.95, n_boot=400, seed=r)
-        hits += lo <= true95 <= hi
-    # percentile bootstrap of a tail quantile at n = 400 is slightly liberal; 4 sd band
-    assert hits / reps >= 0.95 - 4 * np.sqrt(0.95 * 0.05 / reps) - 0.03
+    for n, draw, true95 in ((400, lambda: rng.normal(size=400), sps.norm.ppf(0.95)),
+                            (100, lambda: rng.lognormal(size=100), np.exp(sps.norm.ppf(0.95)))):
+        hits, reps = 0, 2000
+        for _ in range(reps):
+            _, (lo, hi) = S.quantile_ci(draw(), 0.95)
+            hits += (lo is None or lo <= true95) and (hi is None or true95 <= hi)
+        assert hits / reps >= 0.94, (n, hits / reps)
 
 
-def test_bootstrap_is_reproducible_with_a_seed():
+def test_too_few_trials_give_an_unbounded_end_not_a_fake_interval():
+    x = np.random.default_rng(2).normal(size=24)
+    d = S.describe(x)
+    assert d["ci"]["p95"][1] is None and d["ci"]["p99"][1] is None   # n < 72: no upper end
+    assert d["ci"]["p95"][0] is not None
+    assert S.min_trials_for_quantile_ci(0.95) == 72
+    assert S.quantile_ranks(71, 0.95)[1] == 72 and S.quantile_ranks(72, 0.95)[1] == 72
+
+
+def test_describe_is_deterministic():
     x = np.random.default_rng(1).exponential(size=300)
-    a = S.describe(x, n_boot=300, seed=5)
-    b = S.describe(x, n_boot=300, seed=5)
-    assert a == b
+    assert S.describe(x) == S.describe(x)
 
 
 def test_describe_skips_non_finite_values():
@@ -130,10 +144,24 @@ def test_cvar_of_exponential_and_normal_match_closed_forms():
 
 def test_cvar_of_a_discrete_sample_is_the_mean_of_the_worst_tail():
     x = np.arange(1.0, 101.0)  # 1..100
-    # VaR_0.9 = 90.1 (linear interpolation); CVaR = VaR + mean(max(x - VaR, 0)) / 0.1
-    var = np.quantile(x, 0.9)
-    assert S.cvar(x, 0.9) == pytest.approx(var + np.mean(np.maximum(x - var, 0)) / 0.1)
-    assert 94 < S.cvar(x, 0.9) < 96
+    # (1 - 0.9) 100 = 10 trials: the mean of 91..100, exactly (no interpolated VaR)
+    assert S.cvar(x, 0.9) == pytest.approx(95.5)
+    # a fractional atom: n = 10, alpha = 0.75, tail mass 2.5 = X(10) + X(9) + 0.5 X(8)
+    assert S.cvar(np.arange(1.0, 11.0), 0.75) == pytest.approx((10 + 9 + 0.5 * 8) / 2.5)
+    # few trials: never above the maximum (an interpolated VaR gave 1.12815 > 1.11601)
+    six = [0.8702, 1.0114, 0.9531, 1.11601, 0.9978, 1.0802]
+    assert S.cvar(six, 0.95) == max(six)
+
+
+def test_cvar_is_the_rockafellar_uryasev_minimum():
+    rng = np.random.default_rng(5)
+    for n in (3, 7, 20, 57):
+        for alpha in (0.5, 0.9, 0.95):
+            x = rng.lognormal(size=n)
+            ru = [c + np.maximum(x - c, 0).sum() / ((1 - alpha) * n) for c in x]
+            c = S.cvar(x, alpha)
+            assert c == pytest.approx(min(ru), rel=1e-12)
+            assert x.min() <= c <= x.max()
 
 
 # ----------------------------------------------------------------------------------------

@@ -12,6 +12,9 @@ uamc_add_test(test_sequential SOURCES test_sequential.cpp LIBS uamc_campaign)
 # statistics (no physics), seeded.
 uamc_add_test(test_statistics SOURCES test_confidence_sequence.cpp test_interval_coverage.cpp test_cvar_censoring.cpp
               LIBS uamc_campaign Boost::headers)
+# The same statistics on stdin for tests/analysis/test_stats_cpp.py (Python == C++, bit for bit).
+add_executable(uamc_stats_tool stats_tool.cpp)
+target_link_libraries(uamc_stats_tool PRIVATE uamc_campaign uamc_warnings)
 
 uamc_add_test(test_subset_simulation SOURCES test_subset_simulation.cpp LIBS uamc_campaign Boost::headers)
 
