@@ -121,7 +121,9 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   c->add_option("--until", o->until,
                 "stop at the first checkpoint where this holds, e.g. 'halfwidth95(p95(rms_pos_err)) < 0.002' (repeatable: "
-                "all must hold); --trials is then the maximum");
+                "all must hold); --trials is then the maximum. upperNN/lowerNN of failure_rate or a quantile are "
+                "anytime-valid (a confidence sequence: the NN % level holds however many checkpoints); halfwidthNN uses "
+                "the fixed-n interval at the stop (approximately NN %, not guaranteed); bounds of a mean are refused");
   c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints (default 100)")->check(CLI::PositiveNumber);
   c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint (default: --check-every)")->check(CLI::PositiveNumber);
   actions[c] = [o, &cluster, trials_opt, seed_opt, threads_opt, shard_opt]() {

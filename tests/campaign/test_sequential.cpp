@@ -191,6 +191,11 @@ TEST_CASE("a rule never met runs to the maximum; count-dependent designs and sha
   sh.shard = Shard{0, 2};
   CHECK_THROWS_AS(run_campaign_until(c, sh, never), InputError);
   CHECK_FALSE(fs::exists(d + "/lhs.h5.part"));
+  // A bound of a mean has no anytime-valid version: refused before anything runs.
+  StoppingRule mean_bound;
+  mean_bound.until.push_back(parse_requirement("upper95(mean(rms_pos_err)) < 1", "--until"));
+  CHECK_THROWS_AS(run_campaign_until(c, options(d + "/mean.h5", 1), mean_bound), InputError);
+  CHECK_FALSE(fs::exists(d + "/mean.h5.part"));
   // Why random and sobol are allowed: their trial i is the same whatever the trial count.
   for (const char* design : {"random", "sobol"}) {
     const Campaign a = test_campaign(8, design), b = test_campaign(40, design);
