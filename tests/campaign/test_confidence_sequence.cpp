@@ -112,7 +112,7 @@ TEST_CASE("the mixture martingale is 1 at n = 0, matches its closed form without
   CHECK(cs_proportion_lower(0, 7, 0.95) == 0.0);
 }
 
-TEST_CASE("--until upper95(failure_rate) < 0.01 checked every 100 trials to 5000 keeps its 5 % type-I error", "[cs]") {
+TEST_CASE("the rule upper95(failure_rate) < 0.01 checked every 100 trials to 5000 keeps its 5 % type-I error", "[cs]") {
   const Requirement rule = parse_requirement("upper95(failure_rate) < 0.01", "--until");
   const Looks L;
   const auto fixed = thresholds(rule, false, L), anytime = thresholds(rule, true, L);
