@@ -82,6 +82,27 @@ def failure_figure(ctx, fs) -> str:
                           f"{lvl} % upper bound 1 − (1 − {ctx.level:g})^(1/n).")
 
 
+def sequential_note(ctx) -> str:
+    """A file that `uamc run --until` stopped: its rule, where it stopped, the anytime-valid
+    values it stopped on, and why the fixed-n intervals of this page are not those."""
+    attrs = getattr(getattr(ctx, "camp", None), "attrs", {}) or {}
+    if "until" not in attrs:
+        return ""
+    rule = attrs.get("until")
+    rule = [rule] if isinstance(rule, str) else list(rule)
+    values = attrs.get("until_values")
+    values = [] if values is None else ([values] if isinstance(values, str) else list(values))
+    met = bool(attrs.get("until_met", 0))
+    return ("<p class=\"note\"><b>Sequential stopping.</b> This campaign ran with "
+            + ", ".join(f"<code>--until '{esc(str(r))}'</code>" for r in rule) +
+            f" and {'stopped' if met else 'reached its maximum'} at "
+            f"{esc(str(attrs.get('until_stopped_at', '?')))} trials. The rule's bounds are "
+            "anytime-valid (a confidence sequence, valid however often it was checked): "
+            + "; ".join(f"<code>{esc(str(v).strip())}</code>" for v in values) +
+            ". The intervals on this page are the fixed-n ones, as <code>uamc check</code> "
+            "computes them; after a data-dependent stop they are approximate.</p>")
+
+
 def section(ctx):
     tt = ctx.tt
     fs = failure_summary(tt, ctx.level)
@@ -114,6 +135,7 @@ def section(ctx):
              f"bound {fmt(fs['upper_bound'])}. Failed trials are counted here and left out "
              f"of the metric statistics"
              f"{' (except with --all-trials, as now)' if ctx.a.all_trials else ''}.</p>")
+    body += sequential_note(ctx)
     a = fs["assumptions"]
     if a is not None:
         body += (f"<p>Outside the theorem's assumptions (true a = 1/m outside [a_min, a_max], "

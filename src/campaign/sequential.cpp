@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "campaign/censoring.h"
+#include "campaign/confidence_sequence.h"
 #include "campaign/intervals.h"
 #include "campaign/output_file.h"
 #include "storage/file_header.h"
@@ -202,6 +203,9 @@ std::string failure_probability_text(std::int64_t failures, std::int64_t n) {
     os << "p_fail = " << static_cast<double>(failures) / static_cast<double>(n) << " (" << failures << " of " << n
        << "), 95 % Clopper-Pearson interval [" << iv.lower << ", " << iv.upper << "]";
   }
+  // After a stop that depended on the data, the fixed-n bound above is approximate; the
+  // anytime-valid one holds whatever the stopping point (confidence_sequence.h).
+  os << "; anytime-valid 95 % upper bound " << cs_proportion_upper(failures, n, 0.95);
   return os.str();
 }
 

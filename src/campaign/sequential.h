@@ -55,7 +55,8 @@ SequentialSummary run_campaign_until(const Campaign& c, const RunOptions& opt, c
 /// anytime-valid bounds (TrialSample::anytime).
 std::vector<TermValue> evaluate_on_prefix(const std::string& path, const std::vector<Requirement>& reqs, std::int64_t n);
 
-/// "p_fail < x at 95 %" (zero failures, one-sided Clopper-Pearson) or "p_fail = k/n [lo, hi] at 95 %".
+/// "p_fail < x at 95 %" (zero failures, one-sided Clopper-Pearson) or "p_fail = k/n [lo, hi] at 95 %",
+/// then the anytime-valid 95 % upper bound (valid after a sequential stop).
 std::string failure_probability_text(std::int64_t failures, std::int64_t n);
 
 }  // namespace uamc
