@@ -78,9 +78,9 @@ def comparison_html(cmp: Dict, name_a: str, name_b: str, units) -> str:
                      fmt_ci(c["q_diff_ci_boot"]),
                      "<b>yes</b>" if c["significant"] else "no"])
     parts.append(table(["metric", "unit", "n", f"mean {esc(name_a)}", f"mean {esc(name_b)}",
-                        "mean diff", f"{lvl} % CI (t)", f"{lvl} % CI (bootstrap)",
+                        "mean diff", f"{lvl} % CI (t)", f"approx. {lvl} % CI (bootstrap)",
                         "p (paired t)", "p (Wilcoxon)", f"p95 {esc(name_a)}",
-                        f"p95 {esc(name_b)}", "p95 diff", f"{lvl} % CI (paired bootstrap)",
+                        f"p95 {esc(name_b)}", "p95 diff", f"approx. {lvl} % CI (paired bootstrap)",
                         "mean differs"], rows))
     return "".join(parts)
 

@@ -57,7 +57,7 @@ def section(ctx):
         fig.tight_layout()
         figure = rep.figure(fig, "margins", "Failure rate against each factor: binned rate with "
                             "95 % Clopper-Pearson intervals, logistic fit, and its 5 % crossing with a "
-                            "95 % bootstrap interval")
+                            "approximate 95 % bootstrap interval")
     rep.summary["margins"] = out
     body = ("<p>Where the failure rate crosses 5 % along each of the parameters that matter "
             "most for failure (largest |PRCC| on <code>failed</code>, significant after "
@@ -68,6 +68,6 @@ def section(ctx):
     if not chosen:
         body += "<p>No parameter is significantly associated with failure.</p>"
     else:
-        body += table(["parameter", "PRCC on failed", "5 % crossing", "95 % bootstrap CI",
+        body += table(["parameter", "PRCC on failed", "5 % crossing", "approx. 95 % bootstrap CI",
                        "dispersed range"], rows) + figure
     rep.section("margins", "Failure margins", body)

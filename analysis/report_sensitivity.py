@@ -256,7 +256,7 @@ def sobol_html(ctx, salt) -> str:
     body = (f"<h3>Sobol indices</h3><p>Saltelli design ({esc(salt['source'])}), layout "
             f"<code>{layout}</code>, N = {N} base samples × (k + 2 = {d + 2}). First "
             f"order: Saltelli (2010); total: Jansen (1999); "
-            f"{int(round(100 * ctx.level))} % percentile-bootstrap CIs over the base "
+            f"approximate {int(round(100 * ctx.level))} % percentile-bootstrap CIs over the base "
             f"samples ({ctx.a.sobol_boot} resamples). Base samples with a missing trial "
             f"or a non-finite metric are left out.</p>")
     if salt["inconsistent_inputs"]:
