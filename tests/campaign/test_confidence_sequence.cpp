@@ -200,4 +200,24 @@ TEST_CASE("the anytime quantile bounds keep their level over every look", "[cs]"
   std::printf("type-I error of 'upper95(p95(X)) < c' at xi_0.95 = c, looks every 100 to 5000: %.4f\n", a);
   CHECK(a <= 0.05);
   CHECK(km.at(5000) >= 0);  // and it can be met: at 5000 trials with few exceedances
+  // The lower bound: lower95(p5(X)) > c at xi_0.05 = c is met iff few observations are <= c,
+  // each with probability 0.05.
+  const Requirement low = parse_requirement("lower95(p5(rms_pos_err)) > 1", "--until");
+  std::map<std::int64_t, std::int64_t> kl;
+  for (std::int64_t n = L.first; n <= L.max; n += L.every)
+    kl[n] = largest_met(n, [&](std::int64_t k, std::int64_t nn) {
+      TrialSample s;  // k values at or below the boundary c = 1, nn - k above it
+      s.done = nn;
+      s.anytime = true;
+      s.successful = [k, nn](const std::string&) {
+        std::vector<double> x(static_cast<std::size_t>(nn), 2.0);
+        for (std::int64_t i = 0; i < k; ++i) x[static_cast<std::size_t>(i)] = 0.5;
+        return x;
+      };
+      return low.holds(evaluate(low.term, s));
+    });
+  const double b = stop_law(0.05, L, kl).p_met;
+  std::printf("type-I error of 'lower95(p5(X)) > c' at xi_0.05 = c, looks every 100 to 5000: %.4f\n", b);
+  CHECK(b <= 0.05);
+  CHECK(b == Approx(a).epsilon(1e-12));  // the mirror image of the upper bound
 }
