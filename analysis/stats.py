@@ -1,11 +1,24 @@
 """Statistics for uamc campaigns and tuning runs.
 
+The statistics a campaign report shares with ``uamc check`` are defined once, in C++
+(src/campaign/statistics.h, intervals.h), and computed here in the same way and order, so
+the two give the same bits (tests/analysis/test_stats_cpp.py runs both):
+  * percentiles: numpy's "linear" definition, as ``percentile_of``;
+  * CVaR: the exact empirical Rockafellar-Uryasev value (:func:`cvar`);
+  * the mean, summed in the given order;
+  * quantile confidence intervals: distribution-free, from order statistics, the ranks from
+    the exact Binomial(n, q) CDF (:func:`quantile_ranks`); unbounded (None) where n is too
+    small for a bound;
+  * the failure probability's interval: Clopper-Pearson (exact binomial).
+
 From scipy (1.10):
   * binomial confidence intervals: ``scipy.stats.binomtest(k, n).proportion_ci`` with
-    ``method='wilson'`` (Wilson score, no continuity correction) and ``'exact'``
-    (Clopper-Pearson);
+    ``method='exact'`` (Clopper-Pearson; the report's interval) and ``'wilson'`` (Wilson
+    score, kept in summary.json; it covers less than 95 % at some p, e.g. 0.905 at n = 20,
+    p = 0.005);
   * bootstrap confidence intervals: ``scipy.stats.bootstrap`` (percentile method,
-    vectorised statistics, ``paired=True`` for paired and Sobol resampling);
+    vectorised statistics, ``paired=True``), only for paired differences, Sobol indices
+    and margins, where no exact interval exists; they are approximate;
   * Spearman rank correlation and its p-value: ``scipy.stats.spearmanr``;
   * ranks: ``scipy.stats.rankdata``; t and normal distributions: ``scipy.stats.t``;
   * paired t-test and its confidence interval: ``scipy.stats.ttest_rel``;
@@ -14,7 +27,6 @@ From scipy (1.10):
 
 By hand (scipy 1.10 has no function for them):
   * the empirical CDF (``scipy.stats.ecdf`` arrives in 1.11);
-  * CVaR (expected shortfall, upper tail);
   * PRCC, partial rank correlation coefficients (rank-transform, regress the other
     parameters out of both ranks by least squares, correlate the residuals; t-test with
     n - 2 - (k - 1) degrees of freedom);
@@ -39,6 +51,12 @@ DEFAULT_N_BOOT = 2000
 PERCENTILES = (("p5", 0.05), ("median", 0.50), ("p95", 0.95), ("p99", 0.99))
 _BOOT_ELEMS = 4_000_000  # elements per bootstrap batch (memory bound, ~32 MB of float64)
 
+# The statistics shared with `uamc check`, defined in C++ and computed the same way (the same
+# bits): stats_shared.py, re-exported here.
+from stats_shared import (CI_METHODS, cvar, cvar_tail_mass, describe, describe_censored,  # noqa: E402,F401
+                          ecdf, mean, min_trials_for_quantile_ci, percentile, quantile_ci,
+                          quantile_ci_order, quantile_interval, quantile_ranks)
+
 
 def _nan_pair():
     return (float("nan"), float("nan"))
@@ -52,10 +70,11 @@ def _f(x) -> float:
 # Failure probability
 
 def proportion_ci(k: int, n: int, level: float = DEFAULT_LEVEL,
-                  method: str = "wilson") -> Tuple[float, float]:
+                  method: str = "clopper-pearson") -> Tuple[float, float]:
     """Confidence interval for a binomial proportion k/n (scipy.stats.binomtest).
 
-    ``method``: ``'wilson'`` (score interval) or ``'clopper-pearson'`` (exact)."""
+    ``method``: ``'clopper-pearson'`` (exact, the default and the report's) or ``'wilson'``
+    (score interval; below 95 % coverage at some p)."""
     if n <= 0:
         return _nan_pair()
     m = {"wilson": "wilson", "clopper-pearson": "exact", "exact": "exact",
@@ -105,78 +124,6 @@ def bootstrap_ci(data: Sequence[np.ndarray], statistic, n_boot: int = DEFAULT_N_
 
 # ----------------------------------------------------------------------------------------
 # Descriptive statistics
-
-def cvar(x, alpha: float = 0.95, axis: int = -1):
-    """Conditional value at risk (expected shortfall) of the upper tail:
-    CVaR_α = VaR_α + E[max(X - VaR_α, 0)] / (1 - α), VaR_α = the α quantile
-    (Rockafellar-Uryasev); equals E[X | X >= VaR_α] for a continuous distribution."""
-    x = np.asarray(x, dtype=float)
-    var = np.quantile(x, alpha, axis=axis, keepdims=True)
-    excess = np.mean(np.maximum(x - var, 0.0), axis=axis)
-    return np.squeeze(var, axis=axis) + excess / (1.0 - alpha)
-
-
-def ecdf(x) -> Tuple[np.ndarray, np.ndarray]:
-    """Empirical CDF: sorted finite values and F(x_(i)) = i / n."""
-    x = np.sort(np.asarray(x, dtype=float)[np.isfinite(x)])
-    return x, np.arange(1, x.size + 1) / max(1, x.size)
-
-
-def _pct_stat(sample, axis=-1):
-    """p5, median, p95, p99 and CVaR95 along ``axis`` with one partition (the p95 found for
-    the percentiles is the VaR of the CVaR)."""
-    qs = [q for _, q in PERCENTILES]
-    out = np.quantile(sample, qs, axis=axis)
-    var95 = out[qs.index(0.95)]
-    tail = np.mean(np.maximum(sample - np.expand_dims(var95, axis), 0.0), axis=axis)
-    return np.concatenate([out, (var95 + tail / 0.05)[None, ...]], axis=0)
-
-
-def describe(x, level: float = DEFAULT_LEVEL, n_boot: int = DEFAULT_N_BOOT,
-             seed: int = 0) -> Dict:
-    """n, mean (with t CI), sd, min, p5, median, p95, p99, max, CVaR95 of the finite
-    values of x; percentile bootstrap CIs for p5, median, p95, p99 and CVaR95."""
-    x = np.asarray(x, dtype=float)
-    n_all = int(x.size)
-    x = x[np.isfinite(x)]
-    n = int(x.size)
-    out = {"n": n, "n_nonfinite": n_all - n}
-    keys = [k for k, _ in PERCENTILES] + ["cvar95"]
-    if n == 0:
-        for k in ["mean", "sd", "min", "max"] + keys:
-            out[k] = float("nan")
-        out["ci"] = {k: list(_nan_pair()) for k in ["mean"] + keys}
-        return out
-    out["mean"] = _f(np.mean(x))
-    out["sd"] = _f(np.std(x, ddof=1)) if n > 1 else float("nan")
-    out["min"] = _f(np.min(x))
-    out["max"] = _f(np.max(x))
-    point = _pct_stat(x)
-    for k, v in zip(keys, point):
-        out[k] = _f(v)
-    ci = {}
-    if n > 1:
-        half = sps.t.ppf(0.5 + level / 2, n - 1) * out["sd"] / np.sqrt(n)
-        ci["mean"] = [out["mean"] - half, out["mean"] + half]
-    else:
-        ci["mean"] = list(_nan_pair())
-    lo, hi = bootstrap_ci((x,), _pct_stat, n_boot=n_boot, level=level, seed=seed)
-    for i, k in enumerate(keys):
-        ci[k] = [_f(lo[i]), _f(hi[i])] if n > 1 else list(_nan_pair())
-    out["ci"] = ci
-    out["level"] = level
-    return out
-
-
-def quantile_ci(x, q: float, level: float = DEFAULT_LEVEL, n_boot: int = DEFAULT_N_BOOT,
-                seed: int = 0) -> Tuple[float, Tuple[float, float]]:
-    """Point estimate and percentile bootstrap CI of the q quantile of x."""
-    x = np.asarray(x, dtype=float)
-    x = x[np.isfinite(x)]
-    lo, hi = bootstrap_ci((x,), lambda s, axis=-1: np.quantile(s, q, axis=axis),
-                          n_boot=n_boot, level=level, seed=seed)
-    return _f(np.quantile(x, q)), (_f(lo), _f(hi))
-
 
 # ----------------------------------------------------------------------------------------
 # Sensitivity: Spearman and PRCC
@@ -508,63 +455,16 @@ def failure_upper_bound(n_failed: int, n: int, level: float = DEFAULT_LEVEL) -> 
 
 def failure_statement(n_failed: int, n: int, level: float = DEFAULT_LEVEL) -> str:
     """How a report states a failure probability: "p_fail < x at 95 %" when no trial
-    failed (never "0"), otherwise the estimate k/n with its Wilson interval."""
+    failed (never "0"), otherwise the estimate k/n with its Clopper-Pearson interval (the
+    exact one, as `uamc run` and `check` use; coverage >= 95 % at every p)."""
     lvl = f"{100 * level:g} %"
     if n <= 0:
         return "no trials"
     if n_failed == 0:
         return f"p_fail < {failure_upper_bound(0, n, level):.3g} at {lvl} (0 failures in {n} trials)"
-    lo, hi = proportion_ci(n_failed, n, level, "wilson")
-    return (f"p_fail = {n_failed / n:.3g} ({n_failed} of {n} trials), {lvl} Wilson CI "
-            f"[{lo:.3g}, {hi:.3g}]")
-
-
-def describe_censored(x, censored, level: float = DEFAULT_LEVEL,
-                      n_boot: int = DEFAULT_N_BOOT, seed: int = 0) -> Dict:
-    """``describe`` of right-censored data: a censored value is only known to be at least
-    the value recorded (e.g. a trial that never settles: settling time >= the run length).
-
-    Every statistic is computed twice on the same bootstrap resamples, with each censored
-    value at its recorded bound and at +infinity (a large sentinel). Where both agree the
-    value is exact (a percentile below every censored bound); otherwise the first is a lower
-    bound and ``bounds[key]`` is ``"lower"``. A CI's lower end comes from the first, its upper
-    end from the second (None, unbounded, when the resampled statistic reached a censored
-    value). sd is None when anything is censored."""
-    x = np.asarray(x, dtype=float)
-    c = np.asarray(censored, dtype=bool) & np.isfinite(x)
-    lo = describe(x, level, n_boot, seed)
-    n_c = int(np.count_nonzero(c))
-    lo["n_censored"] = n_c
-    lo["bounds"] = {}
-    if n_c == 0:
-        return lo
-    big = np.where(c, np.nanmax(np.abs(x[np.isfinite(x)])) * 1e6 + 1e6, x)
-    hi = describe(big, level, n_boot, seed)
-    cut = float(np.min(x[c]))  # anything at or above the smallest bound is not known
-    for k in ["mean", "max", "cvar95"] + [name for name, _ in PERCENTILES]:
-        if not lo[k] == hi[k]:
-            lo["bounds"][k] = "lower"
-        if k in lo["ci"]:
-            top = hi["ci"][k][1]
-            lo["ci"][k] = [lo["ci"][k][0], top if (top is not None and top < cut) else None]
-    lo["sd"] = None
-    lo["ci"]["mean"] = [lo["ci"]["mean"][0], None]
-    lo["censor_bound_min"] = cut
-    return lo
-
-
-def quantile_ci_order(n: int, q: float, level: float = DEFAULT_LEVEL) -> Tuple[int, int]:
-    """Distribution-free CI of the q quantile from order statistics: 0-based ranks (l, u)
-    of the sorted sample with P(X_(l) <= ξ_q <= X_(u)) >= level, from the Binomial(n, q)
-    count of values below ξ_q (equal tails). (-1, -1) when n is too small."""
-    if n < 1:
-        return -1, -1
-    a = (1 - level) / 2
-    lo = int(sps.binom.ppf(a, n, q)) - 1          # X_(lo+1) in 1-based ranks
-    hi = int(sps.binom.ppf(1 - a, n, q))          # X_(hi+1)
-    if lo < 0 or hi > n - 1:
-        return -1, -1
-    return lo, hi
+    lo, hi = proportion_ci(n_failed, n, level, "clopper-pearson")
+    return (f"p_fail = {n_failed / n:.3g} ({n_failed} of {n} trials), {lvl} Clopper-Pearson "
+            f"CI [{lo:.3g}, {hi:.3g}]")
 
 
 def running_estimates(x, level: float = DEFAULT_LEVEL, q: float = 0.95,
@@ -595,8 +495,8 @@ def running_estimates(x, level: float = DEFAULT_LEVEL, q: float = 0.95,
 
 
 def running_failure_rate(failed, level: float = DEFAULT_LEVEL, n_points: int = 60) -> Dict:
-    """Failure rate of the first n trials with its Wilson interval, at up to ``n_points``
-    values of n."""
+    """Failure rate of the first n trials with its Clopper-Pearson interval, at up to
+    ``n_points`` values of n."""
     f = np.asarray(failed, dtype=bool)
     N = f.size
     ns = np.unique(np.geomspace(1, N, min(n_points, N)).astype(int)) if N else np.array([], int)
@@ -605,7 +505,7 @@ def running_failure_rate(failed, level: float = DEFAULT_LEVEL, n_points: int = 6
     for i, n in enumerate(ns):
         kk = int(k[n - 1])
         est[i] = kk / n
-        lo[i], hi[i] = proportion_ci(kk, n, level, "wilson")
+        lo[i], hi[i] = proportion_ci(kk, n, level, "clopper-pearson")
     return {"n": ns, "estimate": est, "lo": lo, "hi": hi, "level": level}
 
 

@@ -45,9 +45,8 @@ bool finite_state(const PlantState& s) {
 
 /// x_c of the sampled-data controller over one period. Its RK4 combination adds the four
 /// stages one at a time, y += k1 h/6; y += k2 h/3; y += k3 h/3; y += k4 h/6 (2 (h/6) = h/3
-/// exactly), in the order the hand-written step of the sampled law accumulated them before
-/// the Controller interface (c162079), so its records keep their bits
-/// (tests/campaign/test_adaptive_records.cpp). The step itself is common/rk4.h's.
+/// exactly): the pinned sampled-data records (tests/campaign/test_adaptive_records.cpp) are
+/// of this order. The step itself is common/rk4.h's.
 struct ControllerStates : SmallVec<Controller::kMaxStates> {
   using SmallVec::SmallVec;
 };

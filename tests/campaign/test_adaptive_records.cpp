@@ -1,12 +1,11 @@
-// The adaptive law's records are those of the code before the Controller interface: the
-// file data/adaptive_records.txt was written by this test (UAMC_WRITE_RECORDS=path) on main
-// at c162079, before the trial loop was moved onto the Controller interface. Every case, of
-// the coupled loop (the default, and every shipped campaign) and of the sampled-data
-// (zero-order hold) loop, is compared bit for bit: outcome, failure time, every metric, a
-// hash of every trace signal over the whole run and the full rows every 0.5 s. (The
-// sampled-data x_c step keeps the old code's order of accumulating the RK4 stages,
-// sim/trial.cpp; with common/rk4.h's one-formula combination instead, these cases differed
-// by 4.5e-12 at a 0.5 ms period and 1.3e-9 at 2 ms, 1 ulp per update amplified by the loop.)
+// The adaptive law's records, bit for bit: the file data/adaptive_records.txt is written by
+// this test (UAMC_WRITE_RECORDS=path) for the record version of campaign/result_file.h. Every
+// case, of the coupled loop (the default, and every shipped campaign) and of the sampled-data
+// (zero-order hold) loop, is compared: outcome, failure time, every metric, a hash of every
+// trace signal over the whole run and the full rows every 0.5 s. A change of these bits must
+// bump kRecordVersion and re-pin. (The sampled-data x_c step accumulates the RK4 stages one
+// at a time, sim/trial.cpp; common/rk4.h's one-formula combination differs by 4.5e-12 at a
+// 0.5 ms period and 1.3e-9 at 2 ms, 1 ulp per update amplified by the loop.)
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -37,6 +37,10 @@ double next_up(double x) { return std::nextafter(x, std::numeric_limits<double>:
 Scenario every_number_nudged(Scenario s) {
   for (const schema::Field& f : schema::fields()) {
     if (f.path == "physics.dt" || f.path == "controller.dt") continue;  // keep dt equal
+    if (f.path == "physics.substeps") {  // an integer (the schema rule): moved to the next one
+      s.physics.substeps += 1;
+      continue;
+    }
     std::visit(
         [&](auto* p) {
           using T = std::remove_pointer_t<decltype(p)>;
