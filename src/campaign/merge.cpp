@@ -203,7 +203,7 @@ MergeSummary merge_shards(const MergeOptions& opt) {
       sum.failures += std::count_if(oc.begin(), oc.end(), [](std::int32_t o) { return o != 0; });
     }
 
-    if (!replay_worst_k(f, c, threads, opt.cancel)) {
+    if (!replay_worst_k(f, c, threads, opt.cancel) || !verify_campaign(f, c, opt.verify, threads, opt.cancel)) {
       sum.interrupted = true;
       return sum;  // AtomicOutput removes the temporary file
     }

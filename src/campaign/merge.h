@@ -22,13 +22,16 @@
 #include <string>
 #include <vector>
 
+#include "campaign/verify.h"
+
 namespace uamc {
 
 struct MergeOptions {
   std::vector<std::string> inputs;
   std::string output;
   bool overwrite = false;
-  int threads = 0;  // for the worst_k replay; 0 = OpenMP default
+  int threads = 0;  // for the worst_k replay and the verification; 0 = OpenMP default
+  VerifyOptions verify;  // flown on the merged file (campaign/verify.h)
   /// When it becomes true during the worst_k replay, nothing is written (nullptr: never).
   const std::atomic<bool>* cancel = nullptr;
 };

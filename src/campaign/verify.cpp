@@ -26,6 +26,7 @@ std::uint32_t group_crc(const Verification& v) {
   c = storage::crc32(v.trials.data(), v.trials.size() * sizeof(std::int64_t), c);
   c = storage::crc32(v.by.data(), v.by.size() * sizeof(std::int8_t), c);
   c = storage::crc32(v.outcome.data(), v.outcome.size() * sizeof(std::int32_t), c);
+  c = storage::crc32(v.failure_time_gap.data(), v.failure_time_gap.size() * sizeof(double), c);
   for (std::size_t m = 0; m < v.metric_names.size(); ++m) {
     c = storage::crc32(v.reference_values[m].data(), v.reference_values[m].size() * sizeof(double), c);
     c = storage::crc32(v.disagreement[m].data(), v.disagreement[m].size() * sizeof(double), c);
@@ -40,6 +41,7 @@ Verification read_group(const storage::H5File& f, const std::string& g) {
   v.trials = f.read_array_int64(g + "/trial_index").data;
   v.by = f.read_array_int8(g + "/selected_by").data;
   v.outcome = f.read_array_int32(g + "/outcome").data;
+  v.failure_time_gap = f.read_array_double(g + "/failure_time_gap").data;
   for (const MetricDef& d : kMetricDefs) {
     if (!f.has(g + "/reference/" + d.name)) continue;
     v.metric_names.push_back(d.name);
@@ -70,22 +72,27 @@ double verify_disagreement(double value, double reference, double floor) {
 }
 
 VerifySelection select_for_verification(const std::vector<double>& metric, const std::vector<std::uint8_t>& done,
-                                        std::int64_t k, std::uint64_t seed) {
+                                        const std::vector<std::int32_t>& outcome, std::int64_t k, std::uint64_t seed) {
   std::vector<std::int64_t> candidates;
   for (std::size_t i = 0; i < metric.size(); ++i)
-    if (done[i] && !std::isnan(metric[i])) candidates.push_back(static_cast<std::int64_t>(i));
+    if (done[i] && outcome[i] == 0 && !std::isnan(metric[i])) candidates.push_back(static_cast<std::int64_t>(i));
   std::stable_sort(candidates.begin(), candidates.end(), [&](std::int64_t a, std::int64_t b) { return metric[a] > metric[b]; });
   VerifySelection s;
-  const std::size_t top = std::min<std::size_t>(static_cast<std::size_t>(std::max<std::int64_t>(k, 0)), candidates.size());
+  const std::size_t kk = static_cast<std::size_t>(std::max<std::int64_t>(k, 0));
+  const std::size_t top = std::min<std::size_t>(kk, candidates.size());
   s.trials.assign(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(top));
   s.by.assign(top, 0);
-  // The rest, ordered by a random key that is a pure function of (seed, trial): the first k.
-  std::vector<std::int64_t> rest(candidates.begin() + static_cast<std::ptrdiff_t>(top), candidates.end());
+  // Every other done trial, ordered by a random key that is a pure function of (seed, trial): the first k.
+  std::vector<std::int64_t> rest;
+  for (std::size_t i = 0; i < metric.size(); ++i)
+    if (done[i] && std::find(s.trials.begin(), s.trials.end(), static_cast<std::int64_t>(i)) == s.trials.end() &&
+        !(outcome[i] == 0 && std::isnan(metric[i])))
+      rest.push_back(static_cast<std::int64_t>(i));
   const auto key = [seed](std::int64_t i) {
     return random_bits(seed, static_cast<std::uint64_t>(i), 0, static_cast<std::uint32_t>(RandomStream::kVerifySelection));
   };
   std::sort(rest.begin(), rest.end(), [&](std::int64_t a, std::int64_t b) { return key(a) < key(b) || (key(a) == key(b) && a < b); });
-  rest.resize(std::min<std::size_t>(rest.size(), top));
+  rest.resize(std::min<std::size_t>(rest.size(), kk));
   std::sort(rest.begin(), rest.end());
   for (const std::int64_t i : rest) {
     s.trials.push_back(i);
@@ -105,7 +112,9 @@ bool verify_campaign(storage::H5File& f, const Campaign& c, const VerifyOptions&
   for (std::int64_t ctrl = 0; ctrl < c.n_controllers(); ++ctrl) {
     const std::string tg = c.trials_group(ctrl), g = verify_group(tg);
     const storage::TrialTable table = storage::TrialTable::open(f, tg);
-    const VerifySelection sel = select_for_verification(table.read_metric(o.metric), table.status(), o.k, c.seed);
+    const std::vector<std::int32_t> oc = table.read_outcome();
+    const std::vector<double> ft = table.read_failure_time();
+    const VerifySelection sel = select_for_verification(table.read_metric(o.metric), table.status(), oc, o.k, c.seed);
     std::vector<std::int64_t> jobs, row_of(static_cast<std::size_t>(c.n_trials), -1);
     for (std::size_t r = 0; r < sel.trials.size(); ++r) {
       jobs.push_back(c.job_of(sel.trials[r], ctrl));
@@ -127,10 +136,13 @@ bool verify_campaign(storage::H5File& f, const Campaign& c, const VerifyOptions&
     v.metric = o.metric;
     v.trials = sel.trials;
     v.by = sel.by;
-    const std::vector<std::int32_t> oc = table.read_outcome();
+    std::vector<char> both_failed(n, 0);
     for (std::size_t r = 0; r < n; ++r) {
+      const std::size_t t = static_cast<std::size_t>(sel.trials[r]);
       v.outcome.push_back(static_cast<std::int32_t>(ref[r].outcome.code));
-      v.outcome_mismatches += v.outcome.back() != oc[static_cast<std::size_t>(sel.trials[r])];
+      v.outcome_mismatches += v.outcome.back() != oc[t];
+      both_failed[r] = v.outcome.back() == oc[t] && oc[t] != 0;
+      v.failure_time_gap.push_back(both_failed[r] ? std::abs(ft[t] - ref[r].outcome.time) : std::numeric_limits<double>::quiet_NaN());
     }
     for (int m = 0; m < kNumMetrics; ++m) {
       const std::vector<double> mine = table.read_metric(kMetricDefs[m].name);
@@ -138,12 +150,17 @@ bool verify_campaign(storage::H5File& f, const Campaign& c, const VerifyOptions&
       double largest = 0;
       for (std::size_t r = 0; r < n; ++r) {
         rv[r] = ref[r].metrics[m];
-        if (std::isfinite(rv[r])) largest = std::max(largest, std::abs(rv[r]));
+        if (std::isfinite(rv[r]) && !both_failed[r]) largest = std::max(largest, std::abs(rv[r]));
       }
-      const double floor = std::max(kFloorFraction * largest, std::numeric_limits<double>::min());
+      // A fraction of the run (unit "1": saturation and bound fractions, the a_outside_bounds
+      // flag) is compared in units of the whole run: its floor is 1.
+      const bool fraction = std::string(kMetricDefs[m].unit) == "1";
+      const double floor = fraction ? 1.0 : std::max(kFloorFraction * largest, std::numeric_limits<double>::min());
       for (std::size_t r = 0; r < n; ++r) {
         const std::size_t t = static_cast<std::size_t>(sel.trials[r]);
-        dv[r] = v.outcome[r] != oc[t] ? std::numeric_limits<double>::infinity() : verify_disagreement(mine[t], rv[r], floor);
+        dv[r] = v.outcome[r] != oc[t] ? std::numeric_limits<double>::infinity()
+                : both_failed[r]      ? std::numeric_limits<double>::quiet_NaN()
+                                      : verify_disagreement(mine[t], rv[r], floor);
       }
       v.metric_names.push_back(kMetricDefs[m].name);
       v.reference_values.push_back(std::move(rv));
@@ -156,11 +173,13 @@ bool verify_campaign(storage::H5File& f, const Campaign& c, const VerifyOptions&
     f.write_array<std::int64_t>(g + "/trial_index", v.trials, {"1", "verified trials", "", ""});
     f.write_array<std::int8_t>(g + "/selected_by", v.by, {"1", "0: among the largest values of the metric, 1: at random", "", ""});
     f.write_array<std::int32_t>(g + "/outcome", v.outcome, {"1", "outcome code under the reference integration", "", ""});
+    f.write_array<double>(g + "/failure_time_gap", v.failure_time_gap,
+                          {"s", "|failure_time - the reference's| where both failed with the same outcome, else NaN", "", ""});
     for (int m = 0; m < kNumMetrics; ++m) {
       const MetricDef& d = kMetricDefs[m];
       f.write_array<double>(g + "/reference/" + d.name, v.reference_values[m], {d.unit, d.description, "", ""});
       f.write_array<double>(g + "/disagreement/" + d.name, v.disagreement[m],
-                            {"1", "|value - reference| / max(|reference|, 1e-3 max |reference|); inf: the outcome differs", "", ""});
+                            {"1", "|value - reference| / max(|reference|, floor): floor 1e-3 max |reference| (1 for a fraction of the run); inf: the outcome differs", "", ""});
     }
     f.set_attr(g, "reference", v.reference);
     f.set_attr(g, "metric", v.metric);
@@ -175,7 +194,8 @@ double Verification::max_disagreement(const std::string& metric) const {
   for (std::size_t m = 0; m < metric_names.size(); ++m)
     if (metric_names[m] == metric) {
       double e = 0;
-      for (const double d : disagreement[m]) e = std::max(e, std::isnan(d) ? std::numeric_limits<double>::infinity() : d);
+      for (const double d : disagreement[m])
+        if (!std::isnan(d)) e = std::max(e, d);  // NaN: failed under both, compared by failure time
       return e;
     }
   return std::numeric_limits<double>::quiet_NaN();
@@ -207,11 +227,16 @@ std::vector<std::string> verification_lines(const Verification& v) {
   os << "verified " << v.trials.size() << " trials (" << top << " with the largest " << v.metric << ", "
      << v.trials.size() - static_cast<std::size_t>(top) << " at random) under " << v.reference << "; outcome differs in "
      << v.outcome_mismatches;
+  std::int64_t failed = 0;
+  double gap = 0;
+  for (const double g : v.failure_time_gap)
+    if (!std::isnan(g)) ++failed, gap = std::max(gap, g);
+  if (failed > 0) os << "; " << failed << " failed under both, failure times up to " << gap << " s apart";
   out.push_back(os.str());
   const auto worst = [&](std::size_t m) {
     std::size_t r = 0;
     for (std::size_t j = 1; j < v.disagreement[m].size(); ++j)
-      if (!(v.disagreement[m][j] <= v.disagreement[m][r])) r = j;
+      if (std::isnan(v.disagreement[m][r]) || v.disagreement[m][j] > v.disagreement[m][r]) r = j;
     return r;
   };
   const auto line = [&](std::size_t m) {

@@ -9,9 +9,12 @@
 // The disagreement of metric m on trial i is |x_i − r_i| / max(|r_i|, floor_m), with r the
 // reference value and floor_m = 1e-3 · max_j |r_j| over the verified trials (a relative
 // error, except for values a thousand times below the metric's largest, where it is the
-// absolute error in units of that largest value: a saturation fraction of 0 against 1e-9 is
-// no disagreement). A trial whose outcome differs under the reference has disagreement +inf
-// in every metric.
+// absolute error in units of that largest value). A metric that is a fraction of the run
+// (unit "1") has floor 1: its disagreement is the absolute difference, in units of the run
+// (a saturation fraction of 0.0450 against 0.0455 disagrees by 5e-4). A trial whose outcome
+// differs under the reference has disagreement +inf in every metric. One that fails under
+// both with the same outcome is compared by its failure time (failure_time_gap): its metrics
+// stop at different times and are not compared (NaN, left out of the largest).
 #pragma once
 
 #include <atomic>
@@ -37,16 +40,17 @@ std::string reference_integration_text();
 /// The disagreement of a value with its reference (header comment).
 double verify_disagreement(double value, double reference, double floor);
 
-/// Which trials are verified: the k largest values of `metric` among the done trials (NaN
-/// excluded; ties by index), then k others drawn at random from the rest by a generator
-/// seeded with `seed` (the campaign's seed, so the choice is reproducible). `by[i]` is 0 for
-/// a largest value, 1 for a random one.
+/// Which trials are verified: the k largest values of `metric` among the successful trials
+/// (the statistics' sample; NaN excluded; ties by index), then k others drawn at random from
+/// every other done trial, failures included, by a generator seeded with `seed` (the
+/// campaign's seed, so the choice is reproducible). `by[i]` is 0 for a largest value, 1 for a
+/// random one.
 struct VerifySelection {
   std::vector<std::int64_t> trials;
   std::vector<std::int8_t> by;
 };
 VerifySelection select_for_verification(const std::vector<double>& metric, const std::vector<std::uint8_t>& done,
-                                        std::int64_t k, std::uint64_t seed);
+                                        const std::vector<std::int32_t>& outcome, std::int64_t k, std::uint64_t seed);
 
 struct VerifyOptions {
   std::int64_t k = 0;                  // 0: no verification
@@ -69,6 +73,7 @@ struct Verification {
   std::vector<std::int64_t> trials;
   std::vector<std::int8_t> by;
   std::vector<std::int32_t> outcome;                   // under the reference
+  std::vector<double> failure_time_gap;                // |t - t_ref| (s) where both failed alike, else NaN
   std::vector<std::string> metric_names;               // sim/metrics.h order
   std::vector<std::vector<double>> reference_values;   // [metric][row]
   std::vector<std::vector<double>> disagreement;       // [metric][row]

@@ -10,6 +10,7 @@
 #include "campaign/interrupt.h"
 #include "campaign/mpi_runner.h"
 #include "campaign/output_file.h"
+#include "campaign/verify.h"
 #include "cli/commands.h"
 #include "tune/mpi_tune.h"
 #include "tune/tuner.h"
@@ -158,7 +159,7 @@ void add_rare(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string campaign, metric = "rms_pos_err";
     double threshold = 0, p0 = 0.1;
-    std::int64_t n = 1000;
+    std::int64_t n = 1000, verify = 10;
     std::uint64_t seed = 1;
     int threads = 0;
   };
@@ -171,6 +172,10 @@ void add_rare(CLI::App& app, Actions& actions) {
   c->add_option("--n-per-level", o->n, "samples per level (default 1000)")->check(CLI::Range(std::int64_t{100}, std::int64_t{10000000}));
   c->add_option("--p0", o->p0, "level probability (default 0.1)")->check(CLI::IsMember({0.1, 0.2, 0.25, 0.5}));
   c->add_option("--seed", o->seed, "seed of the sampler");
+  c->add_option("--verify", o->verify,
+                "points flown again under the reference integration: K nearest the failure boundary and K at random "
+                "(default 10; 0 = none)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{100000}));
   c->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::NonNegativeNumber);
   actions[c] = [o]() {
     const Campaign camp = load_campaign(o->campaign);
@@ -181,8 +186,10 @@ void add_rare(CLI::App& app, Actions& actions) {
     opt.subset.p0 = o->p0;
     opt.subset.seed = o->seed;
     opt.threads = o->threads;
+    opt.verify = o->verify;
     install_interrupt_handlers();
-    const SubsetResult r = tune::rare_failure(camp, opt, &interrupt_flag());
+    tune::RareVerification ver;
+    const SubsetResult r = tune::rare_failure(camp, opt, &interrupt_flag(), &ver);
     if (interrupt_flag().load()) {
       std::cerr << "uamc: interrupted\n";
       return 130;
@@ -200,6 +207,10 @@ void add_rare(CLI::App& app, Actions& actions) {
     std::cout << "  level thresholds of " << o->threshold << " - " << o->metric << ":";
     for (double b : r.thresholds) std::cout << ' ' << b;
     std::cout << '\n';
+    if (ver.points > 0)
+      std::cout << "  verified " << ver.points << " points (" << ver.nearest << " nearest the failure boundary, the rest at "
+                << "random) under " << reference_integration_text() << ": " << ver.flips << " change class, largest "
+                << o->metric << " disagreement " << ver.max_metric_disagreement << '\n';
     return 0;
   };
 }

@@ -278,7 +278,7 @@ void add_replay(CLI::App& app, Actions& actions) {
 void add_merge(CLI::App& app, Actions& actions) {
   struct Opts {
     std::vector<std::string> inputs;
-    std::string out;
+    std::string out, verify, verify_metric = "rms_pos_err";
     bool overwrite = false;
     int threads = 0;
   };
@@ -288,9 +288,15 @@ void add_merge(CLI::App& app, Actions& actions) {
   c->add_option("-o,--output", o->out, "merged result file to write (HDF5)")->required();
   c->add_option("--threads", o->threads, "OpenMP threads for the worst_k replay (default: all cores)")->check(CLI::NonNegativeNumber);
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
+  c->add_option("--verify", o->verify, "as run --verify K, on the merged campaign (0 = none)");
+  c->add_option("--verify-metric", o->verify_metric, "with --verify: the metric whose largest values are verified");
   actions[c] = [o]() {
     check_output_path(o->out, o->inputs);
     MergeOptions opt;
+    opt.verify.k = o->verify.empty() ? 0 : option_integer("--verify", o->verify, 0, kMaxTrials);
+    opt.verify.metric = o->verify_metric;
+    if (metric_index(o->verify_metric) < 0)
+      throw InputError(InputProblem{{"--verify-metric", 0, 0}, "", o->verify_metric, "a metric name (docs/FORMAT.md, \"Per-trial metrics\")"});
     opt.inputs = o->inputs;
     opt.output = o->out;
     opt.overwrite = o->overwrite;
@@ -303,7 +309,10 @@ void add_merge(CLI::App& app, Actions& actions) {
       return 130;
     }
     std::cout << "merged " << s.shards << " shards: " << s.trials << " trials (" << s.failures << " failed) in "
-              << s.wall_time << " s\nwrote " << o->out << '\n';
+              << s.wall_time << " s\n";
+    if (opt.verify.k > 0)
+      for (const std::string& l : verification_summary(o->out, campaign_from_results(o->out))) std::cout << l << '\n';
+    std::cout << "wrote " << o->out << '\n';
     return 0;
   };
 }

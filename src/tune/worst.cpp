@@ -12,6 +12,8 @@
 #include <boost/math/distributions/normal.hpp>
 
 #include "campaign/runner.h"
+#include "campaign/verify.h"
+#include "common/random.h"
 #include "config/scenario_yaml.h"
 #include "sim/metrics.h"
 
@@ -162,6 +164,17 @@ WorstResult find_worst(const Campaign& c, const WorstOptions& opt, const std::at
         }
       },
       cancel);
+  // Both answers under the reference integration.
+  Scenario ref = r.scenario;
+  reference_integration(ref);
+  r.verified = runner.run(ref, nullptr, cancel);
+  r.verified_score = worst_score(r.verified, m, duration);
+  if (r.mc_worst_trial >= 0) {
+    Scenario mref = TrialFactory(mc).make(r.mc_worst_trial);
+    reference_integration(mref);
+    r.mc_verified = runner.run(mref, nullptr, cancel);
+    r.mc_verified_score = worst_score(r.mc_verified, m, duration);
+  }
   return r;
 }
 
@@ -173,6 +186,12 @@ std::string worst_comparison(const WorstOptions& opt, const WorstResult& r) {
      << "): search " << r.search.value << ", Monte Carlo " << r.mc_worst << " (trial " << r.mc_worst_trial << "); search - Monte Carlo = "
      << d << ": " << (d > 0 ? "the search found the worse case" : d < 0 ? "Monte Carlo found the worse case" : "the same score")
      << " (scores: the metric, or " << kFailureScore << " + the unflown fraction for a failure).";
+  const double dv = r.verified_score - r.mc_verified_score;
+  os << " Under the reference integration (" << reference_integration_text() << "): search " << r.verified_score
+     << " (disagreement " << verify_disagreement(r.search.value, r.verified_score, 0.0) << "), Monte Carlo "
+     << r.mc_verified_score << " (disagreement " << verify_disagreement(r.mc_worst, r.mc_verified_score, 0.0)
+     << "); " << (dv > 0 ? "the search found the worse case" : dv < 0 ? "Monte Carlo found the worse case" : "the same score")
+     << " there.";
   return os.str();
 }
 
@@ -191,7 +210,8 @@ std::string worst_scenario_text(const Campaign& c, const WorstOptions& opt, cons
   return os.str();
 }
 
-SubsetResult rare_failure(const Campaign& c, const RareOptions& opt, const std::atomic<bool>* cancel) {
+SubsetResult rare_failure(const Campaign& c, const RareOptions& opt, const std::atomic<bool>* cancel,
+                          RareVerification* verification) {
   const int m = metric_index(opt.metric);
   if (m < 0) throw InputError(InputProblem{{"--metric", 0, 0}, "", opt.metric, "unknown metric"});
   if (c.n_dims == 0) throw InputError(InputProblem{{c.file, 0, 0}, "dispersions", "", "the campaign disperses nothing"});
@@ -199,8 +219,10 @@ SubsetResult rare_failure(const Campaign& c, const RareOptions& opt, const std::
   const double duration = c.base.run.duration;
   const boost::math::normal_distribution<double> n01;
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-  const BatchLimitState g = [&](const std::vector<std::vector<double>>& z) {
+  // g of a batch, under the campaign's integration or (reference) under the reference's.
+  const auto limit_state = [&](const std::vector<std::vector<double>>& z, bool reference, std::vector<double>* metric) {
     std::vector<double> out(z.size(), 0.0);
+    if (metric) metric->assign(z.size(), std::numeric_limits<double>::quiet_NaN());
     const long n = static_cast<long>(z.size());
 #pragma omp parallel num_threads(threads)
     {
@@ -211,14 +233,55 @@ SubsetResult rare_failure(const Campaign& c, const RareOptions& opt, const std::
         std::vector<double> u(z[k].size());
         for (std::size_t i = 0; i < u.size(); ++i)  // inside (0, 1): normal dispersions stay finite
           u[i] = std::clamp(boost::math::cdf(n01, z[k][i]), std::numeric_limits<double>::min(), 1.0 - 0x1p-53);
-        const TrialResult r = runner.run(factory.make_from_design(u), nullptr, cancel);
-        out[k] = r.outcome.code != Outcome::kSuccess ? -1.0 - (1.0 - std::clamp(r.outcome.time / duration, 0.0, 1.0))
-                                                     : opt.threshold - r.metrics[m];
+        Scenario sc = factory.make_from_design(u);
+        if (reference) reference_integration(sc);
+        const TrialResult r = runner.run(sc, nullptr, cancel);
+        const bool ok = r.outcome.code == Outcome::kSuccess;
+        out[k] = !ok ? -1.0 - (1.0 - std::clamp(r.outcome.time / duration, 0.0, 1.0)) : opt.threshold - r.metrics[m];
+        if (metric && ok) (*metric)[static_cast<std::size_t>(k)] = r.metrics[m];
       }
     }
     return out;
   };
-  return subset_simulation(g, static_cast<int>(c.n_dims), opt.subset);
+  std::vector<std::vector<double>> seen_z;  // every evaluated point and its g, in evaluation order
+  std::vector<double> seen_g;
+  const BatchLimitState g = [&](const std::vector<std::vector<double>>& z) {
+    std::vector<double> out = limit_state(z, false, nullptr);
+    if (verification) {
+      seen_z.insert(seen_z.end(), z.begin(), z.end());
+      seen_g.insert(seen_g.end(), out.begin(), out.end());
+    }
+    return out;
+  };
+  const SubsetResult result = subset_simulation(g, static_cast<int>(c.n_dims), opt.subset);
+  if (!verification || opt.verify <= 0 || seen_g.empty() || (cancel && cancel->load())) return result;
+
+  // The points nearest the boundary, then others at random (a pure function of the seed).
+  std::vector<std::size_t> order(seen_g.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::abs(seen_g[a]) < std::abs(seen_g[b]); });
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(opt.verify), order.size());
+  std::vector<std::size_t> pick(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k));
+  std::vector<std::size_t> rest(order.begin() + static_cast<std::ptrdiff_t>(k), order.end());
+  const auto key = [&](std::size_t i) {
+    return random_bits(opt.subset.seed, i, 0, static_cast<std::uint32_t>(RandomStream::kVerifySelection));
+  };
+  std::sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b) || (key(a) == key(b) && a < b); });
+  for (std::size_t i = 0; i < std::min(k, rest.size()); ++i) pick.push_back(rest[i]);
+  std::vector<std::vector<double>> z;
+  for (const std::size_t i : pick) z.push_back(seen_z[i]);
+  std::vector<double> ref_metric;
+  const std::vector<double> ref_g = limit_state(z, true, &ref_metric);
+  verification->points = static_cast<std::int64_t>(z.size());
+  verification->nearest = static_cast<std::int64_t>(k);
+  for (std::size_t j = 0; j < z.size(); ++j) {
+    const double mine = seen_g[pick[j]];
+    verification->flips += (mine <= 0) != (ref_g[j] <= 0);
+    if (std::isfinite(ref_metric[j]) && mine > -1.0 && ref_g[j] > -1.0)  // both succeeded: g = threshold - metric
+      verification->max_metric_disagreement =
+          std::max(verification->max_metric_disagreement, verify_disagreement(opt.threshold - mine, ref_metric[j], 0.0));
+  }
+  return result;
 }
 
 }  // namespace uamc::tune

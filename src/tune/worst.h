@@ -61,6 +61,10 @@ struct WorstResult {
   std::vector<double> params;  // its parameter values (the campaign's param columns)
   double mc_worst = 0;         // the worst score of the Monte Carlo trials (budget of them)
   std::int64_t mc_worst_trial = -1, mc_trials = 0;
+  // Both answers flown again under the reference integration (campaign/verify.h), and their
+  // scores there: which method found the worse case is decided on these.
+  TrialResult verified, mc_verified;
+  double verified_score = 0, mc_verified_score = 0;
 };
 
 /// Score of a trial result (see above).
@@ -90,12 +94,23 @@ struct RareOptions {
   double threshold = 0;  // failure: a failed trial, or metric > threshold
   SubsetOptions subset;
   int threads = 0;
+  std::int64_t verify = 10;  // points flown again under the reference (0: none), see below
+};
+
+/// The answer of `uamc rare` checked under the reference integration (campaign/verify.h):
+/// the `verify` evaluated points nearest the failure boundary (|g| smallest, where an
+/// integration error can change a point's class) and `verify` others at random. `flips`
+/// counts those whose class (g <= 0 or not) differs under the reference.
+struct RareVerification {
+  std::int64_t points = 0, nearest = 0, flips = 0;  // verified, of them nearest the boundary, class changed
+  double max_metric_disagreement = 0;  // of the metric, over the successes of both
 };
 
 /// Subset simulation (campaign/subset_simulation.h) of P(trial fails or metric > threshold)
 /// over a campaign's dispersions: z standard normal maps to the design's u = Phi(z), so the
 /// scenarios have the campaign's distribution. g = threshold - metric for a success, and
 /// -1 - (1 - failure_time / duration) for a failed trial. Trials of a batch run in parallel.
-SubsetResult rare_failure(const Campaign& c, const RareOptions& opt, const std::atomic<bool>* cancel = nullptr);
+SubsetResult rare_failure(const Campaign& c, const RareOptions& opt, const std::atomic<bool>* cancel = nullptr,
+                          RareVerification* verification = nullptr);
 
 }  // namespace uamc::tune

@@ -23,15 +23,17 @@ TEST_CASE("verification takes the k largest values, then k others at random, rep
           "[campaign][verify]") {
   std::vector<double> m(200);
   std::vector<std::uint8_t> done(200, 1);
+  std::vector<std::int32_t> outcome(200, 0);
+  outcome[9] = 2;  // failed: never among the largest, may be drawn at random
   for (std::size_t i = 0; i < m.size(); ++i) m[i] = std::sin(0.37 * static_cast<double>(i));  // no ties
   m[5] = std::numeric_limits<double>::quiet_NaN();  // never chosen
   done[7] = 0;                                      // not done: never chosen
   m[7] = 10.0;
-  const VerifySelection s = select_for_verification(m, done, 6, 42);
+  const VerifySelection s = select_for_verification(m, done, outcome, 6, 42);
   REQUIRE(s.trials.size() == 12);
   std::vector<double> sorted;
   for (std::size_t i = 0; i < m.size(); ++i)
-    if (done[i] && !std::isnan(m[i])) sorted.push_back(m[i]);
+    if (done[i] && outcome[i] == 0 && !std::isnan(m[i])) sorted.push_back(m[i]);
   std::sort(sorted.rbegin(), sorted.rend());
   for (int r = 0; r < 6; ++r) {
     CHECK(s.by[r] == 0);
@@ -45,13 +47,14 @@ TEST_CASE("verification takes the k largest values, then k others at random, rep
     CHECK(s.by[r] == 1);
     CHECK(m[s.trials[r]] < sorted[5]);  // the random ones come from the rest
   }
-  const VerifySelection again = select_for_verification(m, done, 6, 42);
+  const VerifySelection again = select_for_verification(m, done, outcome, 6, 42);
   CHECK(again.trials == s.trials);
-  const VerifySelection other = select_for_verification(m, done, 6, 43);
+  const VerifySelection other = select_for_verification(m, done, outcome, 6, 43);
   CHECK(std::vector<std::int64_t>(other.trials.begin() + 6, other.trials.end()) !=
         std::vector<std::int64_t>(s.trials.begin() + 6, s.trials.end()));
-  // More than there are: every candidate once.
-  CHECK(select_for_verification(m, done, 500, 1).trials.size() == 198);
+  CHECK(std::find(s.trials.begin(), s.trials.begin() + 6, 9) == s.trials.begin() + 6);
+  // More than there are: every candidate once (the failed trial 9 among them).
+  CHECK(select_for_verification(m, done, outcome, 500, 1).trials.size() == 198);
 }
 
 TEST_CASE("the disagreement is relative above the floor, absolute in units of it below, and infinite for a non-finite value",
