@@ -11,6 +11,7 @@
 #include "../campaign/campaign_fixture.h"
 #include "config/scenario_yaml.h"
 #include "sim/metrics.h"
+#include "campaign/verify.h"
 #include "tune/worst.h"
 
 using namespace uamc;
@@ -112,4 +113,30 @@ TEST_CASE("the Monte Carlo comparison is the worst of the campaign's first budge
   CHECK_THAT(says, Catch::Matchers::Contains(r.search.value > worst ? "the search found the worse case"
                                              : r.search.value < worst ? "Monte Carlo found the worse case" : "the same score"));
   CHECK_THAT(worst_scenario_text(c, o, r), Catch::Matchers::Contains(says));
+}
+
+TEST_CASE("both worst cases are flown again under the reference integration and the verdict is given there", "[worst][verify]") {
+  const Campaign c = testing::test_campaign(8, "random");
+  WorstOptions o;
+  o.search.budget = 8;
+  o.threads = 2;
+  const WorstResult r = find_worst(c, o);
+  const int m = metric_index(o.metric);
+  TrialRunner runner;
+  Scenario ref = r.scenario;
+  reference_integration(ref);
+  CHECK(ref.physics.integrator == BulletIntegrator::kRk4);
+  CHECK(ref.physics.substeps == 8);
+  CHECK(runner.run(ref).metrics[m] == r.verified.metrics[m]);
+  CHECK(r.verified_score == worst_score(r.verified, m, c.base.run.duration));
+  Campaign mc = c;
+  mc.n_trials = o.search.budget;
+  Scenario mref = TrialFactory(mc).make(r.mc_worst_trial);
+  reference_integration(mref);
+  CHECK(runner.run(mref).metrics[m] == r.mc_verified.metrics[m]);
+  const double d = r.verified_score - r.mc_verified_score;
+  CHECK_THAT(worst_comparison(o, r),
+             Catch::Matchers::Contains(std::string(d > 0 ? "the search found the worse case" : d < 0 ? "Monte Carlo found the worse case"
+                                                                                                      : "the same score") +
+                                       " there"));
 }
