@@ -22,6 +22,7 @@ import report_metrics
 import report_outcomes
 import report_sensitivity
 import report_timeseries
+import report_verify
 from report_checks import run_checks
 from report_compare import cdf_overlay_figure, compare_tables, comparison_html
 from report_metrics import show_ci
@@ -232,7 +233,7 @@ class CampaignReport:
         self.rep.section("summary", "Summary", "".join(parts), first=True)
 
     #: the sections, in page order (the summary goes on top)
-    SECTIONS = ("run_section", "outcome_section", "metrics_section", "convergence_section",
+    SECTIONS = ("run_section", "outcome_section", "metrics_section", "verify_section", "convergence_section",
                 "timeseries_section", "sensitivity_section", "margins_section", "worst_section")
 
     def outcome_section(self):
@@ -240,6 +241,9 @@ class CampaignReport:
 
     def metrics_section(self):
         report_metrics.section(self)
+
+    def verify_section(self):
+        report_verify.section(self)
 
     def convergence_section(self):
         report_metrics.convergence_section(self)

@@ -264,3 +264,21 @@ def test_a_tuning_file_with_a_changed_evaluation_is_refused_by_python_check_and_
     assert r.returncode == 1 and "row 2 of /evaluations" in r.stderr
     r = subprocess.run([UAMC, "tune", tuning, "-o", str(tmp_path / "r.h5"), "--resume", "-q"], capture_output=True, text=True)
     assert r.returncode == 1 and "damaged records" in r.stderr and "row 2 of /evaluations" in r.stderr
+
+
+def test_report_shows_the_verification_uamc_stored_and_check_gates_the_same_number(campaign, tmp_path):
+    d, _, _ = campaign
+    v = tmp_path / "v.h5"
+    run(UAMC, "run", str(d / "small.yaml"), "-o", str(v), "-q", "--verify", "2")
+    out = tmp_path / "report"
+    run(PY, os.path.join(ROOT, "analysis", "report.py"), str(v), "-o", str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    ver = summary["verification"]
+    with h5py.File(v) as f:
+        g = f["verify"]
+        assert ver["trials"] == g["trial_index"][()].tolist()
+        largest = float(np.nanmax(g["disagreement/rms_pos_err"][()]))
+    assert len(ver["trials"]) == 4 and ver["metrics"]["rms_pos_err"]["max"] == largest
+    assert "Verification of the integration" in (out / "index.html").read_text()
+    r = run(UAMC, "check", str(v), "--require", f"verify_error(rms_pos_err) <= {largest!r}")
+    assert "PASS" in r.stdout
