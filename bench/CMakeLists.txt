@@ -14,10 +14,10 @@ if(UAMC_MUJOCO_INCLUDE_DIR AND UAMC_MUJOCO_LIBRARY)
   target_link_libraries(uamc_bench PRIVATE ${UAMC_MUJOCO_LIBRARY})
   target_compile_definitions(uamc_bench PRIVATE UAMC_HAVE_MUJOCO=1)
 endif()
-# Issue 13's stiffness analysis and step-schedule study on model (4) (bench/model4_loop.h), the
+# The stiffness analysis and step-schedule study on model (4) (bench/model4_loop.h), the
 # eigenvalues of the Bullet closed loop (loop_eigenvalues), and where the trace's CPU time goes
-# (trace_cost: getrusage of the simulation thread).
-foreach(tool stiffness_eigenvalues step_schedule_study trace_cost loop_eigenvalues)
+# (trace_cost: getrusage of the simulation thread), and a free fall's invariants under each integrator.
+foreach(tool stiffness_eigenvalues step_schedule_study trace_cost loop_eigenvalues free_fall_invariants)
   add_executable(uamc_${tool} ${tool}.cpp)
   target_link_libraries(uamc_${tool} PRIVATE uamc_campaign uamc_warnings)
   target_compile_definitions(uamc_${tool} PRIVATE UAMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
