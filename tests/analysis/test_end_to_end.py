@@ -282,3 +282,17 @@ def test_report_shows_the_verification_uamc_stored_and_check_gates_the_same_numb
     assert "Verification of the integration" in (out / "index.html").read_text()
     r = run(UAMC, "check", str(v), "--require", f"verify_error(rms_pos_err) <= {largest!r}")
     assert "PASS" in r.stdout
+
+
+def test_compare_runs_finds_no_disagreement_of_a_file_with_itself_and_some_with_another_integration(campaign, tmp_path):
+    d, a, _ = campaign
+    r = run(PY, os.path.join(ROOT, "analysis", "compare_runs.py"), str(a), str(a))
+    assert "24 trials in both, outcome differs in 0" in r.stdout
+    assert all(float(line.split()[1]) == 0.0 for line in r.stdout.splitlines()[1:])
+    rk = tmp_path / "rk4.h5"
+    camp = tmp_path / "rk4.yaml"
+    camp.write_text((d / "small.yaml").read_text().replace("controller.dt: 0.001}", "controller.dt: 0.001, physics.integrator: rk4, physics.substeps: 4}"))
+    run(UAMC, "run", str(camp), "-o", str(rk), "-q")
+    r = run(PY, os.path.join(ROOT, "analysis", "compare_runs.py"), str(a), str(rk))
+    largest = max(float(line.split()[1]) for line in r.stdout.splitlines()[1:])
+    assert 0 < largest < 0.05  # two integrations of the same trials: close, not equal
