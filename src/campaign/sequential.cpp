@@ -156,6 +156,9 @@ void validate_sequential(const Campaign& c, const RunOptions& opt, const Stoppin
       problems.push_back({{"--until", 0, 0}, "", r.text,
                           "a bound of a mean has no anytime-valid version (a metric's distribution is unbounded): use a "
                           "quantile's bound (e.g. upper95(p95(METRIC))) or halfwidthNN(mean(METRIC))"});
+    else if (r.term.stat == "verify_error")
+      problems.push_back({{"--until", 0, 0}, "", r.text,
+                          "verify_error is known only after the last trial (--verify): gate it with uamc check"});
   }
   if (!problems.empty()) throw InputError(problems);
 }
