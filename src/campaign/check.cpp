@@ -32,7 +32,7 @@ class Tables {
   }
 
   /// The sample of a term's controller, or an InputError naming the choices.
-  const TrialSample& sample(const StatTerm& t, const std::string& text) const {
+  const RequirementSample& sample(const StatTerm& t, const std::string& text) const {
     auto problem = [&](const std::string& what) { return InputError(InputProblem{{"--require", 0, 0}, t.text(), text, what}); };
     if (names_.empty() && !t.controller.empty())
       throw problem("this file has one controller (its campaign names no controllers); write the term without @" + t.controller);
@@ -61,7 +61,7 @@ class Tables {
                                                              std::to_string(table->n_rows()) + " trials" +
                                                              (name.empty() ? "" : " of controller " + name) +
                                                              "); resume or merge it first"});
-    TrialSample s;
+    RequirementSample s;
     s.done = n_done;
     for (std::size_t i = 0; i < status->size(); ++i) s.failures += (*status)[i] && (*outcome)[i] != 0;
     s.successful = [table, status, outcome](const std::string& metric) {
@@ -97,7 +97,7 @@ class Tables {
   }
 
   std::vector<std::string> names_;  // empty for a single-controller file
-  std::map<std::string, TrialSample> samples_;
+  std::map<std::string, RequirementSample> samples_;
 };
 
 }  // namespace

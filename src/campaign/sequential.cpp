@@ -168,7 +168,7 @@ std::vector<TermValue> evaluate_on_prefix(const std::string& path, const std::ve
   const storage::TrialTable t = storage::TrialTable::open(f, "/trials");
   const auto status = t.status();
   const auto outcome = t.read_outcome();
-  TrialSample s;
+  RequirementSample s;
   s.anytime = true;
   for (std::int64_t i = 0; i < n; ++i) {
     if (!status[i]) throw std::logic_error("evaluate_on_prefix: trial " + std::to_string(i) + " is not done");

@@ -52,7 +52,7 @@ SequentialSummary run_campaign_until(const Campaign& c, const RunOptions& opt, c
                                      const std::function<RunSummary(const Campaign&, const RunOptions&)>& run = run_campaign);
 
 /// The requirement values on the trials [0, n) of a campaign file's table, with the
-/// anytime-valid bounds (TrialSample::anytime).
+/// anytime-valid bounds (RequirementSample::anytime).
 std::vector<TermValue> evaluate_on_prefix(const std::string& path, const std::vector<Requirement>& reqs, std::int64_t n);
 
 /// "p_fail < x at 95 %" (zero failures, one-sided Clopper-Pearson) or "p_fail = k/n [lo, hi] at 95 %",

@@ -209,7 +209,7 @@ struct CensoredSample {
   std::int64_t censored = 0;
 };
 
-CensoredSample censored_sample(const TrialSample& s, const std::string& metric) {
+CensoredSample censored_sample(const RequirementSample& s, const std::string& metric) {
   CensoredSample c;
   c.at_bound = s.successful(metric);
   c.at_inf = c.at_bound;
@@ -228,7 +228,7 @@ CensoredSample censored_sample(const TrialSample& s, const std::string& metric) 
 
 }  // namespace
 
-TermValue evaluate_term(const StatTerm& t, const TrialSample& s) {
+TermValue evaluate_term(const StatTerm& t, const RequirementSample& s) {
   TermValue v;
   auto exact = [&](double x) {
     v.value = v.upper = x;
@@ -291,7 +291,7 @@ TermValue evaluate_term(const StatTerm& t, const TrialSample& s) {
   return exact(t.bound == "halfwidth" ? iv.halfwidth() : t.bound == "upper" ? iv.upper : iv.lower);
 }
 
-double evaluate(const StatTerm& t, const TrialSample& s) {
+double evaluate(const StatTerm& t, const RequirementSample& s) {
   const TermValue v = evaluate_term(t, s);
   return v.exact() ? v.value : kNaN;
 }

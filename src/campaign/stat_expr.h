@@ -20,7 +20,7 @@
 // two-sided NN % interval, by the methods of intervals.h (Clopper-Pearson for the failure
 // rate, order statistics for quantiles, Student t for the mean). An unbounded interval (too
 // few trials) has halfwidth +inf, so a --until target is then not met. Under `run --until`
-// (TrialSample::anytime) upperNN/lowerNN of the failure rate and of a quantile are the
+// (RequirementSample::anytime) upperNN/lowerNN of the failure rate and of a quantile are the
 // anytime-valid bounds of confidence_sequence.h instead.
 //
 // Censored metrics (censoring.h): a statistic of a metric with censored trials is computed
@@ -81,7 +81,7 @@ struct Requirement {
 Requirement parse_requirement(const std::string& text, const std::string& where);
 
 /// The trials a requirement is evaluated on.
-struct TrialSample {
+struct RequirementSample {
   std::int64_t done = 0, failures = 0;
   /// The values of a metric over the successful trials.
   std::function<std::vector<double>(const std::string& metric)> successful;
@@ -95,10 +95,10 @@ struct TrialSample {
   bool anytime = false;
 };
 
-TermValue evaluate_term(const StatTerm& t, const TrialSample& s);
+TermValue evaluate_term(const StatTerm& t, const RequirementSample& s);
 
 /// The value of a term (NaN when undefined, e.g. a statistic of no successful trials, or
 /// when censoring leaves it unknown).
-double evaluate(const StatTerm& t, const TrialSample& s);
+double evaluate(const StatTerm& t, const RequirementSample& s);
 
 }  // namespace uamc

@@ -1,5 +1,6 @@
 #include "sim/dopri5_loop.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -10,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "sim/truth.h"
 #include "common/ark43.h"
 #include "common/dopri5.h"
 #include "reference/reference.h"

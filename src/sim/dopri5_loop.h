@@ -44,7 +44,7 @@
 #include "plant/plant.h"
 #include "sim/coupled_loop.h"
 #include "sim/plant_side.h"
-#include "sim/trial.h"
+#include "sim/trial_result.h"
 #include "sim/trial_observer.h"
 
 namespace uamc {

@@ -9,36 +9,11 @@
 #include "plant/plant.h"
 #include "plant/wind.h"
 #include "sensing/sensors.h"
-#include "sim/metrics.h"
-#include "sim/outcome.h"
 #include "sim/trace_sink.h"
+#include "sim/trial_result.h"
+#include "sim/truth.h"
 
 namespace uamc {
-
-/// Work done by the error-controlled loop (physics.integrator: dopri5 or ark4; zero otherwise). Not
-/// recorded: for benchmarks and tests.
-struct IntegratorStats {
-  long accepted = 0, rejected = 0, evaluations = 0;  // steps, and plant + loop evaluations
-  double min_step = 0, max_step = 0;                 // s, over accepted steps not cut by an event
-};
-
-struct TrialResult {
-  TrialOutcome outcome;
-  TrialMetrics metrics;
-  IntegratorStats stats;
-  bool cancelled = false;  // stopped early by the cancel flag: not a result, do not record
-};
-
-/// The constants of model (4) that the scenario implies (plant/nominal_plant.h,
-/// nominal_constants), as the controller's TrueParameters: used for V4,ψ in traces (on the
-/// Bullet plant they are the lumped-mass approximation) and by the exact-ω̇_d oracle.
-TrueParameters scenario_truth(const Scenario& sc, bool payload_attached);
-
-/// True when the true a = 1/m of model (4) (with and, in pick-and-place, without the
-/// payload) lies outside [controller.a_min, controller.a_max]: the adaptive law's theorem
-/// then does not apply (the projection holds â at a bound). Recorded as the metric
-/// `a_outside_bounds`.
-bool a_outside_bounds(const Scenario& sc);
 
 /// A per-thread workspace: owns one plant of each kind and reuses them across trials.
 class TrialRunner {

@@ -1,9 +1,11 @@
 #include "sim/trial_observer.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "sim/truth.h"
 #include "common/math.h"
 
 namespace uamc {

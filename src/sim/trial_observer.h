@@ -14,7 +14,7 @@
 #include "sim/metrics.h"
 #include "sim/plant_side.h"
 #include "sim/trace_sink.h"
-#include "sim/trial.h"
+#include "sim/trial_result.h"
 
 namespace uamc {
 

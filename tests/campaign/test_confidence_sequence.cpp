@@ -77,7 +77,7 @@ std::map<std::int64_t, std::int64_t> thresholds(const Requirement& rule, bool an
   std::map<std::int64_t, std::int64_t> km;
   for (std::int64_t n = L.first; n <= L.max; n += L.every)
     km[n] = largest_met(n, [&](std::int64_t k, std::int64_t nn) {
-      TrialSample s;
+      RequirementSample s;
       s.done = nn;
       s.failures = k;
       s.anytime = anytime;
@@ -158,7 +158,7 @@ TEST_CASE("a seeded simulation of the stopping rule through the evaluator agrees
       if (n % L.every) continue;
       auto it = memo.find({n, k});
       if (it == memo.end()) {
-        TrialSample s;
+        RequirementSample s;
         s.done = n;
         s.failures = k;
         s.anytime = true;
@@ -186,7 +186,7 @@ TEST_CASE("the anytime quantile bounds keep their level over every look", "[cs]"
   std::map<std::int64_t, std::int64_t> km;
   for (std::int64_t n = L.first; n <= L.max; n += L.every)
     km[n] = largest_met(n, [&](std::int64_t k, std::int64_t nn) {
-      TrialSample s;  // nn - k values below the boundary c = 1, k at or above it
+      RequirementSample s;  // nn - k values below the boundary c = 1, k at or above it
       s.done = nn;
       s.anytime = true;
       s.successful = [k, nn](const std::string&) {
@@ -206,7 +206,7 @@ TEST_CASE("the anytime quantile bounds keep their level over every look", "[cs]"
   std::map<std::int64_t, std::int64_t> kl;
   for (std::int64_t n = L.first; n <= L.max; n += L.every)
     kl[n] = largest_met(n, [&](std::int64_t k, std::int64_t nn) {
-      TrialSample s;  // k values at or below the boundary c = 1, nn - k above it
+      RequirementSample s;  // k values at or below the boundary c = 1, nn - k above it
       s.done = nn;
       s.anytime = true;
       s.successful = [k, nn](const std::string&) {

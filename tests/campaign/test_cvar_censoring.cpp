@@ -78,7 +78,7 @@ TEST_CASE("CVaR is the mean of the worst k when (1 - a) n = k, and never above t
 
 TEST_CASE("a statistic of a censored metric is a range, and a requirement holds only over all of it", "[censoring]") {
   // 10 successful trials: 7 settled at 1..7 s, 3 censored at the run's end, 15 s.
-  TrialSample s;
+  RequirementSample s;
   s.done = 10;
   s.successful = [](const std::string&) { return std::vector<double>{1, 2, 3, 15, 4, 5, 15, 6, 7, 15}; };
   s.censored = [](const std::string&) { return std::vector<std::uint8_t>{0, 0, 0, 1, 0, 0, 1, 0, 0, 1}; };

@@ -76,7 +76,7 @@ TEST_CASE("requirement expressions parse, evaluate, and name the column of a mis
   CHECK(r.term.stat == "p95");
   CHECK(r.term.metric == "rms_pos_err");
   CHECK(r.term.text() == "halfwidth95(p95(rms_pos_err))");
-  TrialSample s;
+  RequirementSample s;
   s.done = 16;
   s.failures = 0;
   s.successful = [](const std::string&) { return std::vector<double>(16, 1.0); };
