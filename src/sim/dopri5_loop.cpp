@@ -129,7 +129,7 @@ struct Ark4Method {
 
 }  // namespace
 
-std::vector<double> dopri5_breakpoints(const Scenario& sc, double end) {
+std::vector<double> step_breakpoints(const Scenario& sc, double end) {
   std::vector<double> b;
   const auto add = [&b](std::initializer_list<double> xs) {  // (not b.insert: GCC 12's -Wstringop-overflow)
     for (const double x : xs) b.push_back(x);
@@ -163,7 +163,7 @@ std::vector<double> dopri5_breakpoints(const Scenario& sc, double end) {
 namespace {
 
 template <class Method>
-double run_loop(const Dopri5Trial& tr, TrialResult& res, Method& method) {
+double run_loop(const ErrorControlledTrial& tr, TrialResult& res, Method& method) {
   const Scenario& sc = tr.sc;
   const PhysicsParams& ph = sc.physics;
   Plant& plant = tr.plant;
@@ -221,7 +221,7 @@ double run_loop(const Dopri5Trial& tr, TrialResult& res, Method& method) {
            !last;
   };
 
-  std::vector<double> stops = dopri5_breakpoints(sc, t_end);
+  std::vector<double> stops = step_breakpoints(sc, t_end);
   stops.push_back(t_end);
   std::size_t next_stop = 0;
   double t = 0;
@@ -307,7 +307,7 @@ double run_loop(const Dopri5Trial& tr, TrialResult& res, Method& method) {
 
 }  // namespace
 
-double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
+double run_error_controlled_loop(const ErrorControlledTrial& tr, TrialResult& res) {
   if (tr.sc.physics.integrator == BulletIntegrator::kArk4) {
     Ark4Method m{JointServoOperator(tr.plant, tr.loop, tr.plant.flat_size(), tr.plant.flat_size() + tr.loop.num_states())};
     return run_loop(tr, res, m);
@@ -321,12 +321,12 @@ double run_dopri5_loop(const Dopri5Trial& tr, TrialResult& res) {
 namespace uamc {
 
 Dopri5HeldSteps::Dopri5HeldSteps(const Scenario& sc, Plant& plant, double end)
-    : ph_(sc.physics), plant_(plant), stops_(dopri5_breakpoints(sc, end)), h_(std::min(sc.physics.max_step, sc.physics.dt)) {}
+    : ph_(sc.physics), plant_(plant), stops_(step_breakpoints(sc, end)), h_(std::min(sc.physics.max_step, sc.physics.dt)) {}
 
 bool Dopri5HeldSteps::advance(StageController& stage, double* x, double t, double dt, TrialResult& res) {
   const int np = plant_.flat_size(), nx = stage.num_states(), n = np + nx;
   const double t_end = t + dt;
-  const double eps = 1e-9 * dt;  // times within eps coincide (as in run_dopri5_loop)
+  const double eps = 1e-9 * dt;  // times within eps coincide (as in run_error_controlled_loop)
   IntegratorStats& stats = res.stats;
   Vec y(n);
   plant_.get_flat(y.data());

@@ -14,7 +14,7 @@
 //  - Samples: metrics, failure limits and trace rows are taken on the grid t_k = k · physics.dt
 //    from the step's continuous extension (order 4), exactly as the fixed-step loop takes them
 //    at its steps (sim/trial_observer.h), so they do not depend on where the steps fall.
-//  - Events: steps end exactly at the breakpoints of dopri5_breakpoints (payload grasp and
+//  - Events: steps end exactly at the breakpoints of step_breakpoints (payload grasp and
 //    release, reference segment ends, disturbance steps, a rotor fault's onset, gust edges,
 //    the turbulence grid) and
 //    at the run's end; the payload switches there and k1 is evaluated afresh.
@@ -50,7 +50,7 @@
 namespace uamc {
 
 /// What the loop drives (set up by TrialRunner::run).
-struct Dopri5Trial {
+struct ErrorControlledTrial {
   const Scenario& sc;
   Plant& plant;
   Controller& ctrl;
@@ -61,7 +61,7 @@ struct Dopri5Trial {
 };
 
 /// Runs the trial from the plant's current state at t = 0; returns the time reached.
-double run_dopri5_loop(const Dopri5Trial& trial, TrialResult& res);
+double run_error_controlled_loop(const ErrorControlledTrial& trial, TrialResult& res);
 
 /// The sampled loop's plant step under physics.integrator dopri5 (the fixed-step loop of
 /// sim/trial.cpp whenever it is not the coupled loop: controller.sampled, or controller.dt
@@ -70,7 +70,7 @@ double run_dopri5_loop(const Dopri5Trial& trial, TrialResult& res);
 /// fixed-step sampled loop does) over each physics step [t, t + dt] (zero-order hold), so the
 /// right-hand side is smooth there and every physics step's end is a breakpoint. Over it the
 /// plant and the held stage's states (the motor speeds) are integrated by error-controlled
-/// Dormand–Prince steps that end at t + dt and at the breakpoints of dopri5_breakpoints inside
+/// Dormand–Prince steps that end at t + dt and at the breakpoints of step_breakpoints inside
 /// (normally one step of dt). The measurement, the sensor delay and noise, x_c's RK4 step
 /// over the controller period and the samples are the fixed-step loop's own code, so the
 /// model is the RK4 sampled loop's and only the plant's integration differs.
@@ -96,6 +96,6 @@ class Dopri5HeldSteps {
 /// the pick-and-place reference's segment ends, grasp and release and arm-transition switches;
 /// a point-to-point transition's ends; the disturbance step; a rotor's loss of effectiveness;
 /// the gust's edges; the turbulence grid (linear between samples). Sorted, without duplicates.
-std::vector<double> dopri5_breakpoints(const Scenario& sc, double end);
+std::vector<double> step_breakpoints(const Scenario& sc, double end);
 
 }  // namespace uamc

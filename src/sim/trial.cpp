@@ -121,7 +121,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
     // Error-controlled steps over the plant's flat state; samples from the dense output.
     if (sensing)  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
       throw std::logic_error("physics.integrator dopri5 with the continuous-time loop needs sensors.enabled: false");
-    t = run_dopri5_loop({sc, plant, *ctrl, side, loop, obs, cancel}, res);
+    t = run_error_controlled_loop({sc, plant, *ctrl, side, loop, obs, cancel}, res);
     if (res.outcome.code == Outcome::kSuccess) res.outcome.time = t;
     res.metrics = obs.finish(t);
     obs.end();

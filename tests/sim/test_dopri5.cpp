@@ -195,19 +195,19 @@ TEST_CASE("dopri5 trace rows lie on the log grid and the payload flag switches a
 
 TEST_CASE("dopri5 breakpoints hold the payload events and stay inside the run", "[sim][dopri5]") {
   const Scenario sc = paper("fig6_pick_and_place", 100.0);
-  const std::vector<double> b = dopri5_breakpoints(sc, 50.0);
+  const std::vector<double> b = step_breakpoints(sc, 50.0);
   const auto has = [&](double x) { return std::find(b.begin(), b.end(), x) != b.end(); };
   CHECK(has(sc.reference.get<PickPlaceParams>().t_grasp));
   CHECK_FALSE(has(sc.reference.get<PickPlaceParams>().t_release));  // 70 s: after the end given
   CHECK(std::is_sorted(b.begin(), b.end()));
   CHECK(std::adjacent_find(b.begin(), b.end()) == b.end());
   for (double x : b) CHECK((x > 0 && x < 50.0));
-  CHECK(dopri5_breakpoints(paper("fig5_figure8_moving_arm", 10.0), 10.0).empty());  // smooth: no stops
+  CHECK(step_breakpoints(paper("fig5_figure8_moving_arm", 10.0), 10.0).empty());  // smooth: no stops
   Scenario fault = paper("fig5_figure8_moving_arm", 10.0);
   fault.actuators.enabled = true;
   fault.actuators.loe.rotor = RotorId::k2;
   fault.actuators.loe.time = 3.0;
-  CHECK(dopri5_breakpoints(fault, 10.0) == std::vector<double>{3.0});
+  CHECK(step_breakpoints(fault, 10.0) == std::vector<double>{3.0});
 }
 
 TEST_CASE("a diverging dopri5 trial is recorded with its failure reason and time", "[sim][dopri5]") {
