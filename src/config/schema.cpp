@@ -285,7 +285,9 @@ std::vector<Field> build_table() {
         "RK4 at physics.dt / 8 on the paper's scenarios (docs/SPEED.md)",
         {"semi_implicit_euler", "rk4", "dopri5", "ark4", "auto"});
   b.add("physics.dt", UAMC_MEMBER(physics.dt), positive(), "s",
-        "physics step (integrator dopri5 or ark4: the sample period of metrics, limits and logs)");
+        "the sample period: the grid of metrics, limits, logs, the sensors, the sampled controller and the joint "
+        "loop. rk4 and semi_implicit_euler step it in physics.substeps steps; dopri5 and ark4 choose their own steps "
+        "(physics.rtol, atol, max_step, min_step) and sample their continuous extension on it");
   b.add("physics.substeps", UAMC_MEMBER(physics.substeps), range(1, 64, false, false), "1",
         "integrator rk4 or semi_implicit_euler: plant steps per physics.dt, an integer (each physics.dt / substeps "
         "long); the sample grid of metrics, limits, logs, sensors, the sampled controller and the joint loop stays "

@@ -210,7 +210,7 @@ struct NominalModelParams {
 struct PhysicsParams {
   PlantKind plant = PlantKind::kBullet;
   BulletIntegrator integrator = BulletIntegrator::kAuto;
-  double dt = 0.0005;  // physics step, s (kDopri5, kArk4: the sample period); README, "Choosing the physics step"
+  double dt = 0.0005;  // the sample period, s (the fixed-step integrators step it in `substeps`); README, "Choosing the physics step"
   // kRk4, kSemiImplicitEuler: plant steps per physics.dt (an integer >= 1, stored as a number
   // like every scenario value), each dt / substeps long. The sample grid (metrics, limits,
   // logs, the sensors, the sampled controller, the joint loop) stays dt: substeps refine the
