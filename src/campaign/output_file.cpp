@@ -1,8 +1,5 @@
 #include "campaign/output_file.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <sstream>
 
@@ -88,51 +86,11 @@ void check_output_path(const std::string& output, const std::vector<std::string>
       throw refuse("is the input file " + in + ", which the command reads; choose another output (refused even with --overwrite)");
 }
 
-OutputLock::OutputLock(const std::string& output) : path_(lock_path(output)) {
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(path_ + ": cannot create the output's lock file: " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int err = errno;
-      if (err == EWOULDBLOCK) {
-        char buf[32] = {0};
-        const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
-        ::close(fd_);
-        fd_ = -1;
-        const std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("?");
-        throw OutputBusy(output + ": another uamc process (pid " + pid.substr(0, pid.find('\n')) +
-                         ") is writing this output; wait for it to finish, or choose another -o (lock file " + path_ + ")");
-      }
-      // No lock support on this file system: go on without one.
-      ::close(fd_);
-      fd_ = -1;
-      path_.clear();
-      return;
-    }
-    // The owner before us may have removed the lock file after we opened it: then we hold a
-    // lock on a file nobody else sees; take the one under the name.
-    struct stat a {}, b {};
-    if (::fstat(fd_, &a) == 0 && ::stat(path_.c_str(), &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev) {
-      const std::string pid = std::to_string(::getpid()) + "\n";
-      if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, pid.data(), pid.size(), 0);
-      return;
-    }
-    ::close(fd_);
-    fd_ = -1;
-  }
-  throw std::runtime_error(path_ + ": cannot take the output's lock");
-}
-
-OutputLock::~OutputLock() {
-  if (fd_ < 0) return;
-  ::unlink(path_.c_str());  // while still holding it (see the check in the constructor)
-  ::close(fd_);
-}
-
-OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what) {
+OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what, bool lock_output) {
   const std::string part = in_progress_path(output);
   if (fs::path(output).has_parent_path()) fs::create_directories(fs::path(output).parent_path());
-  auto lock = std::make_unique<OutputLock>(output);
+  auto lock = std::make_unique<OutputLock>(output, lock_output);
+  if (!lock->note().empty()) std::cerr << "uamc: note: " << lock->note() << '\n';
   const bool final_exists = fs::exists(output), part_exists = fs::exists(part);
   if (resume && overwrite)
     throw InputError(InputProblem{{output, 0, 0}, "", "", "--resume and --overwrite exclude each other"});

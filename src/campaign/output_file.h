@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign/output_lock.h"
 #include "storage/h5file.h"
 
 namespace uamc {
@@ -27,40 +28,18 @@ std::string in_progress_path(const std::string& output);
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs, const std::string& option = "-o",
                        bool folder = false);
 
-/// An exclusive lock on an output name, held while a command writes it: flock(2) on
-/// OUT.lock (holding the pid of its owner), so a second `uamc run/tune -o OUT` (even with
-/// --overwrite) refuses to start instead of deleting or renaming the first one's file. The
-/// lock file is removed on release. On file systems without flock support (some NFS
-/// mounts) no lock is taken.
-class OutputLock {
- public:
-  /// Throws OutputBusy naming the output and the owner's pid when another process holds it.
-  explicit OutputLock(const std::string& output);
-  ~OutputLock();
-  OutputLock(const OutputLock&) = delete;
-  OutputLock& operator=(const OutputLock&) = delete;
-  static std::string lock_path(const std::string& output) { return output + ".lock"; }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
-
-/// Another process is writing this output (exit code 1: not bad input).
-struct OutputBusy : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 /// The file a resumable command (`run`, `tune`) writes, by the output policy: an existing
 /// output or in-progress file is refused unless --overwrite (start over) or --resume
 /// (continue it; `fresh` is then false). Creates the output's folder. `what` names the
-/// command in messages ("run", "tuning").
+/// command in messages ("run", "tuning"). `lock` false (--no-lock): no lock. Where the lock
+/// is not flock(2), says so on stderr (OutputLock::note).
 struct OutputFile {
   std::string path;
   bool fresh = true;
   std::unique_ptr<OutputLock> lock;  // held until the OutputFile is destroyed
 };
-OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what);
+OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what,
+                              bool lock = true);
 
 class AtomicOutput {
  public:

@@ -99,10 +99,11 @@ RunSummary already_complete(const Campaign& c, const RunOptions& opt) {
 RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const auto t0 = Clock::now();
   RunSummary sum;
-  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run");
+  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run", opt.lock);
   const std::string& path = out.path;
   if (!out.fresh && path == opt.output) return already_complete(c, opt);
   if (out.fresh) create_part_file(path, c, opt);
+  const OwnedFile owned(path);  // renamed only while it is still this file
   storage::H5File f = storage::H5File::open_rw(path);
   if (!out.fresh) require_resumable(f, c, opt.shard);
   const std::int64_t K = c.n_controllers();
@@ -131,6 +132,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   double write_time = 0;  // wall time spent writing results (HDF5 and its flushes)
   auto flush = [&] {
     if (batched == 0) return;
+    owned.require_still_mine("run");  // a removed or replaced .part stops the run here, not at the end
     const auto w0 = Clock::now();
     for (std::int64_t k = 0; k < K; ++k)
       if (!batch[k].empty()) {
@@ -194,7 +196,8 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   series.clear();
   tables.clear();
   sum.wall_time = wall;
-  if (sum.complete && path != opt.output) fs::rename(path, opt.output);
+  if (sum.complete && path != opt.output) owned.rename_to(opt.output, "run");
+  else owned.require_still_mine("run");
   sum.final_path = sum.complete ? opt.output : path;
   return sum;
 }

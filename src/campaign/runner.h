@@ -25,6 +25,7 @@ struct RunOptions {
   std::string output;
   bool overwrite = false;
   bool resume = false;
+  bool lock = true;  // false: --no-lock (no lock on the output; docs/CLUSTER.md)
   int threads = 0;          // 0 = OpenMP default
   Shard shard;
   bool progress = true;     // progress display on stderr

@@ -20,7 +20,7 @@ namespace uamc::cli {
 void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
     std::string file, out, scenario_out;
-    bool overwrite = false, resume = false, quiet = false;
+    bool overwrite = false, resume = false, quiet = false, no_lock = false;
     int threads = 0;
   };
   auto o = std::make_shared<Opts>();
@@ -30,6 +30,7 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
   c->add_option("--threads", o->threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "continue an interrupted tuning from its .part file");
+  c->add_flag("--no-lock", o->no_lock, "do not lock the output (docs/CLUSTER.md: only where no lock works)");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   c->add_option("--export-scenario", o->scenario_out,
                 "write the tuned gains, set into the held-out campaign's base scenario, as a scenario file `uamc sim` runs");
@@ -71,6 +72,7 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
     opt.output = o->out;
     opt.overwrite = o->overwrite;
     opt.resume = o->resume;
+    opt.lock = !o->no_lock;
     opt.threads = o->threads;
     opt.progress = !o->quiet;
     opt.executor = cluster.executor();  // over every rank under mpirun; empty: run_trials here

@@ -103,7 +103,7 @@ void add_sim(CLI::App& app, Actions& actions) {
 void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
     std::string campaign, out, shard, trials, seed, threads;
-    bool overwrite = false, resume = false, quiet = false;
+    bool overwrite = false, resume = false, quiet = false, no_lock = false;
     std::vector<std::string> until;
     std::int64_t check_every = 100, min_trials = 0;
   };
@@ -118,6 +118,7 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   const CLI::Option* shard_opt = c->add_option("--shard", o->shard, "run shard I of N (trials with index % N == I), e.g. 0/4");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "complete an interrupted run: run only the missing trials");
+  c->add_flag("--no-lock", o->no_lock, "do not lock the output (docs/CLUSTER.md: only where no lock works)");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   c->add_option("--until", o->until,
                 "stop at the first checkpoint where this holds, e.g. 'halfwidth95(p95(rms_pos_err)) < 0.002' (repeatable: "
@@ -161,6 +162,7 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     opt.output = o->out;
     opt.overwrite = o->overwrite;
     opt.resume = o->resume;
+    opt.lock = !o->no_lock;
     opt.threads = o->threads.empty() ? 0 : static_cast<int>(option_integer("--threads", o->threads, 0, kMaxThreads));
     opt.progress = !o->quiet && cluster.is_root();
     if (!o->shard.empty()) opt.shard = parse_shard(o->shard);

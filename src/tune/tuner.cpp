@@ -40,12 +40,13 @@ double recorded(const TuneSpec& spec, const EvalStats& v, const std::string& nam
 TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   const auto t0 = Clock::now();
   TuneSummary sum;
-  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "tuning");
+  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "tuning", opt.lock);
   const std::string resolved = emit_tune_resolved(spec);
   std::string path = out.path;
   const bool fresh = out.fresh;
 
   storage::H5File f = fresh ? storage::H5File::create(path, true) : storage::H5File::open_rw(path);
+  const OwnedFile owned(path);  // renamed only while it is still this file
   if (fresh) detail::create_layout(f, spec, resolved);
   else {
     const std::string fmt = f.has_attr("/", "format") ? f.get_attr_string("/", "format") : "";
@@ -94,7 +95,8 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   f.close();
   sum.complete = complete;
   sum.wall_time = wall;
-  if (complete && path != opt.output) fs::rename(path, opt.output);
+  if (complete && path != opt.output) owned.rename_to(opt.output, "tuning");
+  else owned.require_still_mine("tuning");
   sum.final_path = complete ? opt.output : path;
   return sum;
 }

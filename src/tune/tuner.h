@@ -27,6 +27,7 @@ struct TuneOptions {
   std::string output;
   bool overwrite = false;
   bool resume = false;
+  bool lock = true;  // false: --no-lock (no lock on the output; docs/CLUSTER.md)
   int threads = 0;        // 0 = OpenMP default
   bool progress = true;   // progress lines on stderr
   /// Called after each evaluation is stored or reused (its sequence number). Tests use it to
