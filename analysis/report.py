@@ -135,6 +135,10 @@ def main(argv=None) -> int:
     except UamcFileError as exc:
         print(f"report.py: error: {exc}", file=sys.stderr)
         return 1 if isinstance(exc, DamagedFileError) else 2
+    except OSError as exc:  # a full disk, a read-only folder: one line, exit 1 (README, Guarantees)
+        where = exc.filename or args.out
+        print(f"report.py: error: {where}: cannot write the report: {exc.strerror or exc}", file=sys.stderr)
+        return 1
     print(os.path.join(args.out, "index.html"))
     print(os.path.join(args.out, "summary.json"))
     print(f"built in {rep.summary.get('build_time_s', float('nan')):.1f} s "

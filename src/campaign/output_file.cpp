@@ -52,6 +52,25 @@ void AtomicOutput::commit() {
 
 std::string in_progress_path(const std::string& output) { return output + ".part"; }
 
+void create_whole(const std::string& path, const std::function<void(storage::H5File&)>& layout) {
+  const fs::path p(path);
+  std::string name = ".";
+  name += p.filename().string();
+  name += ".creating-";
+  name += std::to_string(::getpid());
+  const std::string tmp = (p.parent_path() / name).string();
+  try {
+    storage::H5File f = storage::H5File::create(tmp, true);
+    layout(f);
+    f.close();
+    fs::rename(tmp, path);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
 namespace {
 
 bool same_file(const fs::path& a, const fs::path& b) {

@@ -6,6 +6,7 @@
 //     when complete; an existing OUT or OUT.part is refused unless --overwrite or --resume.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -40,6 +41,11 @@ struct OutputFile {
 };
 OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what,
                               bool lock = true);
+
+/// Creates the in-progress file whole or not at all: `layout` writes it under a temporary
+/// name beside `path`, which is flushed, closed and renamed to `path`; a kill or a full disk
+/// during creation leaves no file (never a `.part` that cannot be opened).
+void create_whole(const std::string& path, const std::function<void(storage::H5File&)>& layout);
 
 class AtomicOutput {
  public:

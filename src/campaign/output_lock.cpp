@@ -192,7 +192,11 @@ OutputLock::~OutputLock() {
   if (fd_ < 0) return;
   // Remove the lock file only while it is still ours: flock mode unlinks it while holding
   // the lock (see the check in take_flock); the exclusive lock file only if it holds our token.
-  if (owns_file_) {
+  if (owns_file_ && mode_ == LockMode::flock) {
+    struct stat a {}, b {};  // still the file we lock (not one that replaced it)
+    if (::fstat(fd_, &a) == 0 && ::stat(path_.c_str(), &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev)
+      ::unlink(path_.c_str());
+  } else if (owns_file_) {
     const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
     const bool ours = fd >= 0 && read_owner(fd).token == token_;
     if (fd >= 0) ::close(fd);

@@ -1,7 +1,6 @@
 #include "campaign/runner.h"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -24,28 +23,6 @@ void require_resumable(storage::H5File& f, const Campaign& c, const Shard& shard
   require_same_records(f, c, "cannot resume");
   if (f.get_attr_int64("/", "shard_index") != shard.index || f.get_attr_int64("/", "shard_count") != shard.count)
     throw InputError(InputProblem{{f.path(), 0, 0}, "", "", "cannot resume: this file holds another shard"});
-}
-
-/// Creates the in-progress file whole or not at all: the layout is written under a
-/// temporary name and renamed to `path` when flushed and closed, so a kill or a full disk
-/// during creation never leaves a `.part` that cannot be opened.
-void create_part_file(const std::string& path, const Campaign& c, const RunOptions& opt) {
-  const fs::path p(path);
-  std::string name = ".";
-  name += p.filename().string();
-  name += ".creating-";
-  name += std::to_string(::getpid());
-  const std::string tmp = (p.parent_path() / name).string();
-  try {
-    storage::H5File f = storage::H5File::create(tmp, true);
-    create_campaign_layout(f, c, opt.campaign_format, opt.shard);
-    f.close();
-    fs::rename(tmp, path);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
 }
 
 /// Counts the jobs of this shard that are done (and failed) in the file's tables.
@@ -102,7 +79,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run", opt.lock);
   const std::string& path = out.path;
   if (!out.fresh && path == opt.output) return already_complete(c, opt);
-  if (out.fresh) create_part_file(path, c, opt);
+  if (out.fresh) create_whole(path, [&](storage::H5File& nf) { create_campaign_layout(nf, c, opt.campaign_format, opt.shard); });
   const OwnedFile owned(path);  // renamed only while it is still this file
   storage::H5File f = storage::H5File::open_rw(path);
   if (!out.fresh) require_resumable(f, c, opt.shard);

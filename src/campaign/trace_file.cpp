@@ -62,9 +62,11 @@ TrialResult write_trace_file(const std::string& path, bool overwrite, const Scen
     write_file_header(f, "uamc-trace", command_line());
     f.write_string("/scenario", emit_scenario(sc), {"1", "resolved scenario (every parameter), YAML", "", ""});
     f.write_string("/scenario_source", scenario_source, {"1", "the scenario as given", "", ""});
-    H5TraceSink sink(f, trace_block_rows(sc));
-    TrialRunner runner;
-    res = runner.run(sc, &sink);
+    {
+      H5TraceSink sink(f, trace_block_rows(sc));
+      TrialRunner runner;
+      res = runner.run(sc, &sink);
+    }  // the series' datasets closed before the file, so that its close writes (and checks) everything
     write_metrics_group(f, "/metrics", res);
     f.close();
   }

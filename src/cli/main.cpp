@@ -17,6 +17,7 @@
 #include "storage/h5file.h"
 
 int main(int argc, char** argv) {
+  uamc::storage::skip_library_cleanup_at_exit();
   // The processes of this command: in the MPI build every process is an MPI process (a
   // singleton without mpirun); otherwise this process alone.
   uamc::Cluster cluster(argc, argv);

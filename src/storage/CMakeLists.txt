@@ -4,6 +4,7 @@ add_library(uamc_storage STATIC
   checksum.cpp
   h5file.cpp
   hdf5_detail.cpp
+  file_space.cpp
   series_writer.cpp
   trial_table.cpp
   append_table.cpp

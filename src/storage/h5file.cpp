@@ -208,7 +208,7 @@ H5File::H5File(H5File&& o) noexcept
 
 H5File& H5File::operator=(H5File&& o) noexcept {
   if (this != &o) {
-    if (id_ >= 0) H5Fclose(id_);
+    release_file(id_);
     id_ = std::exchange(o.id_, -1);
     path_ = std::move(o.path_);
     writable_ = o.writable_;
@@ -216,12 +216,7 @@ H5File& H5File::operator=(H5File&& o) noexcept {
   return *this;
 }
 
-H5File::~H5File() {
-  if (id_ >= 0) {
-    init_thread();
-    H5Fclose(id_);
-  }
-}
+H5File::~H5File() { release_file(id_); }
 
 void H5File::flush(Durability durability) {
   if (id_ < 0) throw StorageError("file is closed", path_);
@@ -232,7 +227,23 @@ void H5File::close() {
   if (id_ < 0) return;
   init_thread();
   const hid_t id = std::exchange(id_, -1);
+  // Flush first: while another object (a dataset of a SeriesWriter, a table) holds the file,
+  // H5Fclose only drops this handle and returns success, and the data would be written, its
+  // errors unseen, when the last object closes. A flush reports them here.
+  try {
+    flush_file(id, path_, Durability::process_crash);
+  } catch (...) {
+    release_file(id);
+    throw;
+  }
   check(H5Fclose(id), "cannot close the file", path_, "");
+}
+
+void skip_library_cleanup_at_exit() {
+  // HDF5 1.10 crashes in its exit handler (H5F__close_cb) on a file whose close failed (a
+  // full disk): it is left half closed in the library's table. Every file of this program
+  // is closed by its owner; nothing is lost by not cleaning up at exit.
+  H5dont_atexit();
 }
 
 // ------------------------------------------------------------------------------- structure

@@ -182,6 +182,10 @@ class H5File {
   bool writable_ = false;
 };
 
+/// Call first in main(), before any other HDF5 call: the library then does not clean up at
+/// exit, where HDF5 1.10 crashes on a file whose close failed (a full disk).
+void skip_library_cleanup_at_exit();
+
 /// Deep-copies a group or dataset (with attributes and everything below it) from `src` to
 /// `dst` (H5Ocopy); parents of `dst_path` are created; `dst_path` must not exist. `src` and
 /// `dst` may be the same file.

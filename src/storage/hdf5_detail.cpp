@@ -67,19 +67,19 @@ FileRef::FileRef(hid_t id, std::string path) : id_(id), path_(std::move(path)) {
 
 FileRef& FileRef::operator=(FileRef&& o) noexcept {
   if (this != &o) {
-    if (id_ >= 0) H5Idec_ref(id_);
+    release_file(id_);
     id_ = std::exchange(o.id_, H5I_INVALID_HID);
     path_ = std::move(o.path_);
   }
   return *this;
 }
 
-FileRef::~FileRef() {
-  if (id_ >= 0) H5Idec_ref(id_);
-}
+FileRef::~FileRef() { release_file(id_); }
 
 void flush_file(hid_t id, const std::string& path, Durability durability) {
   init_thread();
+  if (const int err = reserve_allocation(id); err != 0)
+    throw StorageError(std::string("cannot flush the file: ") + std::strerror(err) + " (nothing written: the file is as its last flush left it)", path, "/");
   check(H5Fflush(id, H5F_SCOPE_LOCAL), "cannot flush the file", path, "/");
   if (durability == Durability::power_loss) {
     void* handle = nullptr;

@@ -81,8 +81,18 @@ class FileRef {
   std::string path_;
 };
 
-/// H5Fflush, then fsync(2) for Durability::power_loss.
+/// H5Fflush, then fsync(2) for Durability::power_loss. Reserves the file's space first
+/// (reserve_allocation) and fails, writing nothing, when the disk has no room for it.
 void flush_file(hid_t id, const std::string& path, Durability durability);
+
+/// (file_space.cpp) Reserves the blocks of a writable file up to its end of allocation, so
+/// that a flush or close cannot fail half way on a full disk. 0, or the errno (ENOSPC, EDQUOT).
+int reserve_allocation(hid_t id);
+/// Makes every later write of HDF5 to this file fail (the file stays as on disk now).
+void disable_writes(hid_t id);
+/// Drops one reference to a file id (H5File, FileRef); the last one closes the file, with
+/// its writes disabled if its space cannot be reserved. Errors ignored (destructors).
+void release_file(hid_t id);
 
 /// "a/b" and "/a/b/" -> "/a/b"; "" -> "/". Refuses "//" and empty components.
 std::string normalize(const std::string& path, const std::string& file);

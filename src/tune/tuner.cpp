@@ -45,10 +45,10 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   std::string path = out.path;
   const bool fresh = out.fresh;
 
-  storage::H5File f = fresh ? storage::H5File::create(path, true) : storage::H5File::open_rw(path);
+  if (fresh) create_whole(path, [&](storage::H5File& nf) { detail::create_layout(nf, spec, resolved); });
+  storage::H5File f = storage::H5File::open_rw(path);
   const OwnedFile owned(path);  // renamed only while it is still this file
-  if (fresh) detail::create_layout(f, spec, resolved);
-  else {
+  if (!fresh) {
     const std::string fmt = f.has_attr("/", "format") ? f.get_attr_string("/", "format") : "";
     if (fmt != "uamc-tune") throw InputError(InputProblem{{path, 0, 0}, "format", fmt, "cannot resume: not a uamc-tune file"});
     verify_result_file(f);  // evaluations, held-out trials, texts, root attributes: DamagedFile (exit 1)
