@@ -23,11 +23,28 @@ Campaign campaign_from_results(const std::string& path) {
   // existed apply `set:` to the source.
   const std::string source = f.read_string("/scenario_source");
   ov.base_is_resolved = f.has("/base_scenario");
-  Campaign c = load_campaign_from_text(f.read_string("/campaign_source"), f.read_string("/campaign_file"),
-                                       ov.base_is_resolved ? f.read_string("/base_scenario") : source,
-                                       f.read_string("/scenario_file"), ov, /*dry_run=*/false);
-  c.scenario_source = source;
-  return c;
+  const std::string campaign_file = f.read_string("/campaign_file"), scenario_file = f.read_string("/scenario_file");
+  try {
+    Campaign c = load_campaign_from_text(f.read_string("/campaign_source"), campaign_file,
+                                         ov.base_is_resolved ? f.read_string("/base_scenario") : source, scenario_file, ov,
+                                         /*dry_run=*/false);
+    c.scenario_source = source;
+    return c;
+  } catch (const InputError& e) {
+    // The texts are the file's (their checksums hold): not the user's input, but a file this
+    // uamc cannot read (exit 1), named with the dataset the text came from.
+    std::string msg = path + ": the campaign stored in this file cannot be read by this uamc:";
+    for (const InputProblem& p : e.problems()) {
+      const std::string dataset = p.where.file == campaign_file ? "/campaign_source"
+                                  : ov.base_is_resolved         ? "/base_scenario"
+                                                                : "/scenario_source";
+      InputProblem q = p;
+      q.where.file = dataset + " (stored from " + p.where.file + ")";
+      msg += " dataset " + q.format() + ";";
+    }
+    msg.pop_back();
+    throw std::runtime_error(msg);
+  }
 }
 
 std::int64_t resolve_controller(const Campaign& c, const std::string& name, const std::string& where) {

@@ -188,14 +188,28 @@ bool read_waypoints(const YAML::Node& v, const Field& f, const YAML::Mark& m, Ct
                   (errno ? std::string(": ") + std::strerror(errno) : std::string()));
       return false;
     }
-    std::ostringstream text;
-    text << in.rdbuf();
+    std::string text;  // read up to the limit, so that /dev/zero or a huge file is refused at once
+    char buf[65536];
+    while (in && text.size() <= kMaxInputBytes) {
+      in.read(buf, sizeof buf);
+      text.append(buf, static_cast<std::size_t>(in.gcount()));
+    }
+    if (text.size() > kMaxInputBytes) {
+      ctx.add(m, f.path, v.Scalar(),
+              "expected a CSV file of waypoints of at most " + std::to_string(kMaxInputBytes / (1024 * 1024)) + " MiB; " +
+                  csv.string() + " is larger");
+      return false;
+    }
     std::vector<InputProblem> problems;
-    rows = config::parse_waypoint_csv(text.str(), csv.string(), ctx.prefix + f.path, problems);
+    rows = config::parse_waypoint_csv(text, csv.string(), ctx.prefix + f.path, problems);
     ctx.problems.insert(ctx.problems.end(), problems.begin(), problems.end());
   } else if (v.IsDefined() && v.IsSequence() && v.size() == 0) {
     *out = WaypointTable{};  // no waypoints (the default; kind waypoints refuses it)
     return true;
+  } else if (v.IsDefined() && v.IsSequence() && v.size() > config::kMaxWaypoints) {
+    ctx.add(value_mark(v[config::kMaxWaypoints], m), f.path + "[" + std::to_string(config::kMaxWaypoints) + "]",
+            std::to_string(v.size()) + " waypoints", "expected at most " + std::to_string(config::kMaxWaypoints) + " waypoints");
+    return false;
   } else if (v.IsDefined() && v.IsSequence()) {
     std::vector<YAML::Mark> marks;
     for (std::size_t i = 0; i < v.size(); ++i) {

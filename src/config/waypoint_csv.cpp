@@ -71,6 +71,12 @@ std::vector<WaypointTable::Row> parse_waypoint_csv(const std::string& text, cons
         continue;
       }
     }
+    if (rows.size() == kMaxWaypoints) {
+      problems.emplace_back(SourceLocation{file, line_no, 1}, key, std::to_string(kMaxWaypoints + 1) + " rows or more",
+                            "expected at most " + std::to_string(kMaxWaypoints) + " waypoints (this is row " +
+                                std::to_string(kMaxWaypoints + 1) + ")");
+      return {};
+    }
     WaypointTable::Row row;
     std::vector<int> cols;
     for (std::size_t k = 0; k < cells.size(); ++k) {

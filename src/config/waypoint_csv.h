@@ -17,6 +17,11 @@
 
 namespace uamc::config {
 
+/// The most rows a waypoint table may have (CSV or inline): the resolved scenario, which
+/// stores the rows inline, must stay readable by the YAML reader (kMaxYamlNodes) when a result
+/// file is merged or replayed. A CSV file is read up to kMaxInputBytes.
+inline constexpr std::size_t kMaxWaypoints = 10000;
+
 /// The rows of the CSV `text` read from `file` (for messages); problems are reported with
 /// `key` and collected into `problems` (the rows are then empty).
 std::vector<WaypointTable::Row> parse_waypoint_csv(const std::string& text, const std::string& file, const std::string& key,

@@ -66,8 +66,9 @@ class Checker : public YAML::EventHandler {
       aborted = true;
       return;
     }
+    const std::string key = path_of_next();
     note_child(m, nullptr);
-    grow(m, it->second);
+    grow(m, it->second, key);
   }
   void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string& value) override {
     leaf(m, a, &value);
@@ -126,10 +127,11 @@ class Checker : public YAML::EventHandler {
     }
     ++f.children;
   }
-  void grow(const YAML::Mark& m, std::uint64_t n) {
+  /// Counts `n` more nodes at `key` (the key whose value they are part of, for the message).
+  void grow(const YAML::Mark& m, std::uint64_t n, const std::string& key) {
     expanded_ = n > kMaxYamlNodes ? kMaxYamlNodes + 1 : expanded_ + n;
     if (expanded_ > kMaxYamlNodes && !aborted) {
-      add(m, "", "", "expected at most " + std::to_string(kMaxYamlNodes) +
+      add(m, key, "", "expected at most " + std::to_string(kMaxYamlNodes) +
                          " YAML nodes with aliases expanded; this document has more (nested aliases?)");
       aborted = true;
     }
@@ -141,14 +143,15 @@ class Checker : public YAML::EventHandler {
       else if (first_bad_byte(*value) != std::string::npos)
         add(m, path_of_next(), "", "expected valid UTF-8 text");
     }
+    const std::string key = path_of_next();
     note_child(m, value);
-    grow(m, 1);
+    grow(m, 1, key);
     if (a) size_[a] = 1;
   }
   void open(const YAML::Mark& m, YAML::anchor_t a, bool map) {
     const std::string path = path_of_next();
     note_child(m, nullptr);
-    grow(m, 1);
+    grow(m, 1, path);
     Frame f;
     f.map = map;
     f.path = path;

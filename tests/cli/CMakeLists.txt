@@ -13,3 +13,6 @@ add_test(NAME faults_locks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_lock.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:uamc_noflock>)
 set_tests_properties(faults_locks PROPERTIES TIMEOUT 240)
+add_test(NAME input_limits
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_input_limits.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(input_limits PROPERTIES TIMEOUT 120)
