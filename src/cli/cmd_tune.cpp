@@ -2,6 +2,7 @@
 // the worst-case search and subset simulation). The campaign commands: commands.cpp.
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "campaign/mpi_runner.h"
 #include "campaign/output_file.h"
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "tune/mpi_tune.h"
 #include "tune/tuner.h"
 #include "tune/worst.h"
@@ -21,13 +23,13 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
     std::string file, out, scenario_out;
     bool overwrite = false, resume = false, quiet = false, no_lock = false;
-    int threads = 0;
+    std::string threads;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("tune", "Tune controller gains with NLopt over a campaign's trials, validate on held-out trials");
   c->add_option("tuning", o->file, "tuning file (YAML, docs/TUNE.md)")->required();
   c->add_option("-o,--output", o->out, "tuning file to write (HDF5, uamc-tune)")->required();
-  c->add_option("--threads", o->threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", o->threads, "OpenMP threads, 0 to 1024 (default 0: all cores)");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "continue an interrupted tuning from its .part file");
   c->add_flag("--no-lock", o->no_lock, "do not lock the output (docs/CLUSTER.md: only where no lock works)");
@@ -40,7 +42,9 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
     // it distributes (tune/mpi_tune.h) until it is done.
     std::optional<tune::TuneSpec> loaded;
     std::exception_ptr err;
+    int threads = 0;
     try {
+      threads = option_threads(o->threads);
       check_output_path(o->out, {o->file});
       loaded.emplace(tune::load_tune_file(o->file));
       check_output_path(o->out, {o->file, loaded->campaign_file, loaded->campaign.scenario_file});
@@ -53,7 +57,7 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
     const tune::TuneSpec& spec = *loaded;
     install_interrupt_handlers();
     if (!cluster.is_root()) {
-      tune::serve_tune(cluster, spec, o->threads, &interrupt_flag());
+      tune::serve_tune(cluster, spec, threads, &interrupt_flag());
       return 0;
     }
     struct End {  // releases the serving ranks however rank 0 leaves
@@ -73,14 +77,15 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
     opt.overwrite = o->overwrite;
     opt.resume = o->resume;
     opt.lock = !o->no_lock;
-    opt.threads = o->threads;
+    opt.threads = threads;
     opt.progress = !o->quiet;
     opt.executor = cluster.executor();  // over every rank under mpirun; empty: run_trials here
     opt.cancel = &interrupt_flag();
     const tune::TuneSummary s = tune::run_tune(spec, opt);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted after " << s.evaluations.size() << " evaluations; they are in " << s.final_path
-                << ". Resume with:\n  uamc tune " << o->file << " -o " << o->out << " --resume\n";
+                << ". Resume with:\n  uamc tune " << shell_quote(o->file) << " -o " << shell_quote(o->out)
+                << (o->threads.empty() ? "" : " --threads " + shell_quote(o->threads)) << (o->no_lock ? " --no-lock" : "") << " --resume\n";
       return 130;
     }
     std::cout << tune::format_report(spec, s) << "wrote " << s.final_path << " in " << s.wall_time << " s\n";
@@ -100,10 +105,7 @@ void add_tune(CLI::App& app, Actions& actions, Cluster& cluster) {
 void add_worst(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string campaign, out, metric = "rms_pos_err", method = "direct_l";
-    std::int64_t budget = 200;
-    double local_fraction = 0.25;
-    std::uint64_t seed = 1;
-    int threads = 0;
+    std::string budget = "200", local_fraction = "0.25", seed = "1", threads;
     bool overwrite = false;
   };
   auto o = std::make_shared<Opts>();
@@ -112,28 +114,26 @@ void add_worst(CLI::App& app, Actions& actions) {
   c->add_option("campaign", o->campaign, "campaign file (YAML)")->required();
   c->add_option("-o,--output", o->out, "scenario file to write (YAML; `uamc sim` replays it)")->required();
   c->add_option("--metric", o->metric, "metric to maximise (default rms_pos_err)");
-  c->add_option("--budget", o->budget, "trials for the search, and for the Monte Carlo comparison (default 200)")
-      ->check(CLI::Range(std::int64_t{4}, std::int64_t{1000000}));
+  c->add_option("--budget", o->budget, "trials for the search, and for the Monte Carlo comparison, 4 to 10^6 (default 200)");
   c->add_option("--method", o->method, "global method: direct_l (default), crs2 or isres")
       ->check(CLI::IsMember({"direct_l", "crs2", "isres"}));
-  c->add_option("--local-fraction", o->local_fraction, "share of the budget for the local refinement (BOBYQA), default 0.25")
-      ->check(CLI::Range(0.0, 0.9));
-  c->add_option("--seed", o->seed, "seed of the randomised methods (crs2, isres)");
-  c->add_option("--threads", o->threads, "OpenMP threads of the Monte Carlo comparison")->check(CLI::NonNegativeNumber);
+  c->add_option("--local-fraction", o->local_fraction, "share of the budget for the local refinement (BOBYQA), 0 to 0.9 (default 0.25)");
+  c->add_option("--seed", o->seed, "seed of the randomised methods (crs2, isres), 0 to 2^64-1 (default 1)");
+  c->add_option("--threads", o->threads, "OpenMP threads of the Monte Carlo comparison, 0 to 1024 (default 0: all cores)");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   actions[c] = [o]() {
+    tune::WorstOptions opt;
+    opt.search.budget = option_integer("--budget", o->budget, 4, 1000000);
+    opt.search.local_fraction = option_number("--local-fraction", o->local_fraction, 0.0, 0.9);
+    opt.search.seed = option_seed("--seed", o->seed);
+    opt.threads = option_threads(o->threads);
     check_output_path(o->out, {o->campaign});
     const Campaign camp = load_campaign(o->campaign);
     check_output_path(o->out, {o->campaign, camp.scenario_file});
     AtomicOutput out(o->out, o->overwrite);
-    tune::WorstOptions opt;
     opt.metric = o->metric;
-    opt.search.budget = o->budget;
-    opt.search.local_fraction = o->local_fraction;
-    opt.search.seed = o->seed;
     opt.search.method = o->method == "crs2" ? tune::GlobalMethod::kCrs2 : o->method == "isres" ? tune::GlobalMethod::kIsres
                                                                                                : tune::GlobalMethod::kDirectL;
-    opt.threads = o->threads;
     install_interrupt_handlers();
     const tune::WorstResult r = tune::find_worst(camp, opt, &interrupt_flag());
     if (interrupt_flag().load()) {
@@ -159,30 +159,28 @@ void add_worst(CLI::App& app, Actions& actions) {
 void add_rare(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string campaign, metric = "rms_pos_err";
-    double threshold = 0, p0 = 0.1;
-    std::int64_t n = 1000;
-    std::uint64_t seed = 1;
-    int threads = 0;
+    std::string threshold, p0 = "0.1", n = "1000", seed = "1", threads;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("rare", "Estimate a small failure probability (trial failure or metric > threshold) "
                                            "over a campaign's dispersions by subset simulation");
   c->add_option("campaign", o->campaign, "campaign file (YAML)")->required();
   c->add_option("--metric", o->metric, "metric of the failure criterion (default rms_pos_err)");
-  c->add_option("--threshold", o->threshold, "a trial fails when it fails or its metric exceeds this")->required();
-  c->add_option("--n-per-level", o->n, "samples per level (default 1000)")->check(CLI::Range(std::int64_t{100}, std::int64_t{10000000}));
-  c->add_option("--p0", o->p0, "level probability (default 0.1)")->check(CLI::IsMember({0.1, 0.2, 0.25, 0.5}));
-  c->add_option("--seed", o->seed, "seed of the sampler");
-  c->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::NonNegativeNumber);
+  c->add_option("--threshold", o->threshold, "a trial fails when it fails or its metric exceeds this (a finite number)")->required();
+  c->add_option("--n-per-level", o->n, "samples per level, 100 to 10^7 (default 1000)");
+  c->add_option("--p0", o->p0, "level probability: 0.1 (default), 0.2, 0.25 or 0.5");
+  c->add_option("--seed", o->seed, "seed of the sampler, 0 to 2^64-1 (default 1)");
+  c->add_option("--threads", o->threads, "OpenMP threads, 0 to 1024 (default 0: all cores)");
   actions[c] = [o]() {
-    const Campaign camp = load_campaign(o->campaign);
     tune::RareOptions opt;
+    const double inf = std::numeric_limits<double>::infinity();
+    opt.threshold = option_number("--threshold", o->threshold, -inf, inf);
+    opt.subset.n_per_level = option_integer("--n-per-level", o->n, 100, 10000000);
+    opt.subset.p0 = option_choice("--p0", o->p0, {0.1, 0.2, 0.25, 0.5});
+    opt.subset.seed = option_seed("--seed", o->seed);
+    opt.threads = option_threads(o->threads);
+    const Campaign camp = load_campaign(o->campaign);
     opt.metric = o->metric;
-    opt.threshold = o->threshold;
-    opt.subset.n_per_level = o->n;
-    opt.subset.p0 = o->p0;
-    opt.subset.seed = o->seed;
-    opt.threads = o->threads;
     install_interrupt_handlers();
     const SubsetResult r = tune::rare_failure(camp, opt, &interrupt_flag());
     if (interrupt_flag().load()) {

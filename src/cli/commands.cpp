@@ -4,6 +4,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "campaign/sequential.h"
 #include "campaign/signal_gate.h"
 #include "campaign/trace_file.h"
+#include "cli/options.h"
 #include "config/number.h"
 #include "config/scenario_yaml.h"
 #include "config/yaml_reader.h"
@@ -29,27 +31,6 @@
 namespace uamc::cli {
 
 namespace {
-
-constexpr std::int64_t kMaxThreads = 4096;
-
-/// A strict command-line integer in [lo, hi] (config/number.h): a short message naming the
-/// option, never a coerced or saturated value.
-std::int64_t option_integer(const std::string& option, const std::string& text, std::int64_t lo, std::int64_t hi) {
-  std::string why;
-  if (auto v = config::parse_integer(text, lo, hi, &why)) return *v;
-  throw InputError(InputProblem{{option, 0, 0}, "", text.size() > 40 ? text.substr(0, 37) + "..." : text, why});
-}
-
-/// Parses "I/N" for --shard: two integers, 0 <= I < N.
-Shard parse_shard(const std::string& s) {
-  const auto slash = s.find('/');
-  const auto fail = [&]() { return InputError(InputProblem{{"--shard", 0, 0}, "", s, "expected I/N with integers 0 <= I < N, e.g. 0/4"}); };
-  if (slash == std::string::npos) throw fail();
-  const auto i = config::parse_integer(s.substr(0, slash), 0, kMaxTrials - 1);
-  const auto n = config::parse_integer(s.substr(slash + 1), 1, kMaxTrials);
-  if (!i || !n || *i >= *n) throw fail();
-  return {*i, *n};
-}
 
 void print_result(const TrialResult& r) {
   std::cout << "outcome: " << outcome_name(r.outcome.code);
@@ -87,8 +68,7 @@ void add_sim(CLI::App& app, Actions& actions) {
     check_output_path(o->out, {o->scenario});
     std::vector<std::string> sets = o->sets;
     if (!o->log_period.empty()) {
-      if (!config::parse_finite(o->log_period) || *config::parse_finite(o->log_period) < 0)
-        throw InputError(InputProblem{{"--log-period", 0, 0}, "", o->log_period, "expected a number of seconds >= 0 (0 = every physics step)"});
+      (void)option_number("--log-period", o->log_period, 0, std::numeric_limits<double>::infinity(), "s (0 = every physics step)");
       sets.push_back("run.log_period=" + o->log_period);
     }
     const Scenario sc = load_scenario_file(o->scenario, sets);
@@ -105,7 +85,7 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     std::string campaign, out, shard, trials, seed, threads;
     bool overwrite = false, resume = false, quiet = false, no_lock = false;
     std::vector<std::string> until;
-    std::int64_t check_every = 100, min_trials = 0;
+    std::string check_every, min_trials;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("run", "Run a Monte Carlo campaign and write its result file (HDF5)");
@@ -123,28 +103,24 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   c->add_option("--until", o->until,
                 "stop at the first checkpoint where this holds, e.g. 'halfwidth95(p95(rms_pos_err)) < 0.002' (repeatable: "
                 "all must hold); --trials is then the maximum");
-  c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints (default 100)")->check(CLI::PositiveNumber);
-  c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint (default: --check-every)")->check(CLI::PositiveNumber);
+  c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints, 1 to 10^9 (default 100)");
+  c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint, 1 to 10^9 (default: --check-every)");
   actions[c] = [o, &cluster, trials_opt, seed_opt, threads_opt, shard_opt]() {
     cluster.refuse_unconnected_launch();
-    if (o->until.empty() && (o->min_trials > 0 || o->check_every != 100))
-      throw InputError(InputProblem{{"--check-every", 0, 0}, "", "", "--check-every and --min-trials need --until"});
+    if (o->until.empty() && (!o->min_trials.empty() || !o->check_every.empty()))
+      throw InputError(InputProblem{{o->check_every.empty() ? "--min-trials" : "--check-every", 0, 0}, "", "", "--check-every and --min-trials need --until"});
     StoppingRule rule;
     for (const auto& u : o->until) rule.until.push_back(parse_requirement(u, "--until"));
-    rule.check_every = o->check_every;
-    rule.min_trials = o->min_trials;
+    rule.check_every = o->check_every.empty() ? 100 : option_integer("--check-every", o->check_every, 1, kMaxTrials);
+    rule.min_trials = o->min_trials.empty() ? 0 : option_integer("--min-trials", o->min_trials, 1, kMaxTrials);
     // Under mpirun every rank loads the campaign; one reports a failure (mpi_runner.h).
     std::optional<Campaign> loaded;
     std::exception_ptr err;
     try {
       CampaignOverrides ov;
       if (trials_opt->count() > 0) ov.trials = option_integer("--trials", o->trials, 1, kMaxTrials);
-      if (seed_opt->count() > 0) {
-        std::string why;
-        ov.seed = config::parse_unsigned(o->seed, &why);
-        if (!ov.seed) throw InputError(InputProblem{{"--seed", 0, 0}, "", o->seed, why});
-      }
-      if (shard_opt->count() > 0) (void)parse_shard(o->shard);
+      if (seed_opt->count() > 0) ov.seed = option_seed("--seed", o->seed);
+      if (shard_opt->count() > 0) (void)option_shard(o->shard);
       if (threads_opt->count() > 0) (void)option_integer("--threads", o->threads, 0, kMaxThreads);
       check_output_path(o->out, {o->campaign});
       loaded.emplace(load_campaign(o->campaign, ov));
@@ -163,9 +139,9 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     opt.overwrite = o->overwrite;
     opt.resume = o->resume;
     opt.lock = !o->no_lock;
-    opt.threads = o->threads.empty() ? 0 : static_cast<int>(option_integer("--threads", o->threads, 0, kMaxThreads));
+    opt.threads = option_threads(o->threads);
     opt.progress = !o->quiet && cluster.is_root();
-    if (!o->shard.empty()) opt.shard = parse_shard(o->shard);
+    if (!o->shard.empty()) opt.shard = option_shard(o->shard);
     install_interrupt_handlers();
     opt.cancel = &interrupt_flag();
     RunSummary s;
@@ -198,15 +174,17 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     std::cout << s.done << "/" << s.total << " trials done" << per << " (" << s.ran << " run now, " << s.failures
               << " failed) in " << s.wall_time << " s (writing the file: " << s.write_time << " s)\n";
     std::string until_args;
-    for (const auto& u : o->until) until_args += " --until '" + u + "'";
-    if (!o->until.empty() && o->check_every != 100) until_args += " --check-every " + std::to_string(o->check_every);
-    if (o->min_trials > 0) until_args += " --min-trials " + std::to_string(o->min_trials);
+    for (const auto& u : o->until) until_args += " --until " + shell_quote(u);
+    if (!o->check_every.empty()) until_args += " --check-every " + shell_quote(o->check_every);
+    if (!o->min_trials.empty()) until_args += " --min-trials " + shell_quote(o->min_trials);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted; the " << s.done << " completed trials are in " << s.final_path
                 << ". Resume with:\n  " << (cluster.size() > 1 ? "mpirun -np " + std::to_string(cluster.size()) + " " : "")
-                << "uamc run " << o->campaign << " -o " << o->out << (o->shard.empty() ? "" : " --shard " + o->shard)
-                << (o->trials.empty() ? "" : " --trials " + o->trials)
-                << (o->seed.empty() ? "" : " --seed " + o->seed) << until_args << " --resume\n";
+                << "uamc run " << shell_quote(o->campaign) << " -o " << shell_quote(o->out)
+                << (o->shard.empty() ? "" : " --shard " + shell_quote(o->shard))
+                << (o->trials.empty() ? "" : " --trials " + shell_quote(o->trials))
+                << (o->seed.empty() ? "" : " --seed " + shell_quote(o->seed)) << until_args << (o->no_lock ? " --no-lock" : "")
+                << " --resume\n";
       return 130;
     }
     std::cout << "wrote " << s.final_path << '\n';
@@ -216,25 +194,25 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
 
 void add_replay(CLI::App& app, Actions& actions) {
   struct Opts {
-    std::string results, out, controller, scenario_out;
-    std::int64_t trial = -1;
+    std::string results, out, controller, scenario_out, trial;
     bool overwrite = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("replay", "Re-run one trial of a result file with full time series, or export its scenario");
   c->add_option("results", o->results, "campaign result file (HDF5)")->required();
-  c->add_option("--trial", o->trial, "trial index")->required()->check(CLI::NonNegativeNumber);
+  c->add_option("--trial", o->trial, "trial index, from 0")->required();
   c->add_option("-o,--output", o->out, "trace file to write (HDF5)");
   c->add_option("--export-scenario", o->scenario_out, "write the trial's resolved scenario (YAML) that `uamc sim` replays bit for bit");
   c->add_option("--controller", o->controller, "controller name (required when the file has several)");
   c->add_flag("--overwrite", o->overwrite, "replace existing output files");
   actions[c] = [o]() {
+    const std::int64_t trial = option_integer("--trial", o->trial, 0, kMaxTrials - 1);
     if (o->out.empty() && o->scenario_out.empty())
       throw InputError(InputProblem{{"uamc replay", 0, 0}, "", "", "-o TRACE.h5, --export-scenario SCENARIO.yaml, or both"});
     if (!o->out.empty()) check_output_path(o->out, {o->results});
     if (!o->scenario_out.empty()) check_output_path(o->scenario_out, {o->results}, "--export-scenario");
     if (!o->scenario_out.empty()) {
-      const std::string text = trial_scenario_text(o->results, o->trial, o->controller);
+      const std::string text = trial_scenario_text(o->results, trial, o->controller);
       AtomicOutput out(o->scenario_out, o->overwrite);
       {
         std::ofstream f(out.temp_path());
@@ -245,7 +223,7 @@ void add_replay(CLI::App& app, Actions& actions) {
       std::cout << "wrote " << o->scenario_out << " (replay: uamc sim " << o->scenario_out << " -o trace.h5)\n";
       if (o->out.empty()) return 0;
     }
-    const ReplayResult r = replay_trial(o->results, o->trial, o->out, o->overwrite, o->controller);
+    const ReplayResult r = replay_trial(o->results, trial, o->out, o->overwrite, o->controller);
     print_result(r.result);
     if (r.recorded) {
       std::cout << (r.identical ? "metrics identical to the campaign's record (bit for bit)\n"
@@ -263,13 +241,13 @@ void add_merge(CLI::App& app, Actions& actions) {
     std::vector<std::string> inputs;
     std::string out;
     bool overwrite = false;
-    int threads = 0;
+    std::string threads;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("merge", "Merge the shard files of a sharded campaign (run --shard I/N) into one result file");
   c->add_option("shards", o->inputs, "shard result files (HDF5), e.g. part-*.h5")->required();
   c->add_option("-o,--output", o->out, "merged result file to write (HDF5)")->required();
-  c->add_option("--threads", o->threads, "OpenMP threads for the worst_k replay (default: all cores)")->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", o->threads, "OpenMP threads for the worst_k replay, 0 to 1024 (default 0: all cores)");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   actions[c] = [o]() {
     check_output_path(o->out, o->inputs);
@@ -277,7 +255,7 @@ void add_merge(CLI::App& app, Actions& actions) {
     opt.inputs = o->inputs;
     opt.output = o->out;
     opt.overwrite = o->overwrite;
-    opt.threads = o->threads;
+    opt.threads = option_threads(o->threads);
     install_interrupt_handlers();
     opt.cancel = &interrupt_flag();
     const MergeSummary s = merge_shards(opt);

@@ -16,3 +16,6 @@ set_tests_properties(faults_locks PROPERTIES TIMEOUT 240)
 add_test(NAME input_limits
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_input_limits.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(input_limits PROPERTIES TIMEOUT 120)
+add_test(NAME cli_numeric_options
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_options.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_numeric_options PROPERTIES TIMEOUT 120)
