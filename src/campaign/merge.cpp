@@ -28,14 +28,27 @@ struct ShardInfo {
   std::int64_t own_total = 0, own_done = 0, foreign_done = 0;
   double wall_time = 0, write_time = 0;
   std::int64_t threads = 0, ranks = 1;
+  std::string version, revision, record_version;  // uamc_version, git_revision, the fingerprint's record_version
 };
+
+/// The value of `key` in a record fingerprint ("key: value" lines), "" if absent.
+std::string fingerprint_value(const std::string& fp, const std::string& key) {
+  const std::string k = key + ": ";
+  for (std::size_t i = 0; i < fp.size();) {
+    const std::size_t j = std::min(fp.find('\n', i), fp.size());
+    if (fp.compare(i, k.size(), k) == 0) return fp.substr(i + k.size(), j - i - k.size());
+    i = j + 1;
+  }
+  return "";
+}
 
 InputProblem problem(const std::string& file, const std::string& what) { return InputProblem{{file, 0, 0}, "", "", what}; }
 
 std::string shard_name(std::int64_t i, std::int64_t n) { return std::to_string(i) + "/" + std::to_string(n); }
 
 /// Reads what merge checks of one input; nullopt (with a problem) when it is no campaign file.
-std::optional<ShardInfo> inspect(const std::string& path, std::vector<InputProblem>& problems) {
+std::optional<ShardInfo> inspect(const std::string& path, std::vector<InputProblem>& problems,
+                                 std::vector<std::string>& unreadable) {
   ShardInfo s;
   s.path = path;
   try {
@@ -51,6 +64,9 @@ std::optional<ShardInfo> inspect(const std::string& path, std::vector<InputProbl
     }
     verify_result_file(f);  // DamagedFile (exit 1) passes the catch below
     s.fingerprint = f.read_string("/record_fingerprint");
+    s.record_version = fingerprint_value(s.fingerprint, "record_version");
+    s.version = f.has_attr("/", "uamc_version") ? f.get_attr_string("/", "uamc_version") : "?";
+    s.revision = f.has_attr("/", "git_revision") ? f.get_attr_string("/", "git_revision") : "?";
     s.seed = f.get_attr_int64("/", "seed");
     s.index = f.get_attr_int64("/", "shard_index");
     s.count = f.get_attr_int64("/", "shard_count");
@@ -77,7 +93,8 @@ std::optional<ShardInfo> inspect(const std::string& path, std::vector<InputProbl
       }
     }
   } catch (const storage::StorageError& e) {
-    problems.push_back(problem(path, std::string("cannot read it as a campaign result file: ") + e.what()));
+    // Damaged or unreadable (not bad input): exit 1, as every command does.
+    unreadable.push_back(path + ": cannot read it as a campaign result file: " + e.what());
     return std::nullopt;
   }
   return s;
@@ -93,15 +110,22 @@ MergeSummary merge_shards(const MergeOptions& opt) {
   // ---- validate every input before writing anything
   std::vector<InputProblem> problems;
   std::vector<ShardInfo> shards;
+  std::vector<std::string> unreadable;
   for (const auto& p : opt.inputs)
-    if (auto s = inspect(p, problems)) shards.push_back(std::move(*s));
+    if (auto s = inspect(p, problems, unreadable)) shards.push_back(std::move(*s));
+  if (!unreadable.empty()) throw std::runtime_error(join(unreadable, "; "));
   if (!problems.empty()) throw InputError(problems);
 
   const ShardInfo& ref = shards.front();
   const std::int64_t N = ref.count;
   for (std::size_t k = 1; k < shards.size(); ++k) {
     const ShardInfo& s = shards[k];
-    if (s.seed != ref.seed)
+    if (s.record_version != ref.record_version)
+      problems.push_back(problem(s.path, "its records are of record version " + s.record_version + " (uamc " + s.version + ", " +
+                                             s.revision + "), " + ref.path + "'s of version " + ref.record_version + " (uamc " +
+                                             ref.version + ", " + ref.revision +
+                                             "): records of different versions cannot be merged; re-run the older shards"));
+    else if (s.seed != ref.seed)
       problems.push_back(problem(s.path, "seed " + std::to_string(s.seed) + " differs from " + ref.path + "'s seed " +
                                              std::to_string(ref.seed) + ": shards of different seeds cannot be merged"));
     else if (const auto d = fingerprint_differences(ref.fingerprint, ref.path, s.fingerprint, s.path); !d.empty()) {
@@ -116,6 +140,11 @@ MergeSummary merge_shards(const MergeOptions& opt) {
                                              shard_name(ref.index, N) + ": shards of different splits cannot be merged"));
   }
   if (!problems.empty()) throw InputError(problems);
+  for (const auto& s : shards)
+    if (s.revision != ref.revision)
+      sum.warnings.push_back("warning: " + s.path + " was written by uamc " + s.version + " (" + s.revision + "), " + ref.path +
+                             " by uamc " + ref.version + " (" + ref.revision + "); their records are of the same version (" +
+                             s.record_version + ") and are merged");
 
   std::map<std::int64_t, std::string> by_index;
   for (const auto& s : shards) {
@@ -213,6 +242,13 @@ MergeSummary merge_shards(const MergeOptions& opt) {
     f.set_attr("/", "threads", max_threads);
     f.set_attr("/", "ranks", ranks);
     f.set_attr("/", "merged_shards", N);
+    std::vector<std::string> versions;  // which uamc wrote each shard (docs/FORMAT.md)
+    for (std::int64_t i = 0; i < N; ++i) {
+      const ShardInfo& s = *std::find_if(shards.begin(), shards.end(), [&](const ShardInfo& x) { return x.index == i; });
+      versions.push_back("shard " + shard_name(i, N) + ": uamc " + s.version + " (" + s.revision + "), record version " +
+                         s.record_version);
+    }
+    f.set_attr("/", "shard_versions", versions);
     f.set_attr("/", "complete", std::int8_t{1});
     storage::seal_root_attributes(f);
     f.flush();

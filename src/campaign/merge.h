@@ -39,6 +39,8 @@ struct MergeSummary {
   std::int64_t failures = 0;
   double wall_time = 0;      // s, this merge (including the worst_k replay)
   bool interrupted = false;  // SIGINT/SIGTERM during the replay: nothing written
+  /// Shards written by different uamc revisions (same record version: merged, but said).
+  std::vector<std::string> warnings;
 };
 
 MergeSummary merge_shards(const MergeOptions& opt);

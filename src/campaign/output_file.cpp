@@ -52,6 +52,14 @@ void AtomicOutput::commit() {
 
 std::string in_progress_path(const std::string& output) { return output + ".part"; }
 
+void require_openable(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0 && !ec)
+    throw std::runtime_error(path + ": is empty (0 bytes), not a uamc file: nothing to resume (the file is left as it is); "
+                                    "start over with --overwrite");
+  (void)storage::H5File::open_ro(path);  // a damaged file: StorageError naming it; nothing written
+}
+
 void create_whole(const std::string& path, const std::function<void(storage::H5File&)>& layout) {
   const fs::path p(path);
   std::string name = ".";

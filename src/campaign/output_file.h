@@ -47,6 +47,10 @@ OutputFile choose_output_file(const std::string& output, bool overwrite, bool re
 /// during creation leaves no file (never a `.part` that cannot be opened).
 void create_whole(const std::string& path, const std::function<void(storage::H5File&)>& layout);
 
+/// Before a --resume opens `path` for writing: refuses (runtime_error or StorageError, exit 1,
+/// the file unchanged) an empty file or one HDF5 cannot open.
+void require_openable(const std::string& path);
+
 class AtomicOutput {
  public:
   /// Refuses (InputError naming the path) an existing `target` unless `overwrite`.

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "campaign/result_file.h"
 #include "campaign/trace_file.h"
 #include "config/scenario_yaml.h"
 #include "storage/trial_table.h"
@@ -77,7 +78,18 @@ void check_trial_index(const Campaign& c, const std::string& path, std::int64_t 
 
 }  // namespace
 
+namespace {
+
+/// A damaged file is named as such (DamagedFile, exit 1), before its records are trusted.
+void verify(const std::string& path) {
+  storage::H5File f = storage::H5File::open_ro(path);
+  verify_result_file(f);
+}
+
+}  // namespace
+
 std::string trial_scenario_text(const std::string& path, std::int64_t trial, const std::string& controller) {
+  verify(path);
   const Campaign c = campaign_from_results(path);
   const std::int64_t k = resolve_controller(c, controller, path);
   check_trial_index(c, path, trial);
@@ -89,6 +101,7 @@ std::string trial_scenario_text(const std::string& path, std::int64_t trial, con
 
 ReplayResult replay_trial(const std::string& path, std::int64_t trial, const std::string& out, bool overwrite,
                           const std::string& controller) {
+  verify(path);
   const Campaign c = campaign_from_results(path);
   const std::int64_t k = resolve_controller(c, controller, path);
   check_trial_index(c, path, trial);

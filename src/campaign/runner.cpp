@@ -55,6 +55,7 @@ std::vector<storage::TrialTable> open_tables(storage::H5File& f, const Campaign&
 /// `--resume` of a complete output: checks it is this campaign's and complete, writes nothing.
 RunSummary already_complete(const Campaign& c, const RunOptions& opt) {
   RunSummary sum;
+  require_openable(opt.output);
   storage::H5File f = storage::H5File::open_ro(opt.output);
   require_resumable(f, c, opt.shard);
   const Done d = count_done(open_tables(f, c), c, opt.shard);
@@ -79,6 +80,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run", opt.lock);
   const std::string& path = out.path;
   if (!out.fresh && path == opt.output) return already_complete(c, opt);
+  if (!out.fresh) require_openable(path);
   if (out.fresh) create_whole(path, [&](storage::H5File& nf) { create_campaign_layout(nf, c, opt.campaign_format, opt.shard); });
   const OwnedFile owned(path);  // renamed only while it is still this file
   storage::H5File f = storage::H5File::open_rw(path);

@@ -259,6 +259,7 @@ void add_merge(CLI::App& app, Actions& actions) {
     install_interrupt_handlers();
     opt.cancel = &interrupt_flag();
     const MergeSummary s = merge_shards(opt);
+    for (const auto& w : s.warnings) std::cerr << w << '\n';
     if (s.interrupted) {
       std::cerr << "uamc: interrupted; nothing written\n";
       return 130;

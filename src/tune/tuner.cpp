@@ -45,6 +45,7 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   std::string path = out.path;
   const bool fresh = out.fresh;
 
+  if (!fresh) require_openable(path);
   if (fresh) create_whole(path, [&](storage::H5File& nf) { detail::create_layout(nf, spec, resolved); });
   storage::H5File f = storage::H5File::open_rw(path);
   const OwnedFile owned(path);  // renamed only while it is still this file
