@@ -215,6 +215,18 @@ def _damaged_series_trials(f, g) -> List[int]:
     return bad
 
 
+def _damaged_series_axes(g) -> List[str]:
+    """The series index and time grid against their ``crc32`` attributes (CRC-32 of their
+    little-endian bytes; absent in files written before them)."""
+    out = []
+    for name, dtype, what in (("trial_index", "<i8", "the series index"), ("t", "<f8", "the time grid")):
+        if name in g and "crc32" in g[name].attrs:
+            raw = np.ascontiguousarray(np.asarray(g[name][()], dtype=dtype)).tobytes()
+            if zlib.crc32(raw) != int(g[name].attrs["crc32"]):
+                out.append(f"{what} {g.name}/{name}")
+    return out
+
+
 def _damaged_append_rows(g) -> List[int]:
     """Committed rows of an append table (a tuning's ``/evaluations``) whose ``crc`` (CRC-32
     of each column's 8 little-endian bytes, in the order of the column names) does not match."""
@@ -300,6 +312,7 @@ def damaged_records(f) -> List[str]:
                     if bad:
                         damage.append(f"row{'s' if len(bad) > 1 else ''} {_list_of(bad)} of {obj.name}")
                 elif "row_crc" in obj:
+                    damage.extend(_damaged_series_axes(obj))
                     bad = _damaged_series_trials(f, obj)
                     if bad:
                         damage.append(f"the time series of trial{'s' if len(bad) > 1 else ''} {_list_of(bad)} in {obj.name}")

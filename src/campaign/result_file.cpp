@@ -17,6 +17,16 @@ namespace uamc {
 
 namespace {
 
+/// CRC-32 of an array's little-endian bytes (the host's: x86-64 and arm64 are little-endian).
+template <class T>
+std::int64_t array_crc(const std::vector<T>& v) {
+  return static_cast<std::int64_t>(storage::crc32(v.data(), v.size() * sizeof(T)));
+}
+
+}  // namespace
+
+namespace {
+
 /// Flattens a YAML tree into "prefix.key: value" lines (sequences of scalars stay one value).
 void flatten(const YAML::Node& n, const std::string& prefix, std::map<std::string, std::string>& out) {
   if (n.IsMap()) {
@@ -187,6 +197,10 @@ void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_
   for (std::int64_t r = 0; r < n_every_nth_rows(c); ++r) idx[r] = r * c.timeseries.every_nth;
   f.write_array<std::int64_t>(sg + "/trial_index", idx, {"1", "trial of each row (-1: not yet known)", "", ""});
   f.write_array<double>(sg + "/t", L.t, {"s", "time grid", "", ""});
+  // The series index and time grid carry a CRC-32 of their bytes (docs/FORMAT.md); the
+  // index's is rewritten in place with it (an int64 attribute: nothing allocated).
+  f.set_attr(sg + "/trial_index", "crc32", array_crc(idx));
+  f.set_attr(sg + "/t", "crc32", array_crc(L.t));
   for (const auto& s : L.signals) {
     storage::Dims shape{static_cast<std::uint64_t>(L.t.size())};
     if (s.width > 1) shape.push_back(static_cast<std::uint64_t>(s.width));
@@ -287,6 +301,7 @@ bool replay_worst_k_of(storage::H5File& f, const Campaign& c, std::int64_t contr
   if (written != order.size()) return false;
   for (std::size_t r = 0; r < order.size(); ++r) idx.data[base_row + r] = order[r];
   f.overwrite_array(sg + "/trial_index", idx.data);  // in place: nothing allocated
+  f.set_attr(sg + "/trial_index", "crc32", array_crc(idx.data));
   return true;
 }
 
@@ -327,6 +342,17 @@ void check_series(storage::H5File& f, const std::string& g, std::vector<std::str
   if (!bad.empty()) damage.push_back("the time series of trial" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " in " + g);
 }
 
+/// The series index and time grid against their crc32 attributes (files written before
+/// they existed have none: nothing to check).
+void check_series_axes(storage::H5File& f, const std::string& g, std::vector<std::string>& damage) {
+  if (f.has(g + "/trial_index") && f.has_attr(g + "/trial_index", "crc32") &&
+      f.get_attr_int64(g + "/trial_index", "crc32") != array_crc(f.read_array_int64(g + "/trial_index").data))
+    damage.push_back("the series index " + g + "/trial_index");
+  if (f.has(g + "/t") && f.has_attr(g + "/t", "crc32") &&
+      f.get_attr_int64(g + "/t", "crc32") != array_crc(f.read_array_double(g + "/t").data))
+    damage.push_back("the time grid " + g + "/t");
+}
+
 void walk(storage::H5File& f, const std::string& g, std::vector<std::string>& damage) {
   for (const auto& name : f.list(g)) {
     const std::string p = (g == "/" ? "" : g) + "/" + name;
@@ -338,6 +364,7 @@ void walk(storage::H5File& f, const std::string& g, std::vector<std::string>& da
         const auto bad = storage::AppendTable::open(f, p).damaged_rows();
         if (!bad.empty()) damage.push_back("row" + std::string(bad.size() > 1 ? "s " : " ") + list_of(bad) + " of " + p);
       } else if (f.has(p + "/row_crc")) {
+        check_series_axes(f, p, damage);
         check_series(f, p, damage);
       } else {
         walk(f, p, damage);
@@ -363,6 +390,44 @@ void verify_result_file(storage::H5File& f) {
   for (const auto& d : damage) list += (list.empty() ? "" : "; ") + d;
   throw DamagedFile(f.path() + ": damaged records (their checksums do not match: the file was changed after uamc wrote it): " +
                     list + ". Nothing was written; re-run the campaign (--overwrite) or the damaged shard");
+}
+
+}  // namespace uamc
+
+namespace uamc {
+
+std::int64_t verify_complete_results(const std::string& path) {
+  storage::H5File f = storage::H5File::open_ro(path);
+  verify_result_file(f);
+  const std::string fmt = f.has_attr("/", "format") ? f.get_attr_string("/", "format") : "";
+  if (fmt != "uamc-campaign") return 0;
+  std::vector<std::pair<std::string, std::string>> groups;  // controller name, trial table
+  if (f.has_attr("/", "controllers"))
+    for (const auto& n : f.get_attr_strings("/", "controllers")) groups.emplace_back(n, "/controllers/" + n + "/trials");
+  else
+    groups.emplace_back("", "/trials");
+  const bool sealed_complete = f.has_attr("/", "complete") && f.get_attr_int64("/", "complete") == 1;
+  std::int64_t done = 0;
+  for (const auto& [name, g] : groups) {
+    const storage::TrialTable table = storage::TrialTable::open(f, g);
+    const std::int64_t n_done = table.n_done(), n_rows = table.n_rows();
+    done += n_done;
+    if (n_done == n_rows) continue;
+    if (sealed_complete) {
+      const std::vector<std::uint8_t> st = table.status();
+      std::vector<std::int64_t> missing;
+      for (std::size_t i = 0; i < st.size(); ++i)
+        if (st[i] == 0) missing.push_back(static_cast<std::int64_t>(i));
+      throw DamagedFile(path + ": damaged records: the file is sealed complete (its attribute complete = 1 is intact) but trial" +
+                        std::string(missing.size() > 1 ? "s " : " ") + list_of(missing) + " of " + g +
+                        (missing.size() > 1 ? " are" : " is") + " marked not done (status 0): the file was changed after uamc wrote it");
+    }
+    throw InputError(InputProblem{{path, 0, 0}, "", "", "the campaign is not complete (" + std::to_string(n_done) + " of " +
+                                                           std::to_string(n_rows) + " trials" +
+                                                           (name.empty() ? "" : " of controller " + name) +
+                                                           "); resume or merge it first"});
+  }
+  return done;
 }
 
 }  // namespace uamc

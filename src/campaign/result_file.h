@@ -95,6 +95,13 @@ struct DamagedFile : std::runtime_error {
 /// row and text. Called on resume (run and tune), merge, check and report.
 void verify_result_file(storage::H5File& f);
 
+/// The one verification of a result file before its records are used (check, report,
+/// `check --integrity-only`): verify_result_file, then, for a campaign file, that every trial
+/// is done. A file sealed complete (`complete` = 1) with a trial not done is damaged
+/// (DamagedFile, exit 1); a file not complete is refused (InputError, exit 2: "the campaign
+/// is not complete (39 of 40 trials); resume or merge it first"). Returns the trials done.
+std::int64_t verify_complete_results(const std::string& path);
+
 /// Replays the worst_k trials of a complete, unsharded campaign file (the k worst by
 /// worst_metric, failed and NaN first, ties by index) into the time-series rows after the
 /// every_nth rows and records their indices in trial_index, for every controller. Returns

@@ -50,13 +50,11 @@ void add_report(CLI::App& app, Actions& actions) {
     if (!std::filesystem::exists(script))
       throw InputError(InputProblem{{script, 0, 0}, "", "", "analysis/report.py not found; set UAMC_ANALYSIS_DIR to the analysis folder"});
     check_output_path(o->out, {o->file, o->compare}, "-o", /*folder=*/true);
-    // Every record's checksum, checked before Python starts (analysis/uamc_io.py checks them
-    // too, for scripts run directly): the same message and exit code 1 as check and merge.
+    // The one verification check does (verify_complete_results: every checksum, a campaign
+    // complete and consistent), before Python starts: the same refusals, messages and exit
+    // codes (analysis/uamc_io.py checks the checksums too, for scripts run directly).
     for (const auto& file : {o->file, o->compare})
-      if (!file.empty()) {
-        storage::H5File f = storage::H5File::open_ro(file);
-        verify_result_file(f);
-      }
+      if (!file.empty()) (void)verify_complete_results(file);
     std::vector<std::string> args = {o->python, script, o->file, "-o", o->out};
     if (!o->compare.empty()) {
       args.push_back("--compare");

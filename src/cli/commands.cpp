@@ -274,7 +274,7 @@ void add_check(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string results;
     std::vector<std::string> reqs, gates;
-    bool geometry = false;
+    bool geometry = false, integrity_only = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("check", "Gate on statistics and stored time series of a result file (exit 1 when a requirement is missed)");
@@ -284,13 +284,19 @@ void add_check(CLI::App& app, Actions& actions) {
                 "gate on stored series, e.g. 'max(tilt, 20, end) < 0.3' or 'pos_err <= envelope(0: 2, 10: 0.2, end: 0.2)' (repeatable)");
   c->add_flag("--gate-geometry", o->geometry,
               "after the verdict, one line 'GATE {json}' per --signal gate: the parsed gate (signal, window, bound or envelope) for plots");
+  c->add_flag("--integrity-only", o->integrity_only,
+              "only verify the file (every checksum; a campaign complete and consistent), as report does: exit 0, 1 damaged, 2 incomplete");
   actions[c] = [o]() {
-    if (o->reqs.empty() && o->gates.empty())
-      throw InputError(InputProblem{{"uamc check", 0, 0}, "", "", "at least one --require or --signal"});
-    {
-      storage::H5File f = storage::H5File::open_ro(o->results);
-      verify_result_file(f);
+    if (o->integrity_only) {
+      if (!o->reqs.empty() || !o->gates.empty())
+        throw InputError(InputProblem{{"--integrity-only", 0, 0}, "", "", "takes no --require or --signal"});
+      const std::int64_t done = verify_complete_results(o->results);
+      std::cout << o->results << ": intact" << (done > 0 ? " and complete (" + std::to_string(done) + " trials)" : "") << '\n';
+      return 0;
     }
+    if (o->reqs.empty() && o->gates.empty())
+      throw InputError(InputProblem{{"uamc check", 0, 0}, "", "", "at least one --require or --signal (or --integrity-only)"});
+    (void)verify_complete_results(o->results);  // the same verification as report's
     const CheckReport rep = check_requirements(o->results, o->reqs, o->gates);
     for (const auto& line : rep.lines) std::cout << line << '\n';
     std::cout << (rep.all_passed ? "all requirements met\n" : "requirements missed\n");
