@@ -22,8 +22,11 @@ namespace uamc {
 
 /// Version of the trial records this uamc computes for a given campaign. Bump it with every
 /// change of the code that changes any record (physics, controller, metrics, sampling), so
-/// that a resume or a merge never mixes records of two versions.
-inline constexpr std::int64_t kRecordVersion = 1;
+/// that a resume or a merge never mixes records of two versions. tests/campaign/
+/// test_pinned_records.cpp pins records with the version they were written at and refuses
+/// new pins of changed records under the same version. 2: the sampled-data loop's records
+/// changed (its command is mixed once per controller update).
+inline constexpr std::int64_t kRecordVersion = 2;
 
 /// Everything that determines a campaign's trial records, as "key: value" lines, one per
 /// scalar, sorted by key: the record version, the sampling algorithm version, seed, trial

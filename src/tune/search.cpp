@@ -2,7 +2,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -165,6 +167,20 @@ const Evaluation* Search::evaluate(const std::vector<double>& x) {
       std::fprintf(stderr, "tune: resuming: %zu evaluations stored in the file are taken from it\n", stored_.size());
       announced_reuse_ = true;
     }
+  } else if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) {
+    // NLopt proposed a non-finite point (COBYLA with every tolerance 0 can, once its steps
+    // underflow): not the tuning file's fault. Recorded as a failed evaluation (objective
+    // +inf, infeasible), and the search stops.
+    e.index = k;
+    e.start = start_;
+    e.x = x;
+    e.gains.assign(spec_.free.size(), std::numeric_limits<double>::quiet_NaN());
+    e.value.objective = std::numeric_limits<double>::infinity();
+    e.value.constraints.assign(spec_.constraints.size(), std::numeric_limits<double>::infinity());
+    e.value.stats.assign(spec_.recorded_stats().size(), std::numeric_limits<double>::quiet_NaN());
+    e.feasible = false;
+    append_eval(table_, e);
+    ++sum_.ran;
   } else {
     if (spec_.algorithm.max_time_s > 0 && time_used_ >= spec_.algorithm.max_time_s) {
       stop_all_ = true;
@@ -197,7 +213,13 @@ const Evaluation* Search::evaluate(const std::vector<double>& x) {
   if (sum_.best < 0 || better(cur, sum_.evaluations[sum_.best])) sum_.best = k;
   if (!cur.reused) progress(cur);
   if (opt_.on_evaluation) opt_.on_evaluation(k);
-  if (k + 1 >= spec_.algorithm.max_evaluations) {
+  if (!std::all_of(cur.x.begin(), cur.x.end(), [](double v) { return std::isfinite(v); })) {
+    stop_all_ = true;
+    sum_.stop_reason = "nonfinite_proposal";
+    if (opt_.progress)
+      std::fprintf(stderr, "tune: the optimiser proposed non-finite gains (NaN) at evaluation %lld: recorded as a failed evaluation; "
+                           "the search stops (a tolerance > 0, e.g. xtol_rel, stops it earlier)\n", static_cast<long long>(k));
+  } else if (k + 1 >= spec_.algorithm.max_evaluations) {
     stop_all_ = true;
     sum_.stop_reason = "max_evaluations";
   } else if (start_count_ >= start_budget_) {
