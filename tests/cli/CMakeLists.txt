@@ -19,3 +19,6 @@ set_tests_properties(input_limits PROPERTIES TIMEOUT 120)
 add_test(NAME cli_numeric_options
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_options.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_numeric_options PROPERTIES TIMEOUT 120)
+add_test(NAME faults_bit_flips_and_killed_merge
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_bitflip.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults_bit_flips_and_killed_merge PROPERTIES TIMEOUT 240)
