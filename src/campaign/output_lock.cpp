@@ -110,9 +110,9 @@ void OutputLock::take_flock(const std::string& output) {
         const Owner o = read_owner(fd_);
         ::close(fd_);
         fd_ = -1;
-        throw OutputBusy(output + ": another uamc process (pid " + (o.pid.empty() ? "?" : o.pid) +
-                         (o.host.empty() ? "" : " on " + o.host) +
-                         ") is writing this output; wait for it to finish, or choose another -o (lock file " + path_ + ")");
+        throw OutputBusy(output + ": another uamc process (pid " + (o.pid.empty() ? "?" : o.pid) + ") is writing this output" +
+                         (o.host.empty() ? "" : " on host " + o.host) +
+                         "; wait for it to finish, or choose another -o (lock file " + path_ + ")");
       }
       if (!flock_unsupported(err)) {
         ::close(fd_);
@@ -182,8 +182,8 @@ bool OutputLock::take_exclusive(const std::string& output) {
     if (::link(aside.c_str(), path_.c_str()) == 0) ::unlink(aside.c_str());
     return false;
   }
-  throw OutputBusy(output + ": another uamc process (pid " + (o.pid.empty() ? "?" : o.pid) +
-                   (o.host.empty() ? "" : " on " + o.host) + ") is writing this output; wait for it to finish, or choose another -o (lock file " +
+  throw OutputBusy(output + ": another uamc process (pid " + (o.pid.empty() ? "?" : o.pid) + ") is writing this output" +
+                   (o.host.empty() ? "" : " on host " + o.host) + "; wait for it to finish, or choose another -o (lock file " +
                    path_ + ", an exclusive lock file: this file system has no flock; if no uamc writes this output, remove it" +
                    (o.parsed && here ? "" : ": a lock of another host cannot be checked from here") + ")");
 }

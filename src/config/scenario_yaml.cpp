@@ -188,13 +188,8 @@ bool read_waypoints(const YAML::Node& v, const Field& f, const YAML::Mark& m, Ct
                   (errno ? std::string(": ") + std::strerror(errno) : std::string()));
       return false;
     }
-    std::string text;  // read up to the limit, so that /dev/zero or a huge file is refused at once
-    char buf[65536];
-    while (in && text.size() <= kMaxInputBytes) {
-      in.read(buf, sizeof buf);
-      text.append(buf, static_cast<std::size_t>(in.gcount()));
-    }
-    if (text.size() > kMaxInputBytes) {
+    std::string text;
+    if (!config::read_bounded(in, kMaxInputBytes, &text)) {
       ctx.add(m, f.path, v.Scalar(),
               "expected a CSV file of waypoints of at most " + std::to_string(kMaxInputBytes / (1024 * 1024)) + " MiB; " +
                   csv.string() + " is larger");

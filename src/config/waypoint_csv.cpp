@@ -39,6 +39,16 @@ std::string lower(std::string s) {
 
 }  // namespace
 
+bool read_bounded(std::istream& in, std::size_t limit, std::string* text) {
+  char buf[65536];
+  text->clear();
+  while (in && text->size() <= limit) {
+    in.read(buf, sizeof buf);
+    text->append(buf, static_cast<std::size_t>(in.gcount()));
+  }
+  return text->size() <= limit;
+}
+
 std::vector<WaypointTable::Row> parse_waypoint_csv(const std::string& text, const std::string& file, const std::string& key,
                                                    std::vector<InputProblem>& problems) {
   std::vector<WaypointTable::Row> rows;

@@ -9,6 +9,7 @@
 // what was expected.
 #pragma once
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ namespace uamc::config {
 /// stores the rows inline, must stay readable by the YAML reader (kMaxYamlNodes) when a result
 /// file is merged or replayed. A CSV file is read up to kMaxInputBytes.
 inline constexpr std::size_t kMaxWaypoints = 10000;
+
+/// Reads `in` into `text` up to `limit` bytes; false (at once, whatever follows: /dev/zero)
+/// when there are more.
+bool read_bounded(std::istream& in, std::size_t limit, std::string* text);
 
 /// The rows of the CSV `text` read from `file` (for messages); problems are reported with
 /// `key` and collected into `problems` (the rows are then empty).

@@ -26,7 +26,7 @@ start_run "$T/d.h5" LD_PRELOAD="$SHIM"
 grep -q "does not support flock" "$T/a.err" && ok "the run says flock is unavailable and which lock it uses" || { bad "no note on the lock"; cat "$T/a.err"; }
 grep -q "^host " "$T/d.h5.lock" && grep -q "^pid $first" "$T/d.h5.lock" && ok "the lock file names host and pid" || bad "lock file contents: $(cat "$T/d.h5.lock")"
 LD_PRELOAD="$SHIM" "$UAMC" run "$T/c.yaml" -o "$T/d.h5" --trials 40 -q --overwrite --seed 7 > /dev/null 2> "$T/err.txt"
-[ $? = 1 ] && grep -q "another uamc process (pid $first on " "$T/err.txt" && ok "a second writer without flock is refused (exit 1), naming the owner" || { bad "second writer without flock"; cat "$T/err.txt"; }
+[ $? = 1 ] && grep -q "another uamc process (pid $first) is writing this output on host " "$T/err.txt" && ok "a second writer without flock is refused (exit 1), naming the owner" || { bad "second writer without flock"; cat "$T/err.txt"; }
 wait $first; code=$?
 [ $code = 0 ] && [ "$(seed_of "$T/d.h5")" = 20261213 ] && ok "the first run's file is its own (seed 20261213)" || bad "first run: exit $code, seed $(seed_of "$T/d.h5" 2>&1)"
 [ ! -e "$T/d.h5.lock" ] && ok "the lock file is removed" || bad "lock file left"
@@ -74,7 +74,7 @@ LD_PRELOAD="$SHIM" "$UAMC" run "$T/c.yaml" -o "$T/d.h5" --trials 150 -q --thread
 # A lock of another host cannot be checked: refused, naming it.
 printf 'uamc-lock\nhost elsewhere\npid 1\ntoken x\n' > "$T/e.h5.lock"
 LD_PRELOAD="$SHIM" "$UAMC" run "$T/c.yaml" -o "$T/e.h5" --trials 2 -q > /dev/null 2> "$T/err.txt"
-[ $? = 1 ] && grep -q "pid 1 on elsewhere" "$T/err.txt" && ok "a lock of another host is refused, naming it" || { bad "foreign lock"; cat "$T/err.txt"; }
+[ $? = 1 ] && grep -q "(pid 1) is writing this output on host elsewhere" "$T/err.txt" && ok "a lock of another host is refused, naming it" || { bad "foreign lock"; cat "$T/err.txt"; }
 LD_PRELOAD="$SHIM" "$UAMC" run "$T/c.yaml" -o "$T/e.h5" --trials 2 -q --no-lock > /dev/null 2> "$T/err.txt"
 [ $? = 0 ] && grep -q "not locked (--no-lock)" "$T/err.txt" && ok "--no-lock runs, and says it is not locked" || { bad "--no-lock"; cat "$T/err.txt"; }
 
