@@ -188,6 +188,15 @@ TEST_CASE("merge refuses files that are not campaign results", "[merge]") {
   }
   const std::string msg = message_of([&] { merge({s.p0, junk}, s.d + "/bad.h5"); });
   CHECK_THAT(msg, Catch::Contains(junk) && Catch::Contains("not a campaign result file"));
-  const std::string none = message_of([&] { merge({s.p0, s.d + "/no-such-file.h5"}, s.d + "/bad.h5"); });
-  CHECK_THAT(none, Catch::Contains("no-such-file.h5"));
+  // A missing or unreadable shard is not bad input but a file that cannot be read: exit 1
+  // (a runtime_error, not an InputError), as in every command.
+  std::string none;
+  try {
+    merge({s.p0, s.d + "/no-such-file.h5"}, s.d + "/bad.h5");
+  } catch (const InputError& e) {
+    none = std::string("InputError: ") + e.what();
+  } catch (const std::exception& e) {
+    none = e.what();
+  }
+  CHECK_THAT(none, Catch::Contains("no-such-file.h5") && !Catch::Contains("InputError"));
 }

@@ -41,7 +41,7 @@ attempt() {
   local code=$?
   if [ $code = 0 ]; then
     if [ ! -e "$final" ]; then echo "FAIL: $name: exit 0 but no $final"; fail=1; return; fi
-    if [ "$kind" != report ] && ! "$UAMC" check "$final" --require 'trials >= 0' > /dev/null 2>&1 && ! "$UAMC" check "$final" --signal 'max(tilt) < 100' > /dev/null 2>&1; then
+    if [ "$kind" != report ] && ! "$UAMC" check "$final" --integrity-only > /dev/null 2>&1; then
       echo "FAIL: $name: exit 0 but $final does not check"; fail=1; return
     fi
     echo "ok: $name: fits (exit 0, the file checks)"
