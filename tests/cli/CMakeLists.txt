@@ -22,3 +22,6 @@ set_tests_properties(cli_numeric_options PROPERTIES TIMEOUT 120)
 add_test(NAME faults_bit_flips_and_killed_merge
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_bitflip.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(faults_bit_flips_and_killed_merge PROPERTIES TIMEOUT 240)
+add_test(NAME tune_nonfinite_proposal
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_tune_nonfinite.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tune_nonfinite_proposal PROPERTIES TIMEOUT 120)
