@@ -96,7 +96,10 @@ OutputLock::OutputLock(const std::string& output, bool enabled) : path_(lock_pat
   take_flock(output);
   if (mode_ == LockMode::flock) return;
   for (int attempt = 0; attempt < 10; ++attempt)
-    if (take_exclusive(output)) return;
+    if (take_exclusive(output)) {
+      beat_ = std::thread([this] { heartbeat(); });
+      return;
+    }
   throw std::runtime_error(path_ + ": cannot take the output's lock (a stale lock kept coming back)");
 }
 
@@ -163,9 +166,14 @@ bool OutputLock::take_exclusive(const std::string& output) {
   const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return false;  // removed meanwhile: try again
   const Owner o = read_owner(fd);
+  struct stat st {};
+  const bool dated = ::fstat(fd, &st) == 0;
   ::close(fd);
   const bool here = o.host == host_name();
-  if (o.parsed && here && !alive_here(o.pid)) {
+  const double age = dated ? std::difftime(std::time(nullptr), st.st_mtime) : 0.0;
+  const bool dead_here = o.parsed && here && !alive_here(o.pid);
+  const bool silent = o.parsed && age > kStaleSeconds;
+  if (dead_here || silent) {
     // Stale: its owner, a process of this host, has ended without removing it. Move it aside
     // under a name of our own and remove it only if it is still the stale one (another
     // process may have taken it over meanwhile: then put it back).
@@ -176,7 +184,9 @@ bool OutputLock::take_exclusive(const std::string& output) {
     if (fa >= 0) ::close(fa);
     if (moved.token == o.token) {
       ::unlink(aside.c_str());
-      note_ += "; removed the stale lock of pid " + o.pid + ", which no longer runs";
+      note_ += dead_here ? "; removed the stale lock of pid " + o.pid + ", which no longer runs"
+                         : "; removed the stale lock of pid " + o.pid + " on host " + o.host + ", not touched for " +
+                               std::to_string(static_cast<long long>(age)) + " s";
       return false;
     }
     if (::link(aside.c_str(), path_.c_str()) == 0) ::unlink(aside.c_str());
@@ -185,10 +195,28 @@ bool OutputLock::take_exclusive(const std::string& output) {
   throw OutputBusy(output + ": another uamc process (pid " + (o.pid.empty() ? "?" : o.pid) + ") is writing this output" +
                    (o.host.empty() ? "" : " on host " + o.host) + "; wait for it to finish, or choose another -o (lock file " +
                    path_ + ", an exclusive lock file: this file system has no flock; if no uamc writes this output, remove it" +
-                   (o.parsed && here ? "" : ": a lock of another host cannot be checked from here") + ")");
+                   (o.parsed && here ? ""
+                    : o.parsed       ? ": its owner touches it every " + std::to_string(kHeartbeatSeconds) +
+                                     " s; it is stale, and taken over, " + std::to_string(kStaleSeconds) + " s after its last touch"
+                                     : "") +
+                   ")");
+}
+
+void OutputLock::heartbeat() {
+  std::unique_lock<std::mutex> lk(mutex_);
+  while (!wake_.wait_for(lk, std::chrono::seconds(kHeartbeatSeconds), [this] { return stopping_; }))
+    (void)::futimens(fd_, nullptr);  // mtime = now: the owner is alive
 }
 
 OutputLock::~OutputLock() {
+  if (beat_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    beat_.join();
+  }
   if (fd_ < 0) return;
   // Remove the lock file only while it is still ours: flock mode unlinks it while holding
   // the lock (see the check in take_flock); the exclusive lock file only if it holds our token.

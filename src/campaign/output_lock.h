@@ -4,8 +4,11 @@
 
 #include <sys/types.h>
 
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace uamc {
 
@@ -13,8 +16,9 @@ namespace uamc {
 ///   * `flock`: flock(2) on OUT.lock (local disks, NFSv4, GPFS, Lustre mounted with `flock`).
 ///   * `exclusive_file`: where flock(2) is not supported (Lustre `noflock` returns ENOSYS, some
 ///     NFS mounts ENOLCK): OUT.lock is created with O_CREAT|O_EXCL, which is atomic on every
-///     POSIX file system, and holds its owner (host, pid, token); a lock left by a process of
-///     this host that no longer runs is stale and taken over.
+///     POSIX file system, and holds its owner (host, pid, token). Its owner touches it every
+///     kHeartbeatSeconds; a lock left by a process of this host that no longer runs, or not
+///     touched for kStaleSeconds (its owner's host is gone), is stale and taken over.
 ///   * `none`: `--no-lock`, the user's choice.
 enum class LockMode { flock, exclusive_file, none };
 
@@ -24,6 +28,8 @@ enum class LockMode { flock, exclusive_file, none };
 /// and is removed on release.
 class OutputLock {
  public:
+  static constexpr int kHeartbeatSeconds = 60;
+  static constexpr int kStaleSeconds = 600;  // ten beats missed: also tolerates clock skew between hosts
   /// Throws OutputBusy naming the output, the owner's host and pid when another process
   /// holds it. `enabled` false (--no-lock): no lock (mode `none`).
   explicit OutputLock(const std::string& output, bool enabled = true);
@@ -40,10 +46,15 @@ class OutputLock {
  private:
   void take_flock(const std::string& output);
   bool take_exclusive(const std::string& output);  // false: a stale lock was removed, retry
+  void heartbeat();                                // exclusive_file: touches the lock file
   std::string path_, token_, note_;
   int fd_ = -1;
   LockMode mode_ = LockMode::none;
   bool owns_file_ = false;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::thread beat_;
 };
 
 /// Another process is writing this output (exit code 1: not bad input).

@@ -75,6 +75,12 @@ LD_PRELOAD="$SHIM" "$UAMC" run "$T/c.yaml" -o "$T/d.h5" --trials 150 -q --thread
 printf 'uamc-lock\nhost elsewhere\npid 1\ntoken x\n' > "$T/e.h5.lock"
 LD_PRELOAD="$SHIM" "$UAMC" run "$T/c.yaml" -o "$T/e.h5" --trials 2 -q > /dev/null 2> "$T/err.txt"
 [ $? = 1 ] && grep -q "(pid 1) is writing this output on host elsewhere" "$T/err.txt" && ok "a lock of another host is refused, naming it" || { bad "foreign lock"; cat "$T/err.txt"; }
+# One its owner stopped touching long ago (a crashed node): stale, taken over.
+printf 'uamc-lock\nhost elsewhere\npid 1\ntoken x\n' > "$T/s.h5.lock"
+touch -d '20 minutes ago' "$T/s.h5.lock"
+LD_PRELOAD="$SHIM" "$UAMC" run "$T/c.yaml" -o "$T/s.h5" --trials 2 -q > /dev/null 2> "$T/err.txt"
+[ $? = 0 ] && grep -q "removed the stale lock of pid 1 on host elsewhere, not touched for" "$T/err.txt" && [ ! -e "$T/s.h5.lock" ] \
+  && ok "a lock of another host not touched for 20 minutes is taken over, and said so" || { bad "silent foreign lock"; cat "$T/err.txt"; }
 LD_PRELOAD="$SHIM" "$UAMC" run "$T/c.yaml" -o "$T/e.h5" --trials 2 -q --no-lock > /dev/null 2> "$T/err.txt"
 [ $? = 0 ] && grep -q "not locked (--no-lock)" "$T/err.txt" && ok "--no-lock runs, and says it is not locked" || { bad "--no-lock"; cat "$T/err.txt"; }
 
