@@ -102,4 +102,28 @@ for delay in 0.01 0.03 0.06 0.1; do
     && echo "ok: the merge after it completes" || { echo "FAIL: merge after a killed merge"; fail=1; }
   rm -f "$T/m.h5"
 done
+# Shards of another record version are refused by name; of another uamc revision (same
+# record version) merged with a warning, each shard's version recorded in the merged file.
+cp "$T/p1.h5" "$T/q1.h5"
+"$PY" - "$T/q1.h5" <<'PYEOF'
+import sys, zlib, h5py
+with h5py.File(sys.argv[1], "r+") as f:
+    fp = f["record_fingerprint"][()].decode().replace("record_version: 2\n", "record_version: 1\n")
+    attrs = dict(f["record_fingerprint"].attrs)
+    del f["record_fingerprint"]
+    f["record_fingerprint"] = fp
+    for k, v in attrs.items():
+        f["record_fingerprint"].attrs[k] = v
+    f["record_fingerprint"].attrs["crc32"] = zlib.crc32(fp.encode())
+PYEOF
+"$UAMC" merge "$T/p0.h5" "$T/q1.h5" -o "$T/m.h5" > /dev/null 2> "$T/err.txt"
+[ $? = 2 ] && grep -q "records are of record version 1" "$T/err.txt" && [ ! -e "$T/m.h5" ] \
+  && echo "ok: a shard of another record version is refused (exit 2), naming both versions" || { echo "FAIL: record versions"; cat "$T/err.txt"; fail=1; }
+cp "$T/p1.h5" "$T/q1.h5"
+"$PY" -c 'import sys, h5py; f = h5py.File(sys.argv[1], "r+"); f.attrs["git_revision"] = "0123456789ab"; f.close()' "$T/q1.h5"
+"$UAMC" merge "$T/p0.h5" "$T/q1.h5" -o "$T/m.h5" > /dev/null 2> "$T/err.txt"
+code=$?
+[ $code = 0 ] && grep -q "^warning: .*q1.h5 was written by uamc .* (0123456789ab)" "$T/err.txt" \
+  && "$PY" -c 'import sys, h5py; v = [s.decode() if isinstance(s, bytes) else s for s in h5py.File(sys.argv[1], "r").attrs["shard_versions"]]; sys.exit(0 if len(v) == 2 and "0123456789ab" in v[1] and "record version 2" in v[0] else 1)' "$T/m.h5" \
+  && echo "ok: shards of different revisions merge with a warning; shard_versions records both" || { echo "FAIL: revisions: exit $code"; cat "$T/err.txt"; fail=1; }
 exit $fail
