@@ -116,6 +116,12 @@ MergeSummary merge_shards(const MergeOptions& opt) {
   if (!unreadable.empty()) throw std::runtime_error(join(unreadable, "; "));
   if (!problems.empty()) throw InputError(problems);
 
+  for (const auto& s : shards)
+    if (s.record_version != std::to_string(kRecordVersion))
+      problems.push_back(problem(s.path, "its records are of record version " + s.record_version + " (uamc " + s.version + ", " +
+                                             s.revision + "); this uamc computes version " + std::to_string(kRecordVersion) +
+                                             ": records of different versions cannot be merged; re-run the shard with this uamc"));
+  if (!problems.empty()) throw InputError(problems);
   const ShardInfo& ref = shards.front();
   const std::int64_t N = ref.count;
   for (std::size_t k = 1; k < shards.size(); ++k) {
@@ -190,7 +196,7 @@ MergeSummary merge_shards(const MergeOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   double wall_shards = 0, write_shards = 0;
   std::int64_t max_threads = 0, ranks = 0;
-  {
+  try {
     const auto t_copy = Clock::now();
     storage::H5File f = storage::H5File::create(out.temp_path(), true);
     create_campaign_layout(f, c, "uamc-campaign", Shard{0, 1});
@@ -253,6 +259,8 @@ MergeSummary merge_shards(const MergeOptions& opt) {
     storage::seal_root_attributes(f);
     f.flush();
     f.close();
+  } catch (const storage::StorageError& e) {
+    out.rethrow(e);
   }
   out.commit();
   sum.shards = N;

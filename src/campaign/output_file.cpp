@@ -42,6 +42,11 @@ AtomicOutput::~AtomicOutput() {
   }
 }
 
+void AtomicOutput::rethrow(const storage::StorageError& e) const {
+  throw storage::StorageError(std::string(e.what()) + " (the temporary file of " + target_ + "; nothing was written under that name)",
+                              "", "", e.chain());
+}
+
 void AtomicOutput::commit() {
   fs::rename(temp_, target_);
   committed_ = true;

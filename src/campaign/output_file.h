@@ -62,6 +62,9 @@ class AtomicOutput {
   const std::string& target() const { return target_; }
   /// Renames the temporary file onto the target.
   void commit();
+  /// `e` (a failure while writing the temporary file) again, saying which output it was for
+  /// and that nothing was written under its name.
+  [[noreturn]] void rethrow(const storage::StorageError& e) const;
 
  private:
   std::string target_, temp_;

@@ -57,7 +57,7 @@ TrialResult write_trace_file(const std::string& path, bool overwrite, const Scen
                              const std::string& scenario_source) {
   AtomicOutput out(path, overwrite);
   TrialResult res;
-  {
+  try {
     storage::H5File f = storage::H5File::create(out.temp_path(), true);
     write_file_header(f, "uamc-trace", command_line());
     f.write_string("/scenario", emit_scenario(sc), {"1", "resolved scenario (every parameter), YAML", "", ""});
@@ -69,6 +69,8 @@ TrialResult write_trace_file(const std::string& path, bool overwrite, const Scen
     }  // the series' datasets closed before the file, so that its close writes (and checks) everything
     write_metrics_group(f, "/metrics", res);
     f.close();
+  } catch (const storage::StorageError& e) {
+    out.rethrow(e);
   }
   out.commit();
   return res;
