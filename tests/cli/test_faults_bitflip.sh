@@ -102,6 +102,22 @@ for delay in 0.01 0.03 0.06 0.1; do
     && echo "ok: the merge after it completes" || { echo "FAIL: merge after a killed merge"; fail=1; }
   rm -f "$T/m.h5"
 done
+# An empty or truncated .part is named as such on --resume and left as it is; a garbage or
+# truncated shard exits 1 in merge, as an unreadable file does in every command.
+: > "$T/e.h5.part"
+"$UAMC" run "$T/c.yaml" -o "$T/e.h5" --trials 8 -q --resume > /dev/null 2> "$T/err.txt"
+[ $? = 1 ] && grep -q "e.h5.part: is empty (0 bytes)" "$T/err.txt" && [ ! -s "$T/e.h5.part" ] \
+  && echo "ok: --resume of an empty .part: exit 1, said, left empty" || { echo "FAIL: empty .part"; cat "$T/err.txt"; ls -la "$T/e.h5.part"; fail=1; }
+head -c 20000 "$T/r.h5" > "$T/e.h5.part"
+"$UAMC" run "$T/c.yaml" -o "$T/e.h5" --trials 8 -q --resume > /dev/null 2> "$T/err.txt"
+[ $? = 1 ] && [ "$(stat -c %s "$T/e.h5.part")" = 20000 ] && echo "ok: --resume of a truncated .part: exit 1, left as it is" || { echo "FAIL: truncated .part"; cat "$T/err.txt"; fail=1; }
+printf 'garbage\n' > "$T/g.h5"
+head -c 20000 "$T/p1.h5" > "$T/tr.h5"
+for bad in g.h5 tr.h5; do
+  "$UAMC" merge "$T/p0.h5" "$T/$bad" -o "$T/m.h5" > /dev/null 2> "$T/err.txt"
+  [ $? = 1 ] && grep -q "$bad: cannot read it as a campaign result file" "$T/err.txt" && echo "ok: merge of an unreadable shard ($bad) exits 1" || { echo "FAIL: merge $bad"; cat "$T/err.txt"; fail=1; }
+done
+
 # Shards of another record version are refused by name; of another uamc revision (same
 # record version) merged with a warning, each shard's version recorded in the merged file.
 cp "$T/p1.h5" "$T/q1.h5"
