@@ -61,8 +61,15 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   storage::AppendTable table = storage::AppendTable::open(f, "/evaluations", detail::eval_columns(spec));
   std::vector<Evaluation> stored = detail::read_evals(spec, table);
 
-  if (spec.algorithm.name == Algorithm::kGrid) detail::run_grid(f, spec, opt, table, stored, sum);
-  else detail::run_search(spec, opt, table, std::move(stored), sum);
+  // After every evaluation: the .part is still this tuning's (a removed or replaced one stops
+  // it there, not at the end).
+  TuneOptions checked = opt;
+  checked.on_evaluation = [&](std::int64_t k) {
+    owned.require_still_mine("tuning");
+    if (opt.on_evaluation) opt.on_evaluation(k);
+  };
+  if (spec.algorithm.name == Algorithm::kGrid) detail::run_grid(f, spec, checked, table, stored, sum);
+  else detail::run_search(spec, checked, table, std::move(stored), sum);
   f.set_attr("/", "n_evaluations", static_cast<std::int64_t>(sum.evaluations.size()));
   f.set_attr("/", "best_evaluation", sum.best);
   f.set_attr("/", "stop_reason", sum.stop_reason);
