@@ -22,8 +22,12 @@ namespace uamc {
 
 /// Version of the trial records this uamc computes for a given campaign. Bump it with every
 /// change of the code that changes any record (physics, controller, metrics, sampling), so
-/// that a resume or a merge never mixes records of two versions.
-inline constexpr std::int64_t kRecordVersion = 2;
+/// that a resume or a merge never mixes records of two versions. tests/campaign/
+/// test_pinned_records.cpp pins records with the version they were written at and refuses
+/// new pins of changed records under the same version. 2: the sampled-data loop's records
+/// changed (its command is mixed once per controller update). 3: the adaptive law
+/// integrates â u (control/adaptive_backstepping.h), every adaptive record changed.
+inline constexpr std::int64_t kRecordVersion = 3;
 
 /// Everything that determines a campaign's trial records, as "key: value" lines, one per
 /// scalar, sorted by key: the record version, the sampling algorithm version, seed, trial
@@ -94,6 +98,13 @@ struct DamagedFile : std::runtime_error {
 /// stored text, and of each time-series row of a done trial. Throws DamagedFile naming every damaged trial, series
 /// row and text. Called on resume (run and tune), merge, check and report.
 void verify_result_file(storage::H5File& f);
+
+/// The one verification of a result file before its records are used (check, report,
+/// `check --integrity-only`): verify_result_file, then, for a campaign file, that every trial
+/// is done. A file sealed complete (`complete` = 1) with a trial not done is damaged
+/// (DamagedFile, exit 1); a file not complete is refused (InputError, exit 2: "the campaign
+/// is not complete (39 of 40 trials); resume or merge it first"). Returns the trials done.
+std::int64_t verify_complete_results(const std::string& path);
 
 /// Replays the worst_k trials of a complete, unsharded campaign file (the k worst by
 /// worst_metric, failed and NaN first, ties by index) into the time-series rows after the

@@ -1,7 +1,6 @@
 #include "campaign/runner.h"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -24,28 +23,6 @@ void require_resumable(storage::H5File& f, const Campaign& c, const Shard& shard
   require_same_records(f, c, "cannot resume");
   if (f.get_attr_int64("/", "shard_index") != shard.index || f.get_attr_int64("/", "shard_count") != shard.count)
     throw InputError(InputProblem{{f.path(), 0, 0}, "", "", "cannot resume: this file holds another shard"});
-}
-
-/// Creates the in-progress file whole or not at all: the layout is written under a
-/// temporary name and renamed to `path` when flushed and closed, so a kill or a full disk
-/// during creation never leaves a `.part` that cannot be opened.
-void create_part_file(const std::string& path, const Campaign& c, const RunOptions& opt) {
-  const fs::path p(path);
-  std::string name = ".";
-  name += p.filename().string();
-  name += ".creating-";
-  name += std::to_string(::getpid());
-  const std::string tmp = (p.parent_path() / name).string();
-  try {
-    storage::H5File f = storage::H5File::create(tmp, true);
-    create_campaign_layout(f, c, opt.campaign_format, opt.shard);
-    f.close();
-    fs::rename(tmp, path);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
 }
 
 /// Counts the jobs of this shard that are done (and failed) in the file's tables.
@@ -78,6 +55,7 @@ std::vector<storage::TrialTable> open_tables(storage::H5File& f, const Campaign&
 /// `--resume` of a complete output: checks it is this campaign's and complete, writes nothing.
 RunSummary already_complete(const Campaign& c, const RunOptions& opt) {
   RunSummary sum;
+  require_openable(opt.output);
   storage::H5File f = storage::H5File::open_ro(opt.output);
   require_resumable(f, c, opt.shard);
   const Done d = count_done(open_tables(f, c), c, opt.shard);
@@ -99,10 +77,12 @@ RunSummary already_complete(const Campaign& c, const RunOptions& opt) {
 RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const auto t0 = Clock::now();
   RunSummary sum;
-  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run");
+  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run", opt.lock);
   const std::string& path = out.path;
   if (!out.fresh && path == opt.output) return already_complete(c, opt);
-  if (out.fresh) create_part_file(path, c, opt);
+  if (!out.fresh) require_openable(path);
+  if (out.fresh) create_whole(path, [&](storage::H5File& nf) { create_campaign_layout(nf, c, opt.campaign_format, opt.shard); });
+  const OwnedFile owned(path);  // renamed only while it is still this file
   storage::H5File f = storage::H5File::open_rw(path);
   if (!out.fresh) require_resumable(f, c, opt.shard);
   const std::int64_t K = c.n_controllers();
@@ -131,6 +111,7 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   double write_time = 0;  // wall time spent writing results (HDF5 and its flushes)
   auto flush = [&] {
     if (batched == 0) return;
+    owned.require_still_mine("run");  // a removed or replaced .part stops the run here, not at the end
     const auto w0 = Clock::now();
     for (std::int64_t k = 0; k < K; ++k)
       if (!batch[k].empty()) {
@@ -199,7 +180,8 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   series.clear();
   tables.clear();
   sum.wall_time = wall;
-  if (sum.complete && path != opt.output) fs::rename(path, opt.output);
+  if (sum.complete && path != opt.output) owned.rename_to(opt.output, "run");
+  else owned.require_still_mine("run");
   sum.final_path = sum.complete ? opt.output : path;
   return sum;
 }

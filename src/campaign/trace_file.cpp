@@ -57,16 +57,20 @@ TrialResult write_trace_file(const std::string& path, bool overwrite, const Scen
                              const std::string& scenario_source) {
   AtomicOutput out(path, overwrite);
   TrialResult res;
-  {
+  try {
     storage::H5File f = storage::H5File::create(out.temp_path(), true);
     write_file_header(f, "uamc-trace", command_line());
     f.write_string("/scenario", emit_scenario(sc), {"1", "resolved scenario (every parameter), YAML", "", ""});
     f.write_string("/scenario_source", scenario_source, {"1", "the scenario as given", "", ""});
-    H5TraceSink sink(f, trace_block_rows(sc));
-    TrialRunner runner;
-    res = runner.run(sc, &sink);
+    {
+      H5TraceSink sink(f, trace_block_rows(sc));
+      TrialRunner runner;
+      res = runner.run(sc, &sink);
+    }  // the series' datasets closed before the file, so that its close writes (and checks) everything
     write_metrics_group(f, "/metrics", res);
     f.close();
+  } catch (const storage::StorageError& e) {
+    out.rethrow(e);
   }
   out.commit();
   return res;

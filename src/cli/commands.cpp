@@ -4,6 +4,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -21,6 +22,7 @@
 #include "campaign/signal_gate.h"
 #include "campaign/verify.h"
 #include "campaign/trace_file.h"
+#include "cli/options.h"
 #include "config/number.h"
 #include "config/scenario_yaml.h"
 #include "config/yaml_reader.h"
@@ -30,27 +32,6 @@
 namespace uamc::cli {
 
 namespace {
-
-constexpr std::int64_t kMaxThreads = 4096;
-
-/// A strict command-line integer in [lo, hi] (config/number.h): a short message naming the
-/// option, never a coerced or saturated value.
-std::int64_t option_integer(const std::string& option, const std::string& text, std::int64_t lo, std::int64_t hi) {
-  std::string why;
-  if (auto v = config::parse_integer(text, lo, hi, &why)) return *v;
-  throw InputError(InputProblem{{option, 0, 0}, "", text.size() > 40 ? text.substr(0, 37) + "..." : text, why});
-}
-
-/// Parses "I/N" for --shard: two integers, 0 <= I < N.
-Shard parse_shard(const std::string& s) {
-  const auto slash = s.find('/');
-  const auto fail = [&]() { return InputError(InputProblem{{"--shard", 0, 0}, "", s, "expected I/N with integers 0 <= I < N, e.g. 0/4"}); };
-  if (slash == std::string::npos) throw fail();
-  const auto i = config::parse_integer(s.substr(0, slash), 0, kMaxTrials - 1);
-  const auto n = config::parse_integer(s.substr(slash + 1), 1, kMaxTrials);
-  if (!i || !n || *i >= *n) throw fail();
-  return {*i, *n};
-}
 
 void print_result(const TrialResult& r) {
   std::cout << "outcome: " << outcome_name(r.outcome.code);
@@ -88,8 +69,7 @@ void add_sim(CLI::App& app, Actions& actions) {
     check_output_path(o->out, {o->scenario});
     std::vector<std::string> sets = o->sets;
     if (!o->log_period.empty()) {
-      if (!config::parse_finite(o->log_period) || *config::parse_finite(o->log_period) < 0)
-        throw InputError(InputProblem{{"--log-period", 0, 0}, "", o->log_period, "expected a number of seconds >= 0 (0 = every physics step)"});
+      (void)option_number("--log-period", o->log_period, 0, std::numeric_limits<double>::infinity(), "s (0 = every physics step)");
       sets.push_back("run.log_period=" + o->log_period);
     }
     const Scenario sc = load_scenario_file(o->scenario, sets);
@@ -104,9 +84,9 @@ void add_sim(CLI::App& app, Actions& actions) {
 void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   struct Opts {
     std::string campaign, out, shard, trials, seed, threads, verify, verify_metric = "rms_pos_err";
-    bool overwrite = false, resume = false, quiet = false;
+    bool overwrite = false, resume = false, quiet = false, no_lock = false;
     std::vector<std::string> until;
-    std::int64_t check_every = 100, min_trials = 0;
+    std::string check_every, min_trials;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("run", "Run a Monte Carlo campaign and write its result file (HDF5)");
@@ -119,38 +99,35 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
   const CLI::Option* shard_opt = c->add_option("--shard", o->shard, "run shard I of N (trials with index % N == I), e.g. 0/4");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_flag("--resume", o->resume, "complete an interrupted run: run only the missing trials");
+  c->add_flag("--no-lock", o->no_lock, "do not lock the output (docs/CLUSTER.md: only where no lock works)");
   c->add_flag("-q,--quiet", o->quiet, "no progress display");
   c->add_option("--until", o->until,
                 "stop at the first checkpoint where this holds, e.g. 'halfwidth95(p95(rms_pos_err)) < 0.002' (repeatable: "
                 "all must hold); --trials is then the maximum. upperNN/lowerNN of failure_rate or a quantile are "
                 "anytime-valid (a confidence sequence: the NN % level holds however many checkpoints); halfwidthNN uses "
                 "the fixed-n interval at the stop (approximately NN %, not guaranteed); bounds of a mean are refused");
-  c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints (default 100)")->check(CLI::PositiveNumber);
-  c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint (default: --check-every)")->check(CLI::PositiveNumber);
+  c->add_option("--check-every", o->check_every, "with --until: trials between checkpoints, 1 to 10^9 (default 100)");
+  c->add_option("--min-trials", o->min_trials, "with --until: the first checkpoint, 1 to 10^9 (default: --check-every)");
   c->add_option("--verify", o->verify,
                 "after the last trial, fly the K trials with the largest --verify-metric and K random ones again under "
                 "the reference integration (RK4 at physics.dt / 8) and store each metric's disagreement (0 = none)");
   c->add_option("--verify-metric", o->verify_metric, "with --verify: the metric whose largest values are verified (default rms_pos_err)");
   actions[c] = [o, &cluster, trials_opt, seed_opt, threads_opt, shard_opt]() {
     cluster.refuse_unconnected_launch();
-    if (o->until.empty() && (o->min_trials > 0 || o->check_every != 100))
-      throw InputError(InputProblem{{"--check-every", 0, 0}, "", "", "--check-every and --min-trials need --until"});
+    if (o->until.empty() && (!o->min_trials.empty() || !o->check_every.empty()))
+      throw InputError(InputProblem{{o->check_every.empty() ? "--min-trials" : "--check-every", 0, 0}, "", "", "--check-every and --min-trials need --until"});
     StoppingRule rule;
     for (const auto& u : o->until) rule.until.push_back(parse_requirement(u, "--until"));
-    rule.check_every = o->check_every;
-    rule.min_trials = o->min_trials;
+    rule.check_every = o->check_every.empty() ? 100 : option_integer("--check-every", o->check_every, 1, kMaxTrials);
+    rule.min_trials = o->min_trials.empty() ? 0 : option_integer("--min-trials", o->min_trials, 1, kMaxTrials);
     // Under mpirun every rank loads the campaign; one reports a failure (mpi_runner.h).
     std::optional<Campaign> loaded;
     std::exception_ptr err;
     try {
       CampaignOverrides ov;
       if (trials_opt->count() > 0) ov.trials = option_integer("--trials", o->trials, 1, kMaxTrials);
-      if (seed_opt->count() > 0) {
-        std::string why;
-        ov.seed = config::parse_unsigned(o->seed, &why);
-        if (!ov.seed) throw InputError(InputProblem{{"--seed", 0, 0}, "", o->seed, why});
-      }
-      if (shard_opt->count() > 0) (void)parse_shard(o->shard);
+      if (seed_opt->count() > 0) ov.seed = option_seed("--seed", o->seed);
+      if (shard_opt->count() > 0) (void)option_shard(o->shard);
       if (threads_opt->count() > 0) (void)option_integer("--threads", o->threads, 0, kMaxThreads);
       if (!o->verify.empty()) (void)option_integer("--verify", o->verify, 0, kMaxTrials);
       if (metric_index(o->verify_metric) < 0)
@@ -175,9 +152,10 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     opt.output = o->out;
     opt.overwrite = o->overwrite;
     opt.resume = o->resume;
-    opt.threads = o->threads.empty() ? 0 : static_cast<int>(option_integer("--threads", o->threads, 0, kMaxThreads));
+    opt.lock = !o->no_lock;
+    opt.threads = option_threads(o->threads);
     opt.progress = !o->quiet && cluster.is_root();
-    if (!o->shard.empty()) opt.shard = parse_shard(o->shard);
+    if (!o->shard.empty()) opt.shard = option_shard(o->shard);
     opt.verify.k = o->verify.empty() ? 0 : option_integer("--verify", o->verify, 0, kMaxTrials);
     opt.verify.metric = o->verify_metric;
     install_interrupt_handlers();
@@ -212,16 +190,18 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
     std::cout << s.done << "/" << s.total << " trials done" << per << " (" << s.ran << " run now, " << s.failures
               << " failed) in " << s.wall_time << " s (writing the file: " << s.write_time << " s)\n";
     std::string until_args;
-    for (const auto& u : o->until) until_args += " --until '" + u + "'";
-    if (!o->until.empty() && o->check_every != 100) until_args += " --check-every " + std::to_string(o->check_every);
-    if (opt.verify.k > 0) until_args += " --verify " + std::to_string(opt.verify.k) + " --verify-metric " + opt.verify.metric;
-    if (o->min_trials > 0) until_args += " --min-trials " + std::to_string(o->min_trials);
+    for (const auto& u : o->until) until_args += " --until " + shell_quote(u);
+    if (!o->check_every.empty()) until_args += " --check-every " + shell_quote(o->check_every);
+    if (!o->min_trials.empty()) until_args += " --min-trials " + shell_quote(o->min_trials);
+    if (opt.verify.k > 0) until_args += " --verify " + std::to_string(opt.verify.k) + " --verify-metric " + shell_quote(opt.verify.metric);
     if (s.interrupted || !s.complete) {
       std::cerr << "uamc: interrupted; the " << s.done << " completed trials are in " << s.final_path
                 << ". Resume with:\n  " << (cluster.size() > 1 ? "mpirun -np " + std::to_string(cluster.size()) + " " : "")
-                << "uamc run " << o->campaign << " -o " << o->out << (o->shard.empty() ? "" : " --shard " + o->shard)
-                << (o->trials.empty() ? "" : " --trials " + o->trials)
-                << (o->seed.empty() ? "" : " --seed " + o->seed) << until_args << " --resume\n";
+                << "uamc run " << shell_quote(o->campaign) << " -o " << shell_quote(o->out)
+                << (o->shard.empty() ? "" : " --shard " + shell_quote(o->shard))
+                << (o->trials.empty() ? "" : " --trials " + shell_quote(o->trials))
+                << (o->seed.empty() ? "" : " --seed " + shell_quote(o->seed)) << until_args << (o->no_lock ? " --no-lock" : "")
+                << " --resume\n";
       return 130;
     }
     if (opt.verify.k > 0)
@@ -233,25 +213,25 @@ void add_run(CLI::App& app, Actions& actions, Cluster& cluster) {
 
 void add_replay(CLI::App& app, Actions& actions) {
   struct Opts {
-    std::string results, out, controller, scenario_out;
-    std::int64_t trial = -1;
+    std::string results, out, controller, scenario_out, trial;
     bool overwrite = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("replay", "Re-run one trial of a result file with full time series, or export its scenario");
   c->add_option("results", o->results, "campaign result file (HDF5)")->required();
-  c->add_option("--trial", o->trial, "trial index")->required()->check(CLI::NonNegativeNumber);
+  c->add_option("--trial", o->trial, "trial index, from 0")->required();
   c->add_option("-o,--output", o->out, "trace file to write (HDF5)");
   c->add_option("--export-scenario", o->scenario_out, "write the trial's resolved scenario (YAML) that `uamc sim` replays bit for bit");
   c->add_option("--controller", o->controller, "controller name (required when the file has several)");
   c->add_flag("--overwrite", o->overwrite, "replace existing output files");
   actions[c] = [o]() {
+    const std::int64_t trial = option_integer("--trial", o->trial, 0, kMaxTrials - 1);
     if (o->out.empty() && o->scenario_out.empty())
       throw InputError(InputProblem{{"uamc replay", 0, 0}, "", "", "-o TRACE.h5, --export-scenario SCENARIO.yaml, or both"});
     if (!o->out.empty()) check_output_path(o->out, {o->results});
     if (!o->scenario_out.empty()) check_output_path(o->scenario_out, {o->results}, "--export-scenario");
     if (!o->scenario_out.empty()) {
-      const std::string text = trial_scenario_text(o->results, o->trial, o->controller);
+      const std::string text = trial_scenario_text(o->results, trial, o->controller);
       AtomicOutput out(o->scenario_out, o->overwrite);
       {
         std::ofstream f(out.temp_path());
@@ -262,7 +242,7 @@ void add_replay(CLI::App& app, Actions& actions) {
       std::cout << "wrote " << o->scenario_out << " (replay: uamc sim " << o->scenario_out << " -o trace.h5)\n";
       if (o->out.empty()) return 0;
     }
-    const ReplayResult r = replay_trial(o->results, o->trial, o->out, o->overwrite, o->controller);
+    const ReplayResult r = replay_trial(o->results, trial, o->out, o->overwrite, o->controller);
     print_result(r.result);
     if (r.recorded) {
       std::cout << (r.identical ? "metrics identical to the campaign's record (bit for bit)\n"
@@ -280,13 +260,13 @@ void add_merge(CLI::App& app, Actions& actions) {
     std::vector<std::string> inputs;
     std::string out, verify, verify_metric = "rms_pos_err";
     bool overwrite = false;
-    int threads = 0;
+    std::string threads;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("merge", "Merge the shard files of a sharded campaign (run --shard I/N) into one result file");
   c->add_option("shards", o->inputs, "shard result files (HDF5), e.g. part-*.h5")->required();
   c->add_option("-o,--output", o->out, "merged result file to write (HDF5)")->required();
-  c->add_option("--threads", o->threads, "OpenMP threads for the worst_k replay (default: all cores)")->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", o->threads, "OpenMP threads for the worst_k replay, 0 to 1024 (default 0: all cores)");
   c->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   c->add_option("--verify", o->verify, "as run --verify K, on the merged campaign (0 = none)");
   c->add_option("--verify-metric", o->verify_metric, "with --verify: the metric whose largest values are verified");
@@ -300,10 +280,11 @@ void add_merge(CLI::App& app, Actions& actions) {
     opt.inputs = o->inputs;
     opt.output = o->out;
     opt.overwrite = o->overwrite;
-    opt.threads = o->threads;
+    opt.threads = option_threads(o->threads);
     install_interrupt_handlers();
     opt.cancel = &interrupt_flag();
     const MergeSummary s = merge_shards(opt);
+    for (const auto& w : s.warnings) std::cerr << w << '\n';
     if (s.interrupted) {
       std::cerr << "uamc: interrupted; nothing written\n";
       return 130;
@@ -321,7 +302,7 @@ void add_check(CLI::App& app, Actions& actions) {
   struct Opts {
     std::string results;
     std::vector<std::string> reqs, gates;
-    bool geometry = false;
+    bool geometry = false, integrity_only = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* c = app.add_subcommand("check", "Gate on statistics and stored time series of a result file (exit 1 when a requirement is missed)");
@@ -331,13 +312,19 @@ void add_check(CLI::App& app, Actions& actions) {
                 "gate on stored series, e.g. 'max(tilt, 20, end) < 0.3' or 'pos_err <= envelope(0: 2, 10: 0.2, end: 0.2)' (repeatable)");
   c->add_flag("--gate-geometry", o->geometry,
               "after the verdict, one line 'GATE {json}' per --signal gate: the parsed gate (signal, window, bound or envelope) for plots");
+  c->add_flag("--integrity-only", o->integrity_only,
+              "only verify the file (every checksum; a campaign complete and consistent), as report does: exit 0, 1 damaged, 2 incomplete");
   actions[c] = [o]() {
-    if (o->reqs.empty() && o->gates.empty())
-      throw InputError(InputProblem{{"uamc check", 0, 0}, "", "", "at least one --require or --signal"});
-    {
-      storage::H5File f = storage::H5File::open_ro(o->results);
-      verify_result_file(f);
+    if (o->integrity_only) {
+      if (!o->reqs.empty() || !o->gates.empty())
+        throw InputError(InputProblem{{"--integrity-only", 0, 0}, "", "", "takes no --require or --signal"});
+      const std::int64_t done = verify_complete_results(o->results);
+      std::cout << o->results << ": intact" << (done > 0 ? " and complete (" + std::to_string(done) + " trials)" : "") << '\n';
+      return 0;
     }
+    if (o->reqs.empty() && o->gates.empty())
+      throw InputError(InputProblem{{"uamc check", 0, 0}, "", "", "at least one --require or --signal (or --integrity-only)"});
+    (void)verify_complete_results(o->results);  // the same verification as report's
     const CheckReport rep = check_requirements(o->results, o->reqs, o->gates);
     for (const auto& line : rep.lines) std::cout << line << '\n';
     std::cout << (rep.all_passed ? "all requirements met\n" : "requirements missed\n");

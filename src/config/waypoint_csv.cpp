@@ -39,6 +39,16 @@ std::string lower(std::string s) {
 
 }  // namespace
 
+bool read_bounded(std::istream& in, std::size_t limit, std::string* text) {
+  char buf[65536];
+  text->clear();
+  while (in && text->size() <= limit) {
+    in.read(buf, sizeof buf);
+    text->append(buf, static_cast<std::size_t>(in.gcount()));
+  }
+  return text->size() <= limit;
+}
+
 std::vector<WaypointTable::Row> parse_waypoint_csv(const std::string& text, const std::string& file, const std::string& key,
                                                    std::vector<InputProblem>& problems) {
   std::vector<WaypointTable::Row> rows;
@@ -70,6 +80,12 @@ std::vector<WaypointTable::Row> parse_waypoint_csv(const std::string& text, cons
                                 "expected the header t,x,y,z or t,x,y,z,yaw, or a first waypoint of numbers");
         continue;
       }
+    }
+    if (rows.size() == kMaxWaypoints) {
+      problems.emplace_back(SourceLocation{file, line_no, 1}, key, std::to_string(kMaxWaypoints + 1) + " rows or more",
+                            "expected at most " + std::to_string(kMaxWaypoints) + " waypoints (this is row " +
+                                std::to_string(kMaxWaypoints + 1) + ")");
+      return {};
     }
     WaypointTable::Row row;
     std::vector<int> cols;

@@ -40,14 +40,16 @@ double recorded(const TuneSpec& spec, const EvalStats& v, const std::string& nam
 TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   const auto t0 = Clock::now();
   TuneSummary sum;
-  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "tuning");
+  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "tuning", opt.lock);
   const std::string resolved = emit_tune_resolved(spec);
   std::string path = out.path;
   const bool fresh = out.fresh;
 
-  storage::H5File f = fresh ? storage::H5File::create(path, true) : storage::H5File::open_rw(path);
-  if (fresh) detail::create_layout(f, spec, resolved);
-  else {
+  if (!fresh) require_openable(path);
+  if (fresh) create_whole(path, [&](storage::H5File& nf) { detail::create_layout(nf, spec, resolved); });
+  storage::H5File f = storage::H5File::open_rw(path);
+  const OwnedFile owned(path);  // renamed only while it is still this file
+  if (!fresh) {
     const std::string fmt = f.has_attr("/", "format") ? f.get_attr_string("/", "format") : "";
     if (fmt != "uamc-tune") throw InputError(InputProblem{{path, 0, 0}, "format", fmt, "cannot resume: not a uamc-tune file"});
     verify_result_file(f);  // evaluations, held-out trials, texts, root attributes: DamagedFile (exit 1)
@@ -59,8 +61,15 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   storage::AppendTable table = storage::AppendTable::open(f, "/evaluations", detail::eval_columns(spec));
   std::vector<Evaluation> stored = detail::read_evals(spec, table);
 
-  if (spec.algorithm.name == Algorithm::kGrid) detail::run_grid(f, spec, opt, table, stored, sum);
-  else detail::run_search(spec, opt, table, std::move(stored), sum);
+  // After every evaluation: the .part is still this tuning's (a removed or replaced one stops
+  // it there, not at the end).
+  TuneOptions checked = opt;
+  checked.on_evaluation = [&](std::int64_t k) {
+    owned.require_still_mine("tuning");
+    if (opt.on_evaluation) opt.on_evaluation(k);
+  };
+  if (spec.algorithm.name == Algorithm::kGrid) detail::run_grid(f, spec, checked, table, stored, sum);
+  else detail::run_search(spec, checked, table, std::move(stored), sum);
   f.set_attr("/", "n_evaluations", static_cast<std::int64_t>(sum.evaluations.size()));
   f.set_attr("/", "best_evaluation", sum.best);
   f.set_attr("/", "stop_reason", sum.stop_reason);
@@ -94,7 +103,8 @@ TuneSummary run_tune(const TuneSpec& spec, const TuneOptions& opt) {
   f.close();
   sum.complete = complete;
   sum.wall_time = wall;
-  if (complete && path != opt.output) fs::rename(path, opt.output);
+  if (complete && path != opt.output) owned.rename_to(opt.output, "tuning");
+  else owned.require_still_mine("tuning");
   sum.final_path = complete ? opt.output : path;
   return sum;
 }
