@@ -121,10 +121,13 @@ done
 # Shards of another record version are refused by name; of another uamc revision (same
 # record version) merged with a warning, each shard's version recorded in the merged file.
 cp "$T/p1.h5" "$T/q1.h5"
-"$PY" - "$T/q1.h5" <<'PYEOF'
-import sys, zlib, h5py
+"$PY" - "$T/q1.h5" "$T/versions.txt" <<'PYEOF'
+import re, sys, zlib, h5py
 with h5py.File(sys.argv[1], "r+") as f:
-    fp = f["record_fingerprint"][()].decode().replace("record_version: 2\n", "record_version: 1\n")
+    fp = f["record_fingerprint"][()].decode()
+    v = int(re.search(r"^record_version: (\d+)$", fp, re.M).group(1))  # this uamc's version
+    fp = fp.replace(f"record_version: {v}\n", f"record_version: {v - 1}\n")
+    open(sys.argv[2], "w").write(f"{v} {v - 1}")
     attrs = dict(f["record_fingerprint"].attrs)
     del f["record_fingerprint"]
     f["record_fingerprint"] = fp
@@ -132,14 +135,15 @@ with h5py.File(sys.argv[1], "r+") as f:
         f["record_fingerprint"].attrs[k] = v
     f["record_fingerprint"].attrs["crc32"] = zlib.crc32(fp.encode())
 PYEOF
+read -r V_NOW V_OLD < "$T/versions.txt"
 "$UAMC" merge "$T/p0.h5" "$T/q1.h5" -o "$T/m.h5" > /dev/null 2> "$T/err.txt"
-[ $? = 2 ] && grep -q "records are of record version 1" "$T/err.txt" && [ ! -e "$T/m.h5" ] \
+[ $? = 2 ] && grep -q "records are of record version $V_OLD" "$T/err.txt" && [ ! -e "$T/m.h5" ] \
   && echo "ok: a shard of another record version is refused (exit 2), naming both versions" || { echo "FAIL: record versions"; cat "$T/err.txt"; fail=1; }
 cp "$T/p1.h5" "$T/q1.h5"
 "$PY" -c 'import sys, h5py; f = h5py.File(sys.argv[1], "r+"); f.attrs["git_revision"] = "0123456789ab"; f.close()' "$T/q1.h5"
 "$UAMC" merge "$T/p0.h5" "$T/q1.h5" -o "$T/m.h5" > /dev/null 2> "$T/err.txt"
 code=$?
 [ $code = 0 ] && grep -q "^warning: .*q1.h5 was written by uamc .* (0123456789ab)" "$T/err.txt" \
-  && "$PY" -c 'import sys, h5py; v = [s.decode() if isinstance(s, bytes) else s for s in h5py.File(sys.argv[1], "r").attrs["shard_versions"]]; sys.exit(0 if len(v) == 2 and "0123456789ab" in v[1] and "record version 2" in v[0] else 1)' "$T/m.h5" \
+  && "$PY" -c 'import sys, h5py; v = [s.decode() if isinstance(s, bytes) else s for s in h5py.File(sys.argv[1], "r").attrs["shard_versions"]]; sys.exit(0 if len(v) == 2 and "0123456789ab" in v[1] and sys.argv[2] in v[0] else 1)' "$T/m.h5" "record version $V_NOW" \
   && echo "ok: shards of different revisions merge with a warning; shard_versions records both" || { echo "FAIL: revisions: exit $code"; cat "$T/err.txt"; fail=1; }
 exit $fail
