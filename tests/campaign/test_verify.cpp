@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <set>
+#include <sstream>
 
 #include "campaign/check.h"
 #include "campaign/engine.h"
@@ -80,41 +81,47 @@ TEST_CASE("a verified run stores the reference's metrics, recomputable disagreem
 
   double worst = 0;
   {
-  storage::H5File f = storage::H5File::open_ro(path);
-  verify_result_file(f);  // the verification's checksum holds
-  const std::optional<Verification> v = read_verification(f, "/trials");
-  REQUIRE(v);
-  REQUIRE(v->trials.size() == 4);
-  const storage::TrialTable table = storage::TrialTable::open(f, "/trials");
-  const int im = metric_index("rms_pos_err");
-  const std::vector<double> mine = table.read_metric("rms_pos_err");
+    storage::H5File f = storage::H5File::open_ro(path);
+    verify_result_file(f);  // the verification's checksum holds
+    const std::optional<Verification> v = read_verification(f, "/trials");
+    REQUIRE(v);
+    REQUIRE(v->trials.size() == 4);
+    const storage::TrialTable table = storage::TrialTable::open(f, "/trials");
+    const int im = metric_index("rms_pos_err");
+    const std::vector<double> mine = table.read_metric("rms_pos_err");
 
-  // The reference values are those of the trial flown under reference_integration.
-  TrialFactory factory(c);
-  TrialRunner runner;
-  for (std::size_t r = 0; r < v->trials.size(); ++r) {
-    Scenario sc = factory.make(v->trials[r]);
-    reference_integration(sc);
-    REQUIRE(sc.physics.integrator == BulletIntegrator::kRk4);
-    REQUIRE(sc.physics.substeps == 8);
-    const TrialResult ref = runner.run(sc);
-    CHECK(ref.metrics[im] == v->reference_values[static_cast<std::size_t>(im)][r]);
-  }
-  // The stored disagreement recomputes from the two tables.
-  double largest = 0;
-  for (double x : v->reference_values[static_cast<std::size_t>(im)]) largest = std::max(largest, std::abs(x));
-  for (std::size_t r = 0; r < v->trials.size(); ++r) {
-    const double d = verify_disagreement(mine[static_cast<std::size_t>(v->trials[r])],
-                                         v->reference_values[static_cast<std::size_t>(im)][r], 1e-3 * largest);
-    CHECK(d == v->disagreement[static_cast<std::size_t>(im)][r]);
-    worst = std::max(worst, d);
-  }
-  CHECK(v->max_disagreement("rms_pos_err") == worst);
+    // The reference values are those of the trial flown under reference_integration.
+    TrialFactory factory(c);
+    TrialRunner runner;
+    for (std::size_t r = 0; r < v->trials.size(); ++r) {
+      Scenario sc = factory.make(v->trials[r]);
+      reference_integration(sc);
+      REQUIRE(sc.physics.integrator == BulletIntegrator::kRk4);
+      REQUIRE(sc.physics.substeps == 8);
+      const TrialResult ref = runner.run(sc);
+      CHECK(ref.metrics[im] == v->reference_values[static_cast<std::size_t>(im)][r]);
+    }
+    // The stored disagreement recomputes from the two tables.
+    double largest = 0;
+    for (double x : v->reference_values[static_cast<std::size_t>(im)]) largest = std::max(largest, std::abs(x));
+    for (std::size_t r = 0; r < v->trials.size(); ++r) {
+      const double d = verify_disagreement(mine[static_cast<std::size_t>(v->trials[r])],
+                                           v->reference_values[static_cast<std::size_t>(im)][r], 1e-3 * largest);
+      CHECK(d == v->disagreement[static_cast<std::size_t>(im)][r]);
+      worst = std::max(worst, d);
+    }
+    CHECK(v->max_disagreement("rms_pos_err") == worst);
   }  // the file's objects closed
 
   // The gate: a bound above the largest disagreement passes, one below fails.
-  const std::string above = "verify_error(rms_pos_err) < " + std::to_string(worst * 2 + 1e-12);
-  const std::string below = "verify_error(rms_pos_err) < " + std::to_string(worst / 2);
+  const auto text = [](double x) {
+    std::ostringstream os;
+    os.precision(17);
+    os << x;
+    return os.str();
+  };
+  const std::string above = "verify_error(rms_pos_err) < " + text(worst * 2 + 1e-12);
+  const std::string below = "verify_error(rms_pos_err) < " + text(worst / 2);
   CHECK(check_requirements(path, {above}, {}).all_passed);
   if (worst > 0) CHECK_FALSE(check_requirements(path, {below}, {}).all_passed);
 
