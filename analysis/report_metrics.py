@@ -236,7 +236,8 @@ def convergence_section(ctx):
     body = (f"<p>Each estimate recomputed from the first n trials in the campaign's trial "
             f"order (a fixed sequence, so these are the estimates a shorter run would have "
             f"reported). Bands: {lvl} % Clopper-Pearson CI of the failure rate, Student t CI of the "
-            f"mean, and the distribution-free order-statistic CI of p95 (absent until "
+            f"mean (approximate: exact for normal data, it covers less than {lvl} % on heavy tails), "
+            f"and the distribution-free order-statistic CI of p95 (absent until "
             f"n is large enough for one: {n_min} trials at {lvl} %). A band still narrowing at the "
             f"right end means more trials would still change the estimate.</p>")
     body += rep.figure(fig, "convergence", "Convergence of the failure rate and of the mean "
