@@ -3,21 +3,7 @@
 # writes nothing; an existing output is never overwritten without --overwrite; a missed
 # gate exits 1; a real trace and campaign are written.
 set -u
-UAMC=$1
-SRC=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail=0
-expect() {  # expect CODE DESCRIPTION -- command...
-  local want=$1 what=$2; shift 3
-  "$@" > "$T/out.txt" 2> "$T/err.txt"
-  local got=$?
-  if [ "$got" != "$want" ]; then
-    echo "FAIL: $what: exit $got, expected $want"; cat "$T/err.txt"; fail=1
-  else
-    echo "ok: $what (exit $got)"
-  fi
-}
+source "$(dirname "$0")/common.sh"
 no_file() { if ls "$1"* > /dev/null 2>&1; then echo "FAIL: $2: output file exists"; ls -la "$1"*; fail=1; else echo "ok: $2"; fi; }
 has() { if grep -q -- "$1" "$T/err.txt"; then echo "ok: message has '$1'"; else echo "FAIL: message lacks '$1'"; cat "$T/err.txt"; fail=1; fi; }
 

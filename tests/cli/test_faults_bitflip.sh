@@ -4,11 +4,7 @@
 # `--integrity-only`) and by `uamc report`, which runs the same verification: exit 1 naming
 # the damage, never 0, never a crash. A kill during `uamc merge` leaves no output file.
 set -u
-UAMC=$1
-SRC=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail=0
+source "$(dirname "$0")/common.sh"
 PY=/usr/bin/python3
 sed "s#^scenario: scenarios/#scenario: $SRC/campaigns/scenarios/#; s/run.duration: 10/run.duration: 2/" \
   "$SRC/campaigns/ci_smoke.yaml" > "$T/c.yaml"

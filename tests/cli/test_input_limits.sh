@@ -3,17 +3,7 @@
 # inline), a CSV file of at most 16 MiB (/dev/zero is refused at once), so that whatever runs
 # can be merged and replayed from its result file; an alias bomb names its key.
 set -u
-UAMC=$1
-SRC=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail=0
-expect() {  # expect CODE DESCRIPTION -- command...
-  local want=$1 what=$2; shift 3
-  "$@" > "$T/out.txt" 2> "$T/err.txt"
-  local got=$?
-  if [ "$got" != "$want" ]; then echo "FAIL: $what: exit $got, expected $want"; cat "$T/err.txt"; fail=1; else echo "ok: $what (exit $got)"; fi
-}
+source "$(dirname "$0")/common.sh"
 has() { if grep -q -- "$1" "$T/err.txt"; then echo "ok: message has '$1'"; else echo "FAIL: message lacks '$1'"; cat "$T/err.txt"; fail=1; fi; }
 SC="$SRC/campaigns/scenarios/fig5_figure8_moving_arm.yaml"
 rows() { /usr/bin/python3 -c 'import sys

@@ -3,11 +3,7 @@
 # out-of-range values, other syntaxes (0x10, inf, nan, 1e999) and negative counts exit 2 with
 # one line naming the option, the value and what was expected, before any work or file.
 set -u
-UAMC=$1
-SRC=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail=0
+source "$(dirname "$0")/common.sh"
 C="$SRC/campaigns/ci_smoke.yaml"
 TU="$SRC/campaigns/tune_ci.yaml"
 SC="$SRC/campaigns/scenarios/fig5_figure8_moving_arm.yaml"

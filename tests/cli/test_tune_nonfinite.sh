@@ -3,11 +3,7 @@
 # failed evaluation and stops with a clear message (exit 0, the best found so far), not an
 # error blamed on the tuning file; an interrupted run of it resumes to the same end.
 set -u
-UAMC=$1
-SRC=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail=0
+source "$(dirname "$0")/common.sh"
 sed "s#^scenario: scenarios/#scenario: $SRC/campaigns/scenarios/#; s/run.duration: 10/run.duration: 1/; s/every_nth: 4/every_nth: 0/" \
   "$SRC/campaigns/ci_smoke.yaml" > "$T/c.yaml"
 sed "s#^campaign: ci_smoke.yaml#campaign: $T/c.yaml#; s/trials: 6/trials: 2/; s/heldout: {seed: 8, trials: 12}/heldout: {seed: 8, trials: 2}/; s/algorithm: {.*}/algorithm: {name: cobyla, max_evaluations: 1000, initial_step: 0.05, xtol_rel: 0, xtol_abs: 0, ftol_rel: 0, ftol_abs: 0}/" \
