@@ -9,7 +9,7 @@
 #                 geometric and PX4 laws, the joint PID
 #   test_integrity, test_checksums  result files under kills, locks, full disks, corruption
 # The other suites (whole campaigns, tuning, Bullet plants) take longer under the sanitizers
-# than CI allows on 2 cores; `ctest --preset debug-asan` runs them all (README.md,
+# than CI allows on 2 cores; `ctest --preset debug-asan` runs them all (docs/TESTING.md,
 # "Sanitizers and fuzzing").
 set -euo pipefail
 cd "$(dirname "$0")/.."

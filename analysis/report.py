@@ -135,7 +135,7 @@ def main(argv=None) -> int:
     except UamcFileError as exc:
         print(f"report.py: error: {exc}", file=sys.stderr)
         return 1 if isinstance(exc, DamagedFileError) else 2
-    except OSError as exc:  # a full disk, a read-only folder: one line, exit 1 (README, Guarantees)
+    except OSError as exc:  # a full disk, a read-only folder: one line, exit 1 (docs/GUARANTEES.md)
         where = exc.filename or args.out
         print(f"report.py: error: {where}: cannot write the report: {exc.strerror or exc}", file=sys.stderr)
         return 1

@@ -14,7 +14,7 @@ import subprocess
 from typing import Dict, List, Optional
 
 # "PASS p95(rms_pos_err) = 0.031 < 0.05", optionally followed by a note in parentheses, e.g.
-# "(censored: 3 of 40 trials did not settle ...)" (src/campaign/stat_expr.h)
+# "(censored: 3 of 40 trials did not settle ...)" (src/stats/stat_expr.h)
 _LINE = re.compile(r"^(PASS|FAIL)\s+(.+?)\s+=\s+(\S+)\s+(<=|>=|==|!=|<|>)\s+(\S+)(?:\s+\((.*)\))?\s*$")
 # A gate's line: "PASS G: value V at t = T s ..." or "... worst margin y - bound = V at t = T s"
 _GATE_VALUE = re.compile(r":\s+(?:value|worst margin y - bound =)\s+(\S+)(?:\s+at t = (\S+) s)?")

@@ -5,7 +5,7 @@ panel per gate with the gated series of every stored successful trial (the trial
 is checked on), the worst one `uamc check` names highlighted, and the bound: a level over
 the window for max, min, maxabs and final, the piecewise-linear envelope, or (overshoot) the
 level y_f + X |y_f - y_0| of the worst trial. The parsed gate comes from `uamc check
---gate-geometry`, so there is one grammar, in src/campaign/signal_gate.h.
+--gate-geometry`, so there is one grammar, in src/stats/signal_gate.h.
 """
 from __future__ import annotations
 

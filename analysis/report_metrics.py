@@ -21,7 +21,7 @@ from report_page import (FAIL_COLOR, axis_label, esc, fmt, fmt_ci, pretty_unit, 
 
 #: metric -> the metric that holds its censoring bound (value >= bound: censored), for files
 #: written before the result file declared it (attribute censored_by on the metric's
-#: dataset; src/campaign/censoring.h, the same rule)
+#: dataset; src/stats/censoring.h, the same rule)
 CENSORED_BY = {"settling_time": "sim_time"}
 #: what a censored trial did not do, for the report's words
 CENSORED_MISSING = {"settling_time": "did not settle before the run ended"}

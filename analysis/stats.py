@@ -1,7 +1,7 @@
 """Statistics for uamc campaigns and tuning runs.
 
 The statistics a campaign report shares with ``uamc check`` are defined once, in C++
-(src/campaign/statistics.h, intervals.h), and computed here in the same way and order, so
+(src/stats/statistics.h, intervals.h), and computed here in the same way and order, so
 the two give the same bits (tests/analysis/test_stats_cpp.py runs both):
   * percentiles: numpy's "linear" definition, as ``percentile_of``;
   * CVaR: the exact empirical Rockafellar-Uryasev value (:func:`cvar`);

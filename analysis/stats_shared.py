@@ -1,7 +1,7 @@
 """The statistics a campaign report shares with `uamc check`: one definition, in C++
-(src/campaign/statistics.h, intervals.h, stat_expr.h for censoring), computed here with the
+(src/stats/statistics.h, intervals.h, stat_expr.h for censoring), computed here with the
 same operations in the same order, so that both give the same bits
-(tests/analysis/test_stats_cpp.py compares them with tests/campaign/stats_tool.cpp).
+(tests/analysis/test_stats_cpp.py compares them with tests/stats/stats_tool.cpp).
 stats.py re-exports every name.
 """
 from __future__ import annotations
@@ -201,7 +201,7 @@ def describe_censored(x, censored, level: float = DEFAULT_LEVEL,
     """``describe`` of right-censored data: a censored value is only known to be at least
     the value recorded (e.g. a trial that never settles: settling time >= the run length).
 
-    As `uamc check` does (src/campaign/stat_expr.h): every statistic is computed with each
+    As `uamc check` does (src/stats/stat_expr.h): every statistic is computed with each
     censored value at its recorded bound and at +infinity. Where both agree the value is
     exact (e.g. a percentile below every censored bound); otherwise the first is a lower
     bound and ``bounds[key]`` is ``"lower"``. A quantile CI takes its lower end from the

@@ -134,7 +134,7 @@ BENCHMARK(BM_RealisticIntegrator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
 
 // Realism on/off ratio, side by side: --benchmark_filter=Realism, with
 // --benchmark_enable_random_interleaving=true so that a load spike falls on all four variants
-// alike (README "Speed").
+// alike (docs/SPEED.md).
 // Args: {models on, sampled-data controller}.
 BENCHMARK(BM_Realism)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 

@@ -78,8 +78,8 @@ echo "  (process start-up and exit, not counted: 1x1 $(printf %.2f "${launch[1x1
 echo
 echo "communication of the fastest 2-rank run (UAMC_MPI_STATS):"
 grep '^mpi:' "$D/2x1.best.err" | sed 's/^/  /'
-if command -v "$(dirname "$UAMC")/tests/campaign/uamc_results_tool" > /dev/null 2>&1; then
+if command -v "$(dirname "$UAMC")/tests/cluster/uamc_results_tool" > /dev/null 2>&1; then
   echo
-  "$(dirname "$UAMC")/tests/campaign/uamc_results_tool" compare "$D/1x1.best.h5" "$D/2x1.best.h5" | sed 's/^/  1x1 vs 2x1: /'
-  "$(dirname "$UAMC")/tests/campaign/uamc_results_tool" compare "$D/1x1.best.h5" "$D/1x2.best.h5" | sed 's/^/  1x1 vs 1x2: /'
+  "$(dirname "$UAMC")/tests/cluster/uamc_results_tool" compare "$D/1x1.best.h5" "$D/2x1.best.h5" | sed 's/^/  1x1 vs 2x1: /'
+  "$(dirname "$UAMC")/tests/cluster/uamc_results_tool" compare "$D/1x1.best.h5" "$D/1x2.best.h5" | sed 's/^/  1x1 vs 1x2: /'
 fi

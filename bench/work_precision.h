@@ -1,4 +1,4 @@
-// The physics-step study as a work-precision table (README, "Choosing the physics step"):
+// The physics-step study as a work-precision table (docs/PHYSICS_STEP.md):
 // for each paper scenario and integration setting, the CPU cost per simulated second and
 // the largest relative change of any metric against a reference run at dt/8.
 #pragma once
@@ -14,7 +14,7 @@ namespace uamc::bench {
 void print_work_precision_table(double duration, const std::string& filter = "");
 
 /// The dopri5 step on Fig. 4 with the arm's joint loop softened and on the nominal plant: what
-/// bounds it (README, "What was tried for issue 13"); and the ark4 step on Fig. 4.
+/// bounds it (docs/SPEED.md, "What was tried, and what it gave"); and the ark4 step on Fig. 4.
 void print_dopri5_step_limits(double duration);
 
 }  // namespace uamc::bench

@@ -3,7 +3,7 @@
 # random_initialization.m; as fig5_moving_arm_authors.yaml), shortened to 20 s with the
 # metrics over [10, 20] s (one figure-8 period after the initial transient), 16 trials.
 # Every law starts from the same model, m̂ = 1/a_hat0 and Ĵ = j_v_hat0 (the paper's 30 % and
-# 40 % errors). The README's controller table comes from this file and its nominal twin:
+# 40 % errors). The controller table of docs/CONTROLLERS.md comes from this file and its nominal twin:
 #   uamc run campaigns/compare_controllers.yaml -o ctl_authors.h5
 name: compare_controllers
 scenario: scenarios/fig5_figure8_moving_arm.yaml

@@ -1,6 +1,6 @@
 # The nominal twin of compare_controllers.yaml: the same five controllers on the shipped
 # moving-arm figure-8 (Fig. 5) as it is (no dispersion, one trial), 20 s, metrics over
-# [10, 20] s. The README's controller table comes from this file and compare_controllers.yaml:
+# [10, 20] s. The controller table of docs/CONTROLLERS.md comes from this file and compare_controllers.yaml:
 #   uamc run campaigns/compare_controllers_nominal.yaml -o ctl_nominal.h5
 name: compare_controllers_nominal
 scenario: scenarios/fig5_figure8_moving_arm.yaml

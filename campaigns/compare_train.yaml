@@ -1,4 +1,4 @@
-# Tuned against tuned (README): the training trials of every tuning in
+# Tuned against tuned (docs/CONTROLLERS.md): the training trials of every tuning in
 # campaigns/tune_compare_*.yaml. compare_ci.yaml's scenario, seed, design and dispersions
 # (so its 8 trials, the same draws: a trial's randomness depends on seed, trial and
 # dimension only), with the other controller kinds added at their default gains. Each tuning

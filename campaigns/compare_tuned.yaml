@@ -1,4 +1,4 @@
-# Tuned against tuned (README): compare_train.yaml's controllers, each with its default gains
+# Tuned against tuned (docs/CONTROLLERS.md): compare_train.yaml's controllers, each with its default gains
 # (Table 3 for the two backstepping laws, the scaled published gains of docs/CONTROLLERS.md
 # for the others) and with the gains its tuning finds with the default integrator, auto
 # (campaigns/tune_compare_*.yaml: the same 8 training trials for every tuning). Run it on the

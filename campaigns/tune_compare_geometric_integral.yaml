@@ -1,4 +1,4 @@
-# Tuned against tuned, part 4 of 5 (README): the geometric_integral controller of
+# Tuned against tuned, part 4 of 5 (docs/CONTROLLERS.md): the geometric_integral controller of
 # compare_train.yaml tuned on its 8 training trials (the draws of compare_ci.yaml, the same
 # for every tuning), k_x and k_v (controller.geometric.*; the integral gains at their
 # defaults) free, 12 evaluations of BOBYQA, objective p95 rms_pos_err + 10 x failure rate,

@@ -1,4 +1,4 @@
-# Tuned against tuned, part 2 of 5 (README): the nonadaptive controller of
+# Tuned against tuned, part 2 of 5 (docs/CONTROLLERS.md): the nonadaptive controller of
 # compare_train.yaml tuned on its 8 training trials (the draws of compare_ci.yaml, the same
 # for every tuning), k1 and k4 free, 12 evaluations of BOBYQA, objective p95 rms_pos_err +
 # 10 x failure rate, held out on 16 other trials (seed 7, the same for every tuning;

@@ -1,4 +1,4 @@
-# Tuned against tuned, part 5 of 5 (README): the px4 controller of compare_train.yaml tuned
+# Tuned against tuned, part 5 of 5 (docs/CONTROLLERS.md): the px4 controller of compare_train.yaml tuned
 # on its 8 training trials (the draws of compare_ci.yaml, the same for every tuning), xy_p
 # and xy_vel_p (controller.px4.*: MPC_XY_P, MPC_XY_VEL_P_ACC) free, 12 evaluations of
 # BOBYQA, objective p95 rms_pos_err + 10 x failure rate, held out on 16 other trials (seed

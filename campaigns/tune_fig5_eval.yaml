@@ -5,7 +5,7 @@
 # shortened to 30 s (three laps of the figure-8) with the RMS errors over the last 15 s
 # (SCENARIOS.md: "RMSE ... over the last 15 s") and physics.dt = 1 ms (under the default
 # integrator auto: ark4, metrics sampled every 1 ms), so that one candidate on 32 trials
-# costs some 1.5-3 s on 2 cores (README, "Tuning gains"). The tuning overrides the trial count and the seed; the
+# costs some 1.5-3 s on 2 cores (docs/TUNE.md, "Tuning gains"). The tuning overrides the trial count and the seed; the
 # held-out trials use another seed and more trials.
 name: tune_fig5_eval
 scenario: scenarios/fig5_figure8_moving_arm.yaml

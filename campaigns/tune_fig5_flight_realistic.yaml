@@ -1,5 +1,5 @@
 # Gain tuning for flight: the paper's Table 3 gains fail almost every trial of
-# fig5_flight_realistic.yaml (motor lag, sensor noise and delay, turbulence, a rotor fault; README
+# fig5_flight_realistic.yaml (motor lag, sensor noise and delay, turbulence, a rotor fault; docs/REALISM.md,
 # "Where the adaptive law starts to fail"). COBYLA searches the eight gains of the position and
 # attitude loops and the adaptation (log scale) from Table 3, every candidate on the same 24
 # trials of tune_fig5_flight_realistic_eval.yaml (30 s, RMS over the last 15 s). A failed trial

@@ -1,4 +1,4 @@
-# The README's worst-case comparison ("Worst-case search"): 3 s of the moving-arm figure-8,
+# The worst-case comparison of docs/CHECKS.md ("Worst-case search"): 3 s of the moving-arm figure-8,
 # the error window from t = 0, the vehicle mass ±30 % and a constant force disturbance
 # U[-0.5, 0.5]^3 N (4 dimensions).
 #   uamc worst campaigns/worst3s.yaml -o w.yaml --budget 60 [--method crs2]

@@ -4,7 +4,7 @@
 // with an InputError, in bounded time and memory; any other exception, a crash, a leak or
 // undefined behaviour (the build adds ASan and UBSan) is a finding.
 //
-// Build and run: .ci/fuzz.sh [seconds] (docs in README.md, "Fuzzing the readers").
+// Build and run: .ci/fuzz.sh [seconds] (docs/TESTING.md, "Sanitizers and fuzzing").
 #include <cstddef>
 #include <cstdint>
 #include <string>

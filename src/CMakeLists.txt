@@ -1,15 +1,13 @@
-# One folder per layer, each a small library. Direction of dependencies:
-#   common (+ model, header-only) <- reference <- control        (no Bullet)
-#     (model/reference/: the reference kinds' registry, one header-only file per kind with
-#      its parameter sections and evaluation; model/scenario.h holds their sections, and
-#      reference/ dispatches over them. They depend on common only)
-#   common <- plant (Bullet)                                     (no controller)
-#   common <- sensing (measurement model)                        (knows neither)
-#   common <- storage (HDF5)                                     (knows neither)
-#   config (yaml-cpp) -> model
-#   sim -> plant, sensing, control, reference;  campaign -> sim, config, storage;  tune -> campaign
-#   cli -> everything
-foreach(layer common reference control plant sensing storage config sim campaign tune cli)
+# The layers, lowest first, and what each may include: src/layers.txt (the one place the
+# order is written; tests/check_layering.py checks the includes against it).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/layers.txt _uamc_layer_lines REGEX "^[a-z_]+:")
+set(UAMC_LAYERS)
+foreach(line IN LISTS _uamc_layer_lines)
+  string(REGEX REPLACE ":.*" "" layer "${line}")
+  list(APPEND UAMC_LAYERS ${layer})
+endforeach()
+set(UAMC_LAYERS ${UAMC_LAYERS} PARENT_SCOPE)
+foreach(layer IN LISTS UAMC_LAYERS)
   # UAMC_ONLY_LAYERS (developer convenience): configure only these layers.
   if(DEFINED UAMC_ONLY_LAYERS AND NOT layer IN_LIST UAMC_ONLY_LAYERS)
     continue()

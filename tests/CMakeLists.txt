@@ -19,7 +19,8 @@ function(uamc_add_test name)
                        PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(layer common reference control plant sensing storage config sim campaign tune cli analysis)
+# The layers of src/layers.txt (UAMC_LAYERS, set by src/CMakeLists.txt), then the Python analysis.
+foreach(layer IN LISTS UAMC_LAYERS ITEMS analysis)
   # UAMC_ONLY_LAYERS (developer convenience): configure only these layers.
   if(DEFINED UAMC_ONLY_LAYERS AND NOT layer IN_LIST UAMC_ONLY_LAYERS)
     continue()
@@ -66,3 +67,14 @@ endif()
 add_test(NAME ctest_runs_every_test_case
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_coverage.py ${_coverage_args})
 set_tests_properties(ctest_runs_every_test_case PROPERTIES TIMEOUT 300)
+
+# The layering of src/layers.txt: no include from a lower layer to a higher one; and the
+# check itself fails on a planted upward include.
+add_test(NAME layering_no_upward_include
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py --src ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME layering_check_fails_on_an_upward_include
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py --self-test)
+
+# The documentation's relative links and anchors resolve, and it speaks of the tool only.
+add_test(NAME docs_links_resolve
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_links.py --root ${PROJECT_SOURCE_DIR})

@@ -14,8 +14,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "campaign/distributions.h"
-#include "campaign/sampling.h"
+#include "sampling/distributions.h"
+#include "sampling/sampling.h"
 #include "common/error.h"
 #include "config/schema.h"
 #include "model/scenario.h"

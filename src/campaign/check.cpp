@@ -5,9 +5,9 @@
 #include <memory>
 #include <sstream>
 
-#include "campaign/censoring.h"
-#include "campaign/signal_check.h"
-#include "campaign/stat_expr.h"
+#include "stats/censoring.h"
+#include "stats/signal_check.h"
+#include "stats/stat_expr.h"
 #include "campaign/verify.h"
 #include "common/error.h"
 #include "sim/metrics.h"

@@ -9,12 +9,9 @@
 #include <string>
 #include <vector>
 
-namespace uamc {
+#include "stats/check_report.h"
 
-struct CheckReport {
-  bool all_passed = true;
-  std::vector<std::string> lines;  // one per requirement: "PASS p95(rms_pos_err) = 0.031 < 0.05"
-};
+namespace uamc {
 
 /// Bad requirements or gates, or an incomplete file, are InputErrors (exit 2). Requirements
 /// need a campaign file; signal gates take a campaign or a trace file.

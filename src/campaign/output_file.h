@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/output_lock.h"
+#include "storage/output_lock.h"
 #include "storage/h5file.h"
 
 namespace uamc {

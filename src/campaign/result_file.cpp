@@ -10,7 +10,7 @@
 #include <map>
 #include <numeric>
 
-#include "campaign/censoring.h"
+#include "stats/censoring.h"
 #include "campaign/output_file.h"
 #include "common/error.h"
 #include "config/scenario_yaml.h"
@@ -186,7 +186,7 @@ void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_
   const SeriesLayout L = series_layout(c, k);
   const std::string tg = c.trials_group(k), sg = c.timeseries_group(k);
   storage::TrialTable::create(f, tg, trial_table_spec(c));
-  mark_censored_metrics(f, tg);  // settling_time's censoring rule (campaign/censoring.h)
+  mark_censored_metrics(f, tg);  // settling_time's censoring rule (stats/censoring.h)
   const std::vector<std::string> dims = c.design_dim_names();
   f.set_attr(tg, "design_dims", dims);
   const std::int64_t K = n_every_nth_rows(c) + c.timeseries.worst_k;

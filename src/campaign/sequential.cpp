@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <sstream>
 
-#include "campaign/censoring.h"
-#include "campaign/confidence_sequence.h"
-#include "campaign/intervals.h"
+#include "stats/censoring.h"
+#include "stats/confidence_sequence.h"
+#include "stats/intervals.h"
 #include "campaign/output_file.h"
 #include "storage/file_header.h"
 #include "storage/row_array.h"

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "campaign/runner.h"
-#include "campaign/stat_expr.h"
+#include "stats/stat_expr.h"
 
 namespace uamc {
 

@@ -20,7 +20,7 @@ class H5TraceSink final : public TraceSink {
     std::vector<storage::SignalSpec> specs;
     for (const auto& s : signals)
       specs.push_back({s.name, static_cast<std::size_t>(s.width), {s.unit, s.description, s.frame, s.components}});
-    // deflate level 1: about 3x cheaper than 4 for double data, ~10 % larger (README, Speed).
+    // deflate level 1: about 3x cheaper than 4 for double data, ~10 % larger (docs/SPEED.md).
     w_.emplace(f_, "/timeseries", std::move(specs), block_rows_, 1);
   }
   void append(const double* row) override { w_->append(row); }
@@ -34,7 +34,7 @@ class H5TraceSink final : public TraceSink {
 
 // Rows per chunk: 4096, or fewer for a trace expected to be shorter. A chunk is compressed
 // whole, zero padding included, so a 10-s trace (about 1000 rows at 100 Hz) in 4096-row
-// chunks spent most of its compression on padding (README, Speed). Only a hint: the trace
+// chunks spent most of its compression on padding (docs/SPEED.md). Only a hint: the trace
 // is exact whatever the chunking.
 std::size_t trace_block_rows(const Scenario& sc) {
   const double period = std::max(sc.run.log_period, sc.physics.dt);

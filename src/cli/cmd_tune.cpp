@@ -9,7 +9,7 @@
 
 #include "campaign/campaign.h"
 #include "campaign/interrupt.h"
-#include "campaign/mpi_runner.h"
+#include "cluster/mpi_runner.h"
 #include "campaign/output_file.h"
 #include "campaign/verify.h"
 #include "cli/commands.h"
@@ -196,7 +196,7 @@ void add_rare(CLI::App& app, Actions& actions) {
     std::cout.precision(4);
     std::cout << "p_fail = " << r.p_fail << " (CoV " << r.cov << ", subset simulation: " << r.thresholds.size()
               << " levels, " << r.evaluations << " trials)" << (r.reached ? "" : "; WARNING: the last level did not reach failure") << '\n';
-    if (r.reached) {  // campaign/subset_simulation.h: log-normal with the fully correlated CoV bound
+    if (r.reached) {  // stats/subset_simulation.h: log-normal with the fully correlated CoV bound
       const SubsetInterval iv = subset_interval(r, 0.95);
       std::cout << "  95 % confidence interval [" << iv.lower << ", " << iv.upper << "] (CoV bound " << r.cov_bound
                 << " with fully correlated levels)\n";

@@ -14,7 +14,7 @@ namespace uamc::cli {
 using Actions = std::map<CLI::App*, std::function<int()>>;
 
 /// Adds every subcommand to the app; returns their actions. `run` and `tune` distribute
-/// their trials over `cluster` (campaign/mpi_runner.h), which must outlive the actions.
+/// their trials over `cluster` (cluster/mpi_runner.h), which must outlive the actions.
 Actions register_commands(CLI::App& app, Cluster& cluster);
 /// `uamc report` (cmd_report.cpp).
 void add_report(CLI::App& app, Actions& actions);

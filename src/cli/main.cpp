@@ -9,7 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "campaign/mpi_runner.h"
+#include "cluster/mpi_runner.h"
 #include "campaign/output_file.h"
 #include "cli/commands.h"
 #include "common/error.h"

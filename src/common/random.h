@@ -1,10 +1,10 @@
 // Counter-based random numbers: Philox4x32-10 (Salmon, Moraes, Dror, Shaw, "Parallel random
 // numbers: as easy as 1, 2, 3", SC 2011). Every number is a pure function of its
 // coordinates (seed, trial, dim, stream); nothing advances. The sampling designs of
-// campaign/sampling.h and the noise processes inside a trial (wind turbulence, sensor
+// sampling/sampling.h and the noise processes inside a trial (wind turbulence, sensor
 // noise) all draw from here, so a trial stays a pure function of (seed, index).
 //
-// Layout of one call (campaign/sampling.h documents the designs built on it):
+// Layout of one call (sampling/sampling.h documents the designs built on it):
 //   key     = {seed low 32 bits, seed high 32 bits}
 //   counter = {trial low 32 bits, trial high 32 bits, dim, stream}
 //   bits    = out[0] | out[1] << 32

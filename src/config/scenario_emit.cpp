@@ -181,7 +181,7 @@ std::string schema_markdown() {
   std::ostringstream os;
   os << "## Key reference\n\n"
         "Generated from the schema table in `src/config/schema.cpp` (the `reference.*` rows from the kinds "
-        "registered in `src/model/reference/kinds.h`) by `schema_markdown()`; "
+        "registered in `src/reference/kinds.h`) by `schema_markdown()`; "
         "do not edit by hand. Regenerate with `uamc_scenario_doc --update docs/SCENARIO.md`.\n"
         "Every key is optional; the default is the value of `src/model/scenario.h`.\n";
   std::string current;

@@ -110,7 +110,7 @@ Constraint constraint_of(ParamCheck c) {
   return finite();
 }
 
-// The rows of one reference section (model/reference/kind.h: Section::rows(r) calls r.add).
+// The rows of one reference section (reference/kind.h: Section::rows(r) calls r.add).
 template <class Section>
 struct SectionRows {
   TableBuilder& b;
@@ -471,7 +471,7 @@ std::vector<Field> build_table() {
         "angular acceleration of normalised torque 1: tau = J_hat (torque_authority tau_n); default the gz x500's "
         "2 x 8.55 N x 0.175 m / 0.0217 kg m² = 138");
 
-  // reference: the kinds and sections of the registry (model/reference/kinds.h)
+  // reference: the kinds and sections of the registry (reference/kinds.h)
   add_reference_rows(b);
 
   // arm_motion

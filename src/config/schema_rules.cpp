@@ -1,6 +1,6 @@
 // The cross-field rules of the scenario schema (schema.h: Rule), documented from the same
-// place they are checked. The reference kinds' own checks (model/reference/kind.h) are one rule
-// here, dispatched over the registry of model/reference/kinds.h.
+// place they are checked. The reference kinds' own checks (reference/kind.h) are one rule
+// here, dispatched over the registry of reference/kinds.h.
 #include <cmath>
 
 #include "config/scenario_yaml.h"
@@ -202,7 +202,7 @@ std::optional<RuleViolation> pick_place_arm_schedule(const Scenario& s) {
                      {"t_retract_arm2", p.t_retract_arm2}});
 }
 
-// The active reference kind's own check (model/reference/kind.h), if it has one.
+// The active reference kind's own check (reference/kind.h), if it has one.
 std::optional<RuleViolation> reference_kind_check(const Scenario& s) {
   std::optional<KindProblem> p;
   std::size_t i = 0;

@@ -4,7 +4,7 @@
 // (s, m in frame W, rad), the same number of cells on every line. Blank lines and lines
 // starting with '#' are skipped; the first other line may be the header t,x,y,z[,yaw]
 // (case and spaces ignored). Numbers use the scenario files' grammar (config/number.h).
-// Then the table's rules (model/reference/kinds/waypoints.h): at least 2 rows, finite values,
+// Then the table's rules (reference/kinds/waypoints.h): at least 2 rows, finite values,
 // t strictly increasing. Every problem names the CSV file, line and column, the cell and
 // what was expected.
 #pragma once
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "common/error.h"
-#include "model/reference/kinds/waypoints.h"
+#include "reference/kinds/waypoints.h"
 
 namespace uamc::config {
 

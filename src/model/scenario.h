@@ -13,7 +13,8 @@
 #include <string>
 
 #include "common/types.h"
-#include "model/reference/kinds.h"
+#include "reference/arm_motion.h"
+#include "reference/kinds.h"
 
 namespace uamc {
 
@@ -210,7 +211,7 @@ struct NominalModelParams {
 struct PhysicsParams {
   PlantKind plant = PlantKind::kBullet;
   BulletIntegrator integrator = BulletIntegrator::kAuto;
-  double dt = 0.0005;  // the sample period, s (the fixed-step integrators step it in `substeps`); README, "Choosing the physics step"
+  double dt = 0.0005;  // the sample period, s (the fixed-step integrators step it in `substeps`); docs/PHYSICS_STEP.md
   // kRk4, kSemiImplicitEuler: plant steps per physics.dt (an integer >= 1, stored as a number
   // like every scenario value), each dt / substeps long. The sample grid (metrics, limits,
   // logs, the sensors, the sampled controller, the joint loop) stays dt: substeps refine the
@@ -218,7 +219,7 @@ struct PhysicsParams {
   double substeps = 1;
   // integrator = kDopri5, kArk4 only: the error control (Hairer, Nørsett and Wanner, eq. II.4.11)
   // and the bounds of the step it chooses.
-  double rtol = 1e-5;       // relative tolerance, 1 (README, "Choosing the physics step")
+  double rtol = 1e-5;       // relative tolerance, 1 (docs/PHYSICS_STEP.md)
   double atol = 1e-5;       // absolute tolerance, in each state's own unit
   double max_step = 0.02;   // s
   double min_step = 1e-9;   // s; a step that must go below it ends the trial (step_size_underflow)
@@ -340,22 +341,9 @@ struct ControllerParams {
 // References
 
 // The position/yaw reference kinds, their parameter sections and ReferenceParams are the
-// registry of model/reference/kinds.h (one header per kind, header-only data and evaluation).
+// registry of reference/kinds.h (one header per kind, header-only data and evaluation);
+// the arm joint references are reference/arm_motion.h.
 
-/// Arm joint references. kFixed: α_d = fixed. kSinusoid: per joint
-/// α_d,i = offset_i + amplitude_i sin(2π frequency_i t + phase_i) + rate_i t
-/// (paper Fig. 5: α1 = (π/3) sin(π t), α2 = (3π/2) t). kPickPlace: from PickPlaceParams.
-enum class ArmMotionKind { kFixed, kSinusoid, kPickPlace };
-
-struct ArmMotionParams {
-  ArmMotionKind kind = ArmMotionKind::kFixed;
-  Vec2 fixed = Vec2::Zero();
-  Vec2 offset = Vec2::Zero();
-  Vec2 amplitude = Vec2::Zero();
-  Vec2 frequency = Vec2::Zero();  // Hz
-  Vec2 phase = Vec2::Zero();      // rad
-  Vec2 rate = Vec2::Zero();       // rad/s
-};
 
 // ---------------------------------------------------------------------------------------
 // Run length, logging, metrics and failure limits

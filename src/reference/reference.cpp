@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "model/reference/kinds/blends.h"
+#include "reference/kinds/blends.h"
 
 namespace uamc {
 namespace {

@@ -1,5 +1,5 @@
 // Desired trajectories with the analytic derivatives the controller needs: the position/yaw
-// reference (dispatched over the registry of model/reference/kinds.h; RefSample in sample.h) and
+// reference (dispatched over the registry of reference/kinds.h; RefSample in sample.h) and
 // the arm joint references.
 //
 // | paper   | code        | meaning                  |
@@ -8,8 +8,9 @@
 #pragma once
 
 #include "common/types.h"
-#include "model/scenario.h"
-#include "model/reference/sample.h"
+#include "reference/arm_motion.h"
+#include "reference/kinds.h"
+#include "reference/sample.h"
 
 namespace uamc {
 

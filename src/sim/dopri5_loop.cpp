@@ -61,7 +61,7 @@ class JointServoOperator {
   /// the payload switched); any L gives the exact splitting, a stale U only damps the joint
   /// mode less exactly. The gradient V is taken at every step (the PID may saturate).
   /// kRefresh = 0.05 rather than 0.01: the same steps and metrics at rtol 1e-5 on Fig. 4-6
-  /// over 100 s, 3-19 % less CPU (README, "physics.integrator: ark4").
+  /// over 100 s, 3-19 % less CPU (docs/PHYSICS_STEP.md, "physics.integrator: ark4").
   void linearise(double t, const Vec& y, bool mass_changed) {
     constexpr double kRefresh = 5e-2;  // rad
     const PlantState s = plant_.flat_view(y.data(), t);

@@ -9,7 +9,8 @@ add_library(uamc_storage STATIC
   trial_table.cpp
   append_table.cpp
   file_header.cpp
-  row_array.cpp)
+  row_array.cpp
+  output_lock.cpp)
 # zlib: SeriesWriter deflates trace chunks itself, on a background thread (series_writer.h).
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)

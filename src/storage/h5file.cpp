@@ -1,3 +1,6 @@
+// H5File: every operation of the HDF5 C API that uamc uses, each wrapped with the file and
+// object named in its error. Past 500 lines because it is that one wrapper: splitting it
+// would spread the shared error and handle plumbing (hdf5_detail.h) over several files.
 #include "storage/h5file.h"
 
 #include <cstring>

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "campaign/sampling.h"
-#include "campaign/statistics.h"
+#include "sampling/sampling.h"
+#include "stats/statistics.h"
 
 namespace uamc::tune {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "campaign/statistics.h"
+#include "stats/statistics.h"
 
 namespace uamc::tune {
 

@@ -1,6 +1,6 @@
 // `mpirun -np N uamc tune`: rank 0 runs the tuner (NLopt, the tuning file, progress); each
 // candidate's trials, and the held-out trials, are distributed over all ranks by
-// TuneOptions::executor (Cluster::executor, campaign/mpi_runner.h) with trial_job's
+// TuneOptions::executor (Cluster::executor, cluster/mpi_runner.h) with trial_job's
 // payload. The other ranks serve: they rebuild each job from its payload (which campaign of
 // the tuning, the candidate's gains, bit-exact) and run the trials rank 0 hands them. In the non-MPI build this is the single-process path.
 #pragma once
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/mpi_runner.h"
+#include "cluster/mpi_runner.h"
 #include "tune/gains.h"
 #include "tune/tune_spec.h"
 

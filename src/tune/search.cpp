@@ -9,7 +9,7 @@
 #include <numeric>
 
 #include "campaign/runner.h"
-#include "campaign/sampling.h"
+#include "sampling/sampling.h"
 #include "sim/outcome.h"
 #include "tune/mpi_tune.h"
 #include "tune/tuner_parts.h"

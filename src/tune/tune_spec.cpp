@@ -6,7 +6,7 @@
 #include <set>
 
 #include "campaign/output_file.h"
-#include "campaign/statistics.h"
+#include "stats/statistics.h"
 #include "config/scenario_yaml.h"
 #include "config/yaml_reader.h"
 #include "sim/metrics.h"

@@ -38,7 +38,7 @@ struct TuneOptions {
   /// interrupt_flag() after installing its handlers; nullptr: never.
   const std::atomic<bool>* cancel = nullptr;
   /// How each candidate's trials, and the held-out trials, are run (empty: run_trials in this
-  /// process). Under mpirun the CLI passes Cluster::executor (campaign/mpi_runner.h), which
+  /// process). Under mpirun the CLI passes Cluster::executor (cluster/mpi_runner.h), which
   /// distributes them over every rank with the payload of tune/mpi_tune.h.
   TrialExecutor executor;
 };

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "campaign/campaign.h"
-#include "campaign/subset_simulation.h"
+#include "stats/subset_simulation.h"
 #include "sim/trial.h"
 
 namespace uamc::tune {
@@ -106,7 +106,7 @@ struct RareVerification {
   double max_metric_disagreement = 0;  // of the metric, over the successes of both
 };
 
-/// Subset simulation (campaign/subset_simulation.h) of P(trial fails or metric > threshold)
+/// Subset simulation (stats/subset_simulation.h) of P(trial fails or metric > threshold)
 /// over a campaign's dispersions: z standard normal maps to the design's u = Phi(z), so the
 /// scenarios have the campaign's distribution. g = threshold - metric for a success, and
 /// -1 - (1 - failure_time / duration) for a failed trial. Trials of a batch run in parallel.

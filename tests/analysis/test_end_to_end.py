@@ -245,7 +245,7 @@ def test_a_tuning_file_with_a_changed_evaluation_is_refused_by_python_check_and_
     sys.path.insert(0, os.path.join(ROOT, "analysis"))
     import uamc_io
 
-    tuning = os.path.join(ROOT, "tests", "campaign", "data", "mpi_tune.yaml")
+    tuning = os.path.join(ROOT, "tests", "cluster", "data", "mpi_tune.yaml")
     good = tmp_path / "t.h5"
     run(UAMC, "tune", tuning, "-o", str(good), "-q")
     assert uamc_io.damaged_records(h5py.File(good, "r")) == []

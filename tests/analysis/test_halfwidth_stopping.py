@@ -1,4 +1,4 @@
-"""What a half-width stopping rule guarantees (README, "Sequential stopping"): `uamc run
+"""What a half-width stopping rule guarantees (docs/CHECKS.md, "Sequential stopping"): `uamc run
 --until 'halfwidth95(p95(M)) < h'` stops at the first checkpoint where the fixed-n
 order-statistic interval (the same ranks as C++: test_stats_cpp.py) is narrower than 2h, and
 the interval printed there is that fixed-n interval. Its coverage is close to, but not

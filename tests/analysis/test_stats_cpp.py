@@ -1,6 +1,6 @@
 """analysis/stats.py against uamc's C++ statistics, bit for bit: the report's percentiles,
 mean, CVaR and quantile intervals are `uamc check`'s (one definition, computed twice in the
-same order). The C++ side is tests/campaign/stats_tool.cpp (uamc_stats_tool)."""
+same order). The C++ side is tests/stats/stats_tool.cpp (uamc_stats_tool)."""
 import os
 import subprocess
 
@@ -14,7 +14,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 def tool():
     build = os.environ.get("UAMC_BINARY_DIR")
-    path = os.path.join(build or os.path.join(ROOT, "build", "ci"), "tests", "campaign",
+    path = os.path.join(build or os.path.join(ROOT, "build", "ci"), "tests", "stats",
                         "uamc_stats_tool")
     if not os.path.exists(path):
         if build:   # under ctest the tool is built with everything else: its absence is a bug

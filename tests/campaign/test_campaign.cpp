@@ -10,7 +10,7 @@
 
 #include "campaign/check.h"
 #include "campaign/replay.h"
-#include "campaign/statistics.h"
+#include "stats/statistics.h"
 #include "campaign_fixture.h"
 #include "config/scenario_yaml.h"
 

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <fstream>
 
-#include "campaign/stat_expr.h"
+#include "stats/stat_expr.h"
 #include "campaign_fixture.h"
 
 using namespace uamc;

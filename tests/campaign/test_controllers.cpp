@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "campaign/check.h"
-#include "campaign/merge.h"
+#include "cluster/merge.h"
 #include "campaign/replay.h"
 #include "campaign_fixture.h"
 #include "sim/outcome.h"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/merge.h"
+#include "cluster/merge.h"
 #include "campaign/runner.h"
 #include "campaign_fixture.h"
 

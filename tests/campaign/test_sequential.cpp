@@ -8,10 +8,10 @@
 #include <random>
 
 #include "campaign/check.h"
-#include "campaign/confidence_sequence.h"
-#include "campaign/intervals.h"
+#include "stats/confidence_sequence.h"
+#include "stats/intervals.h"
 #include "campaign/sequential.h"
-#include "campaign/stat_expr.h"
+#include "stats/stat_expr.h"
 #include "campaign_fixture.h"
 #include "results_compare.h"
 

@@ -2,7 +2,7 @@ add_test(NAME cli_exit_codes_and_no_partial_output
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_exit_codes_and_no_partial_output PROPERTIES TIMEOUT 300)
 
-# Fault injection (README, Guarantees): a full disk on a small tmpfs, file systems without
+# Fault injection (docs/GUARANTEES.md): a full disk on a small tmpfs, file systems without
 # flock (the noflock LD_PRELOAD shim), a .part or lock file removed or replaced during a run,
 # bit flips over every dataset of a complete file, a kill during a merge.
 add_library(uamc_noflock SHARED noflock.c)

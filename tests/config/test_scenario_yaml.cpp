@@ -390,7 +390,7 @@ TEST_CASE("Every member of the scenario aggregate has a row in the schema table"
   CHECK(member_count<ControllerParams>() == rows("controller"));
   CHECK(member_count<GeometricParams>() == rows("controller.geometric"));
   CHECK(member_count<Px4Params>() == rows("controller.px4"));
-  // reference: the kind, then one sub-map per section of the registry (model/reference/kinds.h),
+  // reference: the kind, then one sub-map per section of the registry (reference/kinds.h),
   // each with one row per member.
   CHECK(rows("reference") == 1 + std::tuple_size_v<ReferenceSections>);
   for_each_section([&]<class S>() {

@@ -1,7 +1,7 @@
 // The waypoint spline (common/spline.h) and the waypoints kind: it interpolates, its
 // derivatives are the derivatives of its position, it is C⁴ (in fact C⁸) at every waypoint
 // and at rest where it starts and stops holding, and mode from_file follows the yaw column.
-// Plus one test over every kind of the registry (model/reference/kinds.h): each kind's derivatives
+// Plus one test over every kind of the registry (reference/kinds.h): each kind's derivatives
 // up to snap agree with finite differences, so a new kind is covered when it is registered.
 #include <catch2/catch.hpp>
 

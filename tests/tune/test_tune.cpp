@@ -2,6 +2,9 @@
 // and the properties of the search users rely on (it improves a poor start, the same seed
 // gives the same evaluations, an interrupted tuning resumes to the uninterrupted result).
 // Small problems: the nominal plant, 4 s, 1 ms step, 4 trials per candidate.
+// Past 500 lines because the cases share one fixture of small tuning files and readers of
+// the evaluation log (the anonymous namespace below); the heldout, Pareto and worst-case
+// suites are files of their own.
 #include <catch2/catch.hpp>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -8,7 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "../campaign/campaign_fixture.h"
+#include "campaign/campaign_fixture.h"
 #include "config/scenario_yaml.h"
 #include "sim/metrics.h"
 #include "campaign/verify.h"
