@@ -13,10 +13,12 @@
 
 #include <boost/random/sobol.hpp>
 
+#include "sampling/pearson.h"
 #include "sampling/sampling.h"
 #include "common/types.h"
 
 using namespace uamc;
+using uamc::test::pearson;
 
 namespace {
 
@@ -37,19 +39,6 @@ std::uint64_t stratum_of(double u, std::uint64_t n) {
   while (k > 0 && u < static_cast<double>(k) / nd) --k;
   while (k + 1 < n && u >= static_cast<double>(k + 1) / nd) ++k;
   return k;
-}
-
-double pearson(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = static_cast<double>(x.size());
-  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n;
-  const double my = std::accumulate(y.begin(), y.end(), 0.0) / n;
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sxy += (x[i] - mx) * (y[i] - my);
-    sxx += (x[i] - mx) * (x[i] - mx);
-    syy += (y[i] - my) * (y[i] - my);
-  }
-  return sxy / std::sqrt(sxx * syy);
 }
 
 /// Kolmogorov-Smirnov statistic of a sample against U(0,1).
