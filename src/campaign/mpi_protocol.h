@@ -1,7 +1,7 @@
 // The work distribution protocol of the MPI campaign engine (MPI build only). The messages
 // and their order are described in mpi_runner.h; this header holds their tags and binary
-// layouts (the same uamc binary on every rank: native layout) and the two sides of a job:
-// rank 0's (run_root_job, mpi_root.cpp) and a serving rank's (run_worker_job, mpi_worker.cpp).
+// layouts (the same uamc binary on every rank: native layout; the records' in mpi_records.h)
+// and the two sides of a job: rank 0's (run_root_job, mpi_root.cpp) and a serving rank's (run_worker_job, mpi_worker.cpp).
 // Every piece of state of a job lives in these functions' frames; the transport is passed.
 #pragma once
 
@@ -13,6 +13,7 @@
 
 #include "campaign/engine.h"
 #include "campaign/mpi_comm.h"
+#include "campaign/mpi_records.h"
 #include "campaign/mpi_stats.h"
 
 namespace uamc {
@@ -22,7 +23,9 @@ struct DistributedJob;
 namespace uamc::mpi {
 
 enum Tag : int { kCtl = 101, kReq, kWork, kStop, kFin, kRec, kErr, kDone };
-enum WorkStatus : std::int64_t { kItems = 0, kNoMore = 1, kAskWhenIdle = 2 };
+/// A WORK message's status: items follow (kTailItems: the job's tail, records are sent at
+/// once rather than batched), no more work in this job, none now (ask when a thread is idle).
+enum WorkStatus : std::int64_t { kItems = 0, kNoMore = 1, kAskWhenIdle = 2, kTailItems = 3 };
 
 /// One job handed out: its index and whether it records its time series. On the wire in a
 /// WORK message as index*2 + series flag.
@@ -33,12 +36,13 @@ struct Item {
 inline std::int64_t encode_item(const Item& it) { return it.index * 2 + (it.series ? 1 : 0); }
 inline Item decode_item(std::int64_t v) { return {v >> 1, (v & 1) != 0}; }
 
-/// A trial record as a REC message: index, outcome, failure time, reason, params, metrics,
-/// optional series.
-std::vector<char> encode_record(const TrialRecord& r);
-/// Decodes a REC message into `r`, whose metrics vector has the campaign's size already;
-/// throws on a malformed message.
-void decode_record(const std::vector<char>& b, TrialRecord& r);
+/// How a serving rank batches its records (REC messages, mpi_records.h) and sizes its work
+/// requests: it aims at one of each per kBatchSeconds of its work, so that rank 0's cost per
+/// message is shared by many trials (docs/CLUSTER.md "Scaling"). A record therefore reaches
+/// rank 0 at most this late (at once at the job's tail, on STOP and at the end of a job).
+inline constexpr double kBatchSeconds = 1.0;
+inline constexpr std::size_t kBatchMaxRecords = 1024;
+inline constexpr std::size_t kBatchMaxBytes = std::size_t{1} << 20;  // a batch of time series
 
 /// Rank 0's side of one job: hands out `indices` to the serving ranks and its own compute
 /// threads, gives every record to `sink` (under one lock, in completion order), stops

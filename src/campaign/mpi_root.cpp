@@ -99,12 +99,13 @@ DistributedStats run_root_job(const MpiComm& comm, const Campaign& c, const std:
                   std::int64_t total = std::max(root_threads, 0);
                   for (int r = 1; r < size; ++r) total += std::max(worker_threads[r], 1);
                   std::int64_t k;
-                  if (R >= 2 * total) k = std::max<std::int64_t>(std::min<std::int64_t>(req[2], R / (2 * total)), std::max(req[1], 1));
-                  else k = req[1];  // the tail: only for idle threads, no prefetch
+                  const bool tail = R < 2 * total;
+                  if (!tail) k = std::max<std::int64_t>(std::min<std::int64_t>(req[2], R / (2 * total)), std::max(req[1], 1));
+                  else k = req[1];  // the tail: only for idle threads, no prefetch, no record batching
                   k = std::min(k, R);
                   if (k <= 0) reply.push_back(kAskWhenIdle);
                   else {
-                    reply.push_back(kItems);
+                    reply.push_back(tail ? kTailItems : kItems);
                     for (std::int64_t j = 0; j < k; ++j) {
                       const Item it = todo.front();
                       todo.pop_front();
@@ -117,22 +118,27 @@ DistributedStats run_root_job(const MpiComm& comm, const Campaign& c, const std:
               comm.send(reply.data(), reply.size() * sizeof(std::int64_t), w, kWork);
               st.work_bytes += static_cast<std::int64_t>(reply.size() * sizeof(std::int64_t));
             } else if (ms.MPI_TAG == kRec) {
-              TrialRecord rec;
+              // A batch of records (mpi_records.h): decoded whole, then given to the sink one
+              // by one under its lock, as rank 0's own threads' records are.
+              const double c0 = thread_cpu_s();
+              std::vector<TrialRecord> recs;
               try {
-                decode_record(buf, rec);
+                decode_batch(buf, [&](TrialRecord&& r) { recs.push_back(std::move(r)); });
               } catch (...) {
                 set_error(std::current_exception());
                 continue;
               }
-              outstanding[w].erase(rec.index);
               ++st.record_messages;
               st.record_bytes += static_cast<std::int64_t>(buf.size());
-              if (!rec.series.empty()) {
-                ++st.series_records;
-                st.series_bytes += static_cast<std::int64_t>(buf.size());
+              for (const auto& r : recs) {
+                outstanding[w].erase(r.index);
+                st.series_records += !r.series.empty();
+                st.series_bytes += static_cast<std::int64_t>(r.series.size() * sizeof(double));
               }
+              const double c1 = thread_cpu_s();
+              st.root_recv_s += now_s() - t0;
+              st.root_recv_cpu_s += c1 - c0;
               const double t1 = now_s();
-              st.root_recv_s += t1 - t0;
               bool ok;
               {
                 std::lock_guard<std::mutex> l(qmu);
@@ -141,13 +147,16 @@ DistributedStats run_root_job(const MpiComm& comm, const Campaign& c, const std:
               if (ok) {
                 try {
                   std::lock_guard<std::mutex> l(smu);
-                  sink(std::move(rec));
-                  ++st.trials_workers;
+                  for (auto& r : recs) {
+                    sink(std::move(r));
+                    ++st.trials_workers;
+                  }
                 } catch (...) {
                   set_error(std::current_exception());
                 }
               }
               st.root_sink_s += now_s() - t1;
+              st.root_sink_cpu_s += thread_cpu_s() - c1;
             } else if (ms.MPI_TAG == kErr) {
               set_error(std::make_exception_ptr(std::runtime_error("rank " + std::to_string(w) + ": " + std::string(buf.begin(), buf.end()))));
             } else if (ms.MPI_TAG == kDone) {

@@ -9,12 +9,16 @@
 // MPI_THREAD_FUNNELED). For each *job* (one call of Cluster::executor() on rank 0):
 //   rank 0 -> worker   CTL   "J" + job payload (workers rebuild the campaign and the
 //                            scenario modification from it, see JobDecoder), or "E": end
-//   worker -> rank 0   REQ   {threads, idle threads, items wanted}
+//   worker -> rank 0   REQ   {threads, idle threads, items wanted}: asked when fewer than
+//                            one item per thread is queued, for about kBatchSeconds of work
 //   rank 0 -> worker   WORK  {status, items...}: status 0 = items follow (index*2 + series
-//                            flag), 1 = no more work in this job, 2 = none now, ask again
-//                            when a thread is idle (the tail of the job: no prefetching)
-//   worker -> rank 0   REC   one serialized TrialRecord (index, outcome, failure time,
-//                            reason, params, metrics, optional series), MPI_Isend
+//                            flag), 3 = the same in the job's tail (no prefetching), 1 = no
+//                            more work in this job, 2 = none now, ask again when a thread
+//                            is idle
+//   worker -> rank 0   REC   a batch of serialized TrialRecords (index, outcome, failure
+//                            time, reason, params, metrics, optional series; mpi_records.h),
+//                            MPI_Isend: sent when kBatchSeconds old or large, at once in the
+//                            tail, at the end of the job and on STOP
 //   worker -> rank 0   ERR   an error text (the job stops; rank 0 rethrows it)
 //   rank 0 -> worker   STOP  stop now (SIGINT/SIGTERM on rank 0, or an error): trials in
 //                            flight are abandoned, as in a single-process run
@@ -23,7 +27,7 @@
 // Work is handed out dynamically in small guided chunks, so trials of unequal length (a
 // failed trial ends early) balance; a worker that leaves a job early (its own signal) has
 // its unfinished indices handed to the others. Rank 0 gives each received record to the
-// job's sink, under the same lock as its own threads' records: run_campaign writes them
+// job's sink, in the batch's order, under the same lock as its own threads' records: run_campaign writes them
 // through its usual batching and flushing path (RunOptions::executor), so the MPI file is
 // written by the single-process writer (runner.cpp, result_file.cpp, output_file.cpp), and
 // the tuner's evaluations and held-out trials likewise (TuneOptions::executor).

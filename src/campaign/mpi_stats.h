@@ -9,16 +9,18 @@ namespace uamc {
 /// Communication statistics of one distributed job, as rank 0 saw them.
 struct DistributedStats {
   std::int64_t trials_root = 0, trials_workers = 0;  // records computed on rank 0 / received
-  std::int64_t record_messages = 0, record_bytes = 0;
-  std::int64_t series_records = 0, series_bytes = 0;  // those of them carrying time series
+  std::int64_t record_messages = 0, record_bytes = 0;  // REC messages (batches of records) and their bytes
+  std::int64_t series_records = 0, series_bytes = 0;   // received records carrying time series, and the series' bytes
   std::int64_t work_requests = 0, work_bytes = 0;    // REQ + WORK messages and their bytes
-  double worker_send_s = 0;       // summed over workers: time in MPI_Isend of records
+  double worker_send_s = 0;       // summed over workers: time in MPI_Isend of record batches
   double worker_wait_s = 0;       // summed over workers: request round trips (REQ -> WORK)
   double worker_compute_s = 0;    // summed over worker threads: time running trials
-  double root_recv_s = 0;         // rank 0: receiving and decoding records
-  double root_sink_s = 0;         // rank 0: the sink (writing) for received records
+  double root_recv_s = 0;         // rank 0: receiving and decoding record batches (wall)
+  double root_recv_cpu_s = 0;     // rank 0: decoding them (CPU of the communication thread)
+  double root_sink_s = 0;         // rank 0: the sink (writing) for received records (wall)
+  double root_sink_cpu_s = 0;     // rank 0: the same, CPU of the communication thread
   double worker_comm_cpu_s = 0;   // summed over workers: CPU time of their communication threads
-  double root_comm_cpu_s = 0;     // rank 0: CPU time of its communication thread
+  double root_comm_cpu_s = 0;     // rank 0: CPU time of its communication thread (all of the above on rank 0)
   double wall_s = 0;
 };
 

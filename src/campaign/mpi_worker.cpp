@@ -1,7 +1,8 @@
 // A serving rank's side of a job of the MPI campaign engine (mpi_protocol.h; protocol:
 // mpi_runner.h). One communication thread (the main thread) asks rank 0 for work when the
-// queue runs low, sends the records the compute threads produce (non-blocking) and passes
-// STOP on; the compute threads take jobs from the queue.
+// queue runs low, sends the records the compute threads produce in batches (non-blocking;
+// mpi_records.h) and passes STOP on; the compute threads take jobs from the queue. Both the
+// batches and the requests aim at one message per kBatchSeconds of this rank's work.
 #include <omp.h>
 
 #include <algorithm>
@@ -40,11 +41,13 @@ void run_worker_job(const MpiComm& comm, const DistributedJob& job, int threads,
       const double cpu0 = thread_cpu_s();
       const int T = omp_get_num_threads() - 1;  // compute threads
       bool pending = false, no_more = false, stopped = false, done_sent = false, fin = false, deferred = false;
+      bool tail = false;  // the job's tail: records go out at once
       double t_req = 0;
       std::vector<char> buf;
       std::deque<std::vector<char>> to_send;
-      std::deque<std::pair<MPI_Request, std::vector<char>>> inflight;  // records being sent
+      std::deque<std::pair<MPI_Request, std::vector<char>>> inflight;  // record batches being sent
       std::vector<std::string> errs;
+      RecordBatcher batch(kBatchMaxRecords, kBatchMaxBytes, kBatchSeconds);
       Backoff bo;
       auto stop_local = [&] {
         stopped = true;
@@ -66,9 +69,10 @@ void run_worker_job(const MpiComm& comm, const DistributedJob& job, int threads,
             std::int64_t status = kNoMore;
             if (buf.size() >= sizeof status) std::memcpy(&status, buf.data(), sizeof status);
             if (status == kNoMore) no_more = true;
-            else if (status == kAskWhenIdle) deferred = true;
+            else if (status == kAskWhenIdle) deferred = tail = true;
             else {
               deferred = false;
+              tail = status == kTailItems;
               if (!stopped) {
                 std::lock_guard<std::mutex> l(mu);
                 for (std::size_t k = 1; (k + 1) * sizeof(std::int64_t) <= buf.size(); ++k) {
@@ -99,16 +103,20 @@ void run_worker_job(const MpiComm& comm, const DistributedJob& job, int threads,
         errs.clear();
         // Records go out non-blocking: a large one (time series, beyond the eager limit) must
         // not make this thread spin in MPI_Send until rank 0 gets to it. MPI keeps the order.
-        for (auto& r : to_send) {
-          const double t0 = now_s();
-          ws.records += 1;
-          ws.record_bytes += static_cast<double>(r.size());
-          inflight.emplace_back(MPI_REQUEST_NULL, std::move(r));
+        // They are held in a batch until it is due, or sent at once from the job's tail on
+        // (rank 0 is waiting for the last records), at its end and on STOP.
+        const double t_now = now_s();
+        for (const auto& r : to_send) batch.add(r, t_now);
+        did = did || !to_send.empty();
+        to_send.clear();
+        if (batch.due(t_now) || (!batch.empty() && (tail || no_more || stopped))) {
+          ws.records += static_cast<double>(batch.count());
+          inflight.emplace_back(MPI_REQUEST_NULL, batch.take());
+          ws.record_bytes += static_cast<double>(inflight.back().second.size());
           inflight.back().first = comm.isend(inflight.back().second, 0, kRec);
-          ws.send_s += now_s() - t0;
+          ws.send_s += now_s() - t_now;
           did = true;
         }
-        to_send.clear();
         while (!inflight.empty()) {
           int sent = 0;
           MPI_Test(&inflight.front().first, &sent, MPI_STATUS_IGNORE);
@@ -117,14 +125,21 @@ void run_worker_job(const MpiComm& comm, const DistributedJob& job, int threads,
         }
         if (!pending && !no_more && !stopped && !done_sent && T > 0) {
           int q, b;
+          double mean_trial_s;
           {
             std::lock_guard<std::mutex> l(mu);
             q = static_cast<int>(queue.size());
             b = busy;
+            mean_trial_s = computed > 0 ? compute_s / static_cast<double>(computed) : 1e9;
           }
+          // Asks when fewer than one job per thread is queued, for enough to keep the queue
+          // above that for kBatchSeconds (the mean trial time so far; one job per thread
+          // before the first has finished): about one request per kBatchSeconds of work.
           const int idle = std::max(0, T - b - q);
           if (deferred ? idle > 0 : q < T) {
-            const std::int32_t req[3] = {T, idle, std::max(1, 2 * T - b - q)};
+            const int depth = std::clamp(static_cast<int>(T * kBatchSeconds / std::max(mean_trial_s, 1e-3)), T,
+                                         static_cast<int>(kBatchMaxRecords));
+            const std::int32_t req[3] = {T, idle, std::max(1, T + depth - q)};
             comm.send(req, sizeof req, 0, kReq);
             pending = true;
             t_req = now_s();
@@ -136,7 +151,7 @@ void run_worker_job(const MpiComm& comm, const DistributedJob& job, int threads,
           bool ready;
           {
             std::lock_guard<std::mutex> l(mu);
-            ready = (queue.empty() || stopped || T <= 0) && busy == 0 && outbox.empty() && errors.empty();
+            ready = (queue.empty() || stopped || T <= 0) && busy == 0 && outbox.empty() && errors.empty() && batch.empty();
             if (ready) {
               exit_threads = true;
               cv.notify_all();
@@ -192,7 +207,7 @@ void run_worker_job(const MpiComm& comm, const DistributedJob& job, int threads,
         const double t0 = now_s();
         try {
           TrialRecord rec;
-          if (worker.run(it.index, it.series, job.modify, &local_stop, rec)) bytes = encode_record(rec);
+          if (worker.run(it.index, it.series, job.modify, &local_stop, rec)) append_record(bytes, rec);
         } catch (const std::exception& e) {
           err = e.what();
         } catch (...) {

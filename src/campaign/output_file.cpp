@@ -115,11 +115,15 @@ void check_output_path(const std::string& output, const std::vector<std::string>
       throw refuse("is the input file " + in + ", which the command reads; choose another output (refused even with --overwrite)");
 }
 
-OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what, bool lock_output) {
+OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what, bool lock_output,
+                              bool lock_held) {
   const std::string part = in_progress_path(output);
   if (fs::path(output).has_parent_path()) fs::create_directories(fs::path(output).parent_path());
-  auto lock = std::make_unique<OutputLock>(output, lock_output);
-  if (!lock->note().empty()) std::cerr << "uamc: note: " << lock->note() << '\n';
+  std::unique_ptr<OutputLock> lock;
+  if (!lock_held) {
+    lock = std::make_unique<OutputLock>(output, lock_output);
+    if (!lock->note().empty()) std::cerr << "uamc: note: " << lock->note() << '\n';
+  }
   const bool final_exists = fs::exists(output), part_exists = fs::exists(part);
   if (resume && overwrite)
     throw InputError(InputProblem{{output, 0, 0}, "", "", "--resume and --overwrite exclude each other"});

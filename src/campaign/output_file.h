@@ -33,14 +33,15 @@ void check_output_path(const std::string& output, const std::vector<std::string>
 /// output or in-progress file is refused unless --overwrite (start over) or --resume
 /// (continue it; `fresh` is then false). Creates the output's folder. `what` names the
 /// command in messages ("run", "tuning"). `lock` false (--no-lock): no lock. Where the lock
-/// is not flock(2), says so on stderr (OutputLock::note).
+/// is not flock(2), says so on stderr (OutputLock::note). `lock_held`: the caller holds the
+/// output's lock already (no second one, no note).
 struct OutputFile {
   std::string path;
   bool fresh = true;
-  std::unique_ptr<OutputLock> lock;  // held until the OutputFile is destroyed
+  std::unique_ptr<OutputLock> lock;  // held until the OutputFile is destroyed (null: held by the caller)
 };
 OutputFile choose_output_file(const std::string& output, bool overwrite, bool resume, const std::string& what,
-                              bool lock = true);
+                              bool lock = true, bool lock_held = false);
 
 /// Creates the in-progress file whole or not at all: `layout` writes it under a temporary
 /// name beside `path`, which is flushed, closed and renamed to `path`; a kill or a full disk

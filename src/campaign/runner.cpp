@@ -77,7 +77,7 @@ RunSummary already_complete(const Campaign& c, const RunOptions& opt) {
 RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
   const auto t0 = Clock::now();
   RunSummary sum;
-  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run", opt.lock);
+  const OutputFile out = choose_output_file(opt.output, opt.overwrite, opt.resume, "run", opt.lock, opt.lock_held);
   const std::string& path = out.path;
   if (!out.fresh && path == opt.output) return already_complete(c, opt);
   if (!out.fresh) require_openable(path);
@@ -124,8 +124,11 @@ RunSummary run_campaign(const Campaign& c, const RunOptions& opt) {
     if (opt.on_flush) opt.on_flush(before.done + sum.ran);
   };
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-  // Batches bounded by the thread count keep memory independent of the number of trials.
-  const std::size_t max_batch = static_cast<std::size_t>(std::max(8, 4 * threads));
+  // Batches bounded by the thread count keep memory independent of the number of trials;
+  // under MPI (opt.ranks > 1) every rank's threads fill them, so that the file's flushes do
+  // not grow with the ranks: rank 0's writing is then a small cost per trial
+  // (docs/CLUSTER.md "Scaling").
+  const std::size_t max_batch = static_cast<std::size_t>(std::max(8, 4 * threads * std::max(opt.ranks, 1)));
   execute(
       opt.executor, c, todo, threads,
       [&](std::int64_t job) { return !series[c.job_controller(job)].empty() && every_nth_row(c, c.job_trial(job)) >= 0; },

@@ -27,6 +27,9 @@ struct RunOptions {
   bool overwrite = false;
   bool resume = false;
   bool lock = true;  // false: --no-lock (no lock on the output; docs/CLUSTER.md)
+  /// The caller holds the output's lock already (run --until, across its stages and until its
+  /// final file is in place): run_campaign takes none.
+  bool lock_held = false;
   int threads = 0;          // 0 = OpenMP default
   Shard shard;
   bool progress = true;     // progress display on stderr
@@ -38,7 +41,7 @@ struct RunOptions {
   /// far (tests use it to interrupt or kill a run at a known point).
   std::function<void(std::int64_t done)> on_flush;
   /// Completed trials are written at least this often (seconds), and at every batch of
-  /// max(8, 4 x threads) trials. Tests that need batches independent of speed raise it.
+  /// max(8, 4 x threads x ranks) trials. Tests that need batches independent of speed raise it.
   double flush_period_s = 2.0;
   /// How trials are run (empty: run_trials in this process). The MPI engine passes its own.
   TrialExecutor executor;

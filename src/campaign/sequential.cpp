@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 
 #include "campaign/censoring.h"
@@ -216,6 +217,11 @@ std::string failure_probability_text(std::int64_t failures, std::int64_t n) {
 SequentialSummary run_campaign_until(const Campaign& c, const RunOptions& opt, const StoppingRule& rule,
                                      const std::function<RunSummary(const Campaign&, const RunOptions&)>& run) {
   validate_sequential(c, opt, rule);
+  // One lock on the output for the whole run: every stage, and the final file written after
+  // the last (write_prefix_file, the rule's attributes), as run_campaign holds it until its
+  // rename. Taken the way run_campaign takes it (the note when it is not flock).
+  const OutputLock lock(opt.output, opt.lock);
+  if (!lock.note().empty()) std::cerr << "uamc: note: " << lock.note() << '\n';
   const std::string pool = in_progress_path(opt.output);
   if (opt.resume && fs::exists(pool)) check_rule_attrs(pool, rule, c.n_trials);
   if (opt.resume && !fs::exists(pool) && fs::exists(opt.output))
@@ -225,6 +231,7 @@ SequentialSummary run_campaign_until(const Campaign& c, const RunOptions& opt, c
   for (std::int64_t n = std::min(first_check(rule), c.n_trials);; n = std::min(n + rule.check_every, c.n_trials)) {
     RunOptions o = opt;
     o.prefix = n;
+    o.lock_held = true;
     if (!first) {
       o.resume = true;
       o.overwrite = false;

@@ -24,6 +24,9 @@ uamc_add_test(test_export_scenario SOURCES test_export_scenario.cpp LIBS uamc_ca
 
 uamc_add_test(test_merge SOURCES test_merge.cpp LIBS uamc_campaign)
 
+# The MPI engine's record messages (campaign/mpi_records.h; no MPI needed, so every build).
+uamc_add_test(test_mpi_records SOURCES test_mpi_records.cpp LIBS uamc_campaign)
+
 uamc_add_test(test_integrity SOURCES test_integrity.cpp LIBS uamc_campaign)
 
 # Single bytes of a partial file changed at known offsets (HDF5's chunk addresses).

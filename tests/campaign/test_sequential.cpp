@@ -10,6 +10,7 @@
 #include "campaign/check.h"
 #include "campaign/confidence_sequence.h"
 #include "campaign/intervals.h"
+#include "campaign/output_lock.h"
 #include "campaign/sequential.h"
 #include "campaign/stat_expr.h"
 #include "campaign_fixture.h"
@@ -206,5 +207,32 @@ TEST_CASE("a rule never met runs to the maximum, and count-dependent designs and
       CHECK(pa == pb);
     }
   }
+  fs::remove_all(d);
+}
+
+TEST_CASE("a sequential run holds the output's lock from its first stage until its final file is in place", "[sequential]") {
+  const Campaign c = test_campaign(32, "random", 3);
+  const std::string d = temp_dir();
+  const std::string out = d + "/locked.h5";
+  // After every stage (and so between stages and while the stopped run's final file is
+  // written), another writer of the output is refused.
+  int stages = 0, refused = 0;
+  const SequentialSummary s = run_campaign_until(c, options(out, 2), rule_upper_failure_rate(), [&](const Campaign& cc, const RunOptions& o) {
+    const RunSummary r = run_campaign(cc, o);
+    ++stages;
+    try {
+      const OutputLock other(out);
+    } catch (const OutputBusy&) {
+      ++refused;
+    }
+    return r;
+  });
+  REQUIRE(s.run.complete);
+  REQUIRE(s.stopped_at == 24);
+  CHECK(stages >= 2);
+  CHECK(refused == stages);
+  CHECK(fs::exists(out));
+  CHECK_FALSE(fs::exists(OutputLock::lock_path(out)));  // released at the end
+  const OutputLock after(out);                          // and free again
   fs::remove_all(d);
 }
