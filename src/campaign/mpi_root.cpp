@@ -80,7 +80,7 @@ DistributedStats run_root_job(const MpiComm& comm, const Campaign& c, const std:
           MPI_Status ms;
           if (comm.probe(MPI_ANY_SOURCE, MPI_ANY_TAG, ms)) {
             did = true;
-            const double t0 = now_s();
+            const double t0 = now_s(), b0 = thread_cpu_s();
             comm.recv(ms, buf);
             const int w = ms.MPI_SOURCE;
             if (ms.MPI_TAG == kReq) {
@@ -174,6 +174,8 @@ DistributedStats run_root_job(const MpiComm& comm, const Campaign& c, const std:
               }
               comm.send(nullptr, 0, w, kFin);
             }
+            st.root_busy_s += now_s() - t0;
+            st.root_busy_cpu_s += thread_cpu_s() - b0;
           }
           if (did) bo.reset();
           else bo.wait();

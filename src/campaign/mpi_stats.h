@@ -20,6 +20,8 @@ struct DistributedStats {
   double root_sink_s = 0;         // rank 0: the sink (writing) for received records (wall)
   double root_sink_cpu_s = 0;     // rank 0: the same, CPU of the communication thread
   double worker_comm_cpu_s = 0;   // summed over workers: CPU time of their communication threads
+  double root_busy_s = 0;         // rank 0: its communication thread handling messages (wall; the rest is polling)
+  double root_busy_cpu_s = 0;     // the same, CPU
   double root_comm_cpu_s = 0;     // rank 0: CPU time of its communication thread (all of the above on rank 0)
   double wall_s = 0;
 };
