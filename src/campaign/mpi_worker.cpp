@@ -137,8 +137,8 @@ void run_worker_job(const MpiComm& comm, const DistributedJob& job, int threads,
           // before the first has finished): about one request per kBatchSeconds of work.
           const int idle = std::max(0, T - b - q);
           if (deferred ? idle > 0 : q < T) {
-            const int depth = std::clamp(static_cast<int>(T * kBatchSeconds / std::max(mean_trial_s, 1e-3)), T,
-                                         static_cast<int>(kBatchMaxRecords));
+            const double per_batch = static_cast<double>(T) * kBatchSeconds / std::max(mean_trial_s, 1e-6);
+            const int depth = std::max(T, static_cast<int>(std::min(per_batch, static_cast<double>(kBatchMaxRecords))));
             const std::int32_t req[3] = {T, idle, std::max(1, T + depth - q)};
             comm.send(req, sizeof req, 0, kReq);
             pending = true;
