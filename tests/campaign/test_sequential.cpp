@@ -8,11 +8,11 @@
 #include <random>
 
 #include "campaign/check.h"
-#include "campaign/confidence_sequence.h"
-#include "campaign/intervals.h"
-#include "campaign/output_lock.h"
 #include "campaign/sequential.h"
-#include "campaign/stat_expr.h"
+#include "stats/confidence_sequence.h"
+#include "stats/intervals.h"
+#include "stats/stat_expr.h"
+#include "storage/output_lock.h"
 #include "campaign_fixture.h"
 #include "results_compare.h"
 
