@@ -1,5 +1,8 @@
 uamc_add_test(test_merge SOURCES test_merge.cpp LIBS uamc_cluster)
 
+# The MPI engine's record messages (cluster/mpi_records.h; no MPI needed, so every build).
+uamc_add_test(test_mpi_records SOURCES test_mpi_records.cpp LIBS uamc_cluster)
+
 # The MPI engine (-DUAMC_WITH_MPI=ON): `mpirun -np 2|3 uamc run` against the single-process
 # file, MPI resume, MPI shards merged, uamc tune under mpirun (test_mpi.sh; label mpi, run by
 # .ci/mpi.sh).
