@@ -61,6 +61,17 @@ if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
 endif()
 
 add_subdirectory(src)
+
+# `cmake --install BUILD --prefix P`: P/bin/uamc, the analysis package at
+# P/share/uamc/python/uamc_analysis (where the installed `uamc report` looks for it, next to
+# its own bin/), the docs at P/share/doc/uamc.
+install(TARGETS uamc RUNTIME DESTINATION bin)
+install(DIRECTORY analysis/uamc_analysis DESTINATION share/uamc/python
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+install(FILES README.md DESTINATION share/doc/uamc)
+install(FILES analysis/README.md DESTINATION share/doc/uamc RENAME ANALYSIS.md)
+install(DIRECTORY docs/ DESTINATION share/doc/uamc FILES_MATCHING PATTERN "*.md")
+
 if(UAMC_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -3,7 +3,7 @@
 # dispersed), swept uniformly over [0, 0.02] s. The margin is where the failure rate
 # crosses 5 %, with a bootstrap confidence interval:
 #   uamc run campaigns/margin_delay.yaml -o margin_delay.h5
-#   /usr/bin/python3 analysis/margin.py margin_delay.h5 --factor sensors.delay -o margin_delay
+#   PYTHONPATH=analysis /usr/bin/python3 -m uamc_analysis margin margin_delay.h5 --factor sensors.delay -o margin_delay
 name: margin_delay
 scenario: scenarios/fig5_flight_realistic.yaml
 trials: 400

@@ -3,7 +3,7 @@
 # dispersed), swept uniformly over [0, 0.2] rad/s. The margin is where the failure rate
 # crosses 5 %, with a bootstrap confidence interval:
 #   uamc run campaigns/margin_gyro_noise.yaml -o margin_gyro_noise.h5
-#   /usr/bin/python3 analysis/margin.py margin_gyro_noise.h5 --factor sensors.gyro_sigma[0] -o margin_gyro_noise
+#   PYTHONPATH=analysis /usr/bin/python3 -m uamc_analysis margin margin_gyro_noise.h5 --factor sensors.gyro_sigma[0] -o margin_gyro_noise
 name: margin_gyro_noise
 scenario: scenarios/fig5_flight_realistic.yaml
 trials: 400

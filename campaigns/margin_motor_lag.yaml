@@ -3,7 +3,7 @@
 # dispersed), swept uniformly over [0.005, 0.05] s. The margin is where the failure rate
 # crosses 5 %, with a bootstrap confidence interval:
 #   uamc run campaigns/margin_motor_lag.yaml -o margin_motor_lag.h5
-#   /usr/bin/python3 analysis/margin.py margin_motor_lag.h5 --factor actuators.motor_time_constant -o margin_motor_lag
+#   PYTHONPATH=analysis /usr/bin/python3 -m uamc_analysis margin margin_motor_lag.h5 --factor actuators.motor_time_constant -o margin_motor_lag
 name: margin_motor_lag
 scenario: scenarios/fig5_flight_realistic.yaml
 trials: 400

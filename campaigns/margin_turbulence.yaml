@@ -3,7 +3,7 @@
 # dispersed), swept uniformly over [0, 20] m/s. The margin is where the failure rate
 # crosses 5 %, with a bootstrap confidence interval:
 #   uamc run campaigns/margin_turbulence.yaml -o margin_turbulence.h5
-#   /usr/bin/python3 analysis/margin.py margin_turbulence.h5 --factor wind.dryden.w20 -o margin_turbulence
+#   PYTHONPATH=analysis /usr/bin/python3 -m uamc_analysis margin margin_turbulence.h5 --factor wind.dryden.w20 -o margin_turbulence
 name: margin_turbulence
 scenario: scenarios/fig5_flight_realistic.yaml
 trials: 400

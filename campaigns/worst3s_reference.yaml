@@ -3,7 +3,7 @@
 # 10,000). The reference of docs/SPEED.md, "The tail":
 #   uamc run campaigns/worst3s.yaml --trials 10000 --verify 100 -o worst3s.h5
 #   uamc run campaigns/worst3s_reference.yaml --trials 10000 -o worst3s_reference.h5
-#   /usr/bin/python3 analysis/compare_runs.py worst3s.h5 worst3s_reference.h5
+#   PYTHONPATH=analysis /usr/bin/python3 -m uamc_analysis compare worst3s.h5 worst3s_reference.h5
 name: worst3s_reference
 scenario: scenarios/fig5_figure8_moving_arm.yaml
 trials: 200

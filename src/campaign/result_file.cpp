@@ -12,6 +12,7 @@
 
 #include "campaign/censoring.h"
 #include "campaign/output_file.h"
+#include "campaign/trace_file.h"
 #include "common/error.h"
 #include "config/scenario_yaml.h"
 #include "storage/checksum.h"
@@ -119,6 +120,14 @@ storage::TrialTableSpec trial_table_spec(const Campaign& c) {
   return spec;
 }
 
+void create_trial_table(storage::H5File& f, const std::string& group, const Campaign& c) {
+  storage::TrialTable::create(f, group, trial_table_spec(c));
+  mark_censored_metrics(f, group);  // settling_time's censoring rule (campaign/censoring.h)
+  std::vector<std::string> names;   // the metric table's order (HDF5 lists datasets by name)
+  for (const auto& m : kMetricDefs) names.emplace_back(m.name);
+  f.set_attr(group + "/metrics", "names", names);
+}
+
 storage::TrialRow to_row(const Campaign& c, const TrialRecord& r) {
   storage::TrialRow row;
   row.index = c.job_trial(r.index);
@@ -185,8 +194,7 @@ namespace {
 void create_controller_tables(storage::H5File& f, const Campaign& c, std::int64_t k) {
   const SeriesLayout L = series_layout(c, k);
   const std::string tg = c.trials_group(k), sg = c.timeseries_group(k);
-  storage::TrialTable::create(f, tg, trial_table_spec(c));
-  mark_censored_metrics(f, tg);  // settling_time's censoring rule (campaign/censoring.h)
+  create_trial_table(f, tg, c);
   const std::vector<std::string> dims = c.design_dim_names();
   f.set_attr(tg, "design_dims", dims);
   const std::int64_t K = n_every_nth_rows(c) + c.timeseries.worst_k;
@@ -239,6 +247,7 @@ void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::st
   f.write_string("/scenario_source", c.scenario_source, {"1", "the base scenario file as given", "", ""});
   f.write_string("/scenario_file", c.scenario_file, {"1", "path of the base scenario file", "", ""});
   f.write_string("/base_scenario", emit_scenario(c.base), {"1", "the resolved base scenario", "", ""});
+  write_derived_facts(f, "/derived", c.base);
   f.write_string("/record_fingerprint", record_fingerprint(c),
                  {"1", "everything that determines the trial records, one key: value per line (resume and merge compare it)", "", ""});
   if (c.design == CampaignDesign::kSaltelli) {
@@ -261,6 +270,7 @@ void create_campaign_layout(storage::H5File& f, const Campaign& c, const std::st
       f.write_string("/controllers/" + e.name + "/set", set, {"1", "the controller's scenario overrides (path: value)", "", ""});
       f.write_string("/controllers/" + e.name + "/base_scenario", emit_scenario(e.base),
                      {"1", "the resolved base scenario with the controller's overrides", "", ""});
+      write_derived_facts(f, "/controllers/" + e.name + "/derived", e.base);
       create_controller_tables(f, c, k);
     }
   }

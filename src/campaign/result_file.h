@@ -50,6 +50,10 @@ void require_same_records(const storage::H5File& f, const Campaign& c, const std
 /// The per-trial table of a campaign's trials (`/trials` in docs/FORMAT.md; also the
 /// held-out tables of a tuning file).
 storage::TrialTableSpec trial_table_spec(const Campaign& c);
+/// Creates the trial table of `c` at `group`: trial_table_spec's columns, settling_time's
+/// censoring attributes and the attribute names (the metrics in kMetricDefs' order) on its
+/// metrics group.
+void create_trial_table(storage::H5File& f, const std::string& group, const Campaign& c);
 
 /// A trial table row of an engine record (the row of the job's trial).
 storage::TrialRow to_row(const Campaign& c, const TrialRecord& r);

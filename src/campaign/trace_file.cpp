@@ -6,6 +6,7 @@
 
 #include "campaign/output_file.h"
 #include "config/scenario_yaml.h"
+#include "plant/nominal_plant.h"
 #include "storage/series_writer.h"
 
 namespace uamc {
@@ -46,11 +47,30 @@ std::size_t trace_block_rows(const Scenario& sc) {
 
 void write_metrics_group(storage::H5File& f, const std::string& group, const TrialResult& r) {
   f.create_group(group);
-  for (int i = 0; i < kNumMetrics; ++i) f.set_attr(group, kMetricDefs[i].name, r.metrics[i]);
+  std::vector<std::string> names, units, descriptions;
+  for (int i = 0; i < kNumMetrics; ++i) {
+    f.set_attr(group, kMetricDefs[i].name, r.metrics[i]);
+    names.emplace_back(kMetricDefs[i].name);
+    units.emplace_back(kMetricDefs[i].unit);
+    descriptions.emplace_back(kMetricDefs[i].description);
+  }
+  f.set_attr(group, "names", names);
+  f.set_attr(group, "units", units);
+  f.set_attr(group, "descriptions", descriptions);
   f.set_attr(group, "outcome", static_cast<std::int32_t>(r.outcome.code));
   f.set_attr(group, "outcome_name", outcome_name(r.outcome.code));
   f.set_attr(group, "failure_reason", r.outcome.reason);
   f.set_attr(group, "failure_time", r.outcome.time);
+}
+
+void write_derived_facts(storage::H5File& f, const std::string& group, const Scenario& sc) {
+  f.create_group(group);
+  f.set_attr(group, "scenario_name", sc.name);
+  // a of model (4) as the controller's theorem reads it (sim/truth.h; plant/nominal_plant.h).
+  f.set_attr(group, "a_true", nominal_constants(sc, false).a);
+  f.set_attr(group, "a_true_payload_attached", nominal_constants(sc, true).a);
+  f.set_attr(group, "metric_window_start", sc.metrics.window_start);
+  f.set_attr(group, "metric_window_end", sc.metrics.window_end < 0 ? sc.run.duration : sc.metrics.window_end);
 }
 
 TrialResult write_trace_file(const std::string& path, bool overwrite, const Scenario& sc,
@@ -62,6 +82,7 @@ TrialResult write_trace_file(const std::string& path, bool overwrite, const Scen
     write_file_header(f, "uamc-trace", command_line());
     f.write_string("/scenario", emit_scenario(sc), {"1", "resolved scenario (every parameter), YAML", "", ""});
     f.write_string("/scenario_source", scenario_source, {"1", "the scenario as given", "", ""});
+    write_derived_facts(f, "/derived", sc);
     {
       H5TraceSink sink(f, trace_block_rows(sc));
       TrialRunner runner;

@@ -13,8 +13,16 @@ namespace uamc {
 TrialResult write_trace_file(const std::string& path, bool overwrite, const Scenario& sc,
                              const std::string& scenario_source);
 
-/// Writes the /metrics group of a trace (metrics as attributes, outcome, reason, time).
 namespace storage { class H5File; }
+
+/// Writes the /metrics group of a trace: one attribute per metric, the metric table's
+/// names, units and descriptions (attributes names, units, descriptions, in table order),
+/// outcome, reason, time.
 void write_metrics_group(storage::H5File& f, const std::string& group, const TrialResult& r);
+
+/// Writes `group` (e.g. /derived) with the facts of a resolved scenario that the analysis
+/// needs and must not re-derive (docs/FORMAT.md, "Derived facts"): the scenario name, the
+/// true a = 1/m of model (4) without and with the payload, and the metric window.
+void write_derived_facts(storage::H5File& f, const std::string& group, const Scenario& sc);
 
 }  // namespace uamc

@@ -1,5 +1,6 @@
 // `uamc report FILE.h5 -o DIR [--compare OTHER.h5] [-- extra options]`: runs the Python
-// report (analysis/report.py, Debian's numpy/scipy/matplotlib/h5py under /usr/bin/python3).
+// report (`python3 -m uamc_analysis report`, Debian's numpy/scipy/matplotlib/h5py under
+// /usr/bin/python3).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -7,6 +8,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "campaign/output_file.h"
@@ -18,10 +20,22 @@ namespace uamc::cli {
 
 namespace {
 
-/// analysis/ next to the sources this binary was built from, or $UAMC_ANALYSIS_DIR.
-std::string analysis_dir() {
+namespace fs = std::filesystem;
+
+bool holds_package(const fs::path& dir) { return fs::exists(dir / "uamc_analysis" / "__main__.py"); }
+
+/// The folder holding the package uamc_analysis: $UAMC_ANALYSIS_DIR when set; else
+/// share/uamc/python of the prefix this binary is installed in (PREFIX/bin/uamc, found
+/// through /proc/self/exe); else analysis/ of the sources a build-tree binary was built from.
+fs::path analysis_dir() {
   if (const char* env = std::getenv("UAMC_ANALYSIS_DIR")) return env;
-  return std::string(UAMC_SOURCE_DIR) + "/analysis";
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = self.parent_path().parent_path() / "share" / "uamc" / "python";
+    if (holds_package(installed)) return installed;
+  }
+  return fs::path(UAMC_SOURCE_DIR) / "analysis";
 }
 
 }  // namespace
@@ -36,7 +50,7 @@ void add_report(CLI::App& app, Actions& actions) {
   c->add_option("file", o->file, "campaign or tuning result file (HDF5)")->required();
   c->add_option("-o,--output", o->out, "report folder (index.html, summary.json)")->required();
   c->add_option("--compare", o->compare, "a second campaign file run on the same trials");
-  // one value per --require, so that `-- extra options` still reach analysis/report.py
+  // one value per --require, so that `-- extra options` still reach the Python report
   c->add_option("--require", o->reqs,
                 "requirement shown in the report's summary, evaluated by uamc check (repeatable)")
       ->allow_extra_args(false);
@@ -44,18 +58,19 @@ void add_report(CLI::App& app, Actions& actions) {
                 "signal gate evaluated by uamc check --signal, its bound drawn on the stored trials (repeatable)")
       ->allow_extra_args(false);
   c->add_option("--python", o->python, "Python interpreter with numpy, scipy, matplotlib, h5py");
-  c->add_option("extra", o->extra, "further options for analysis/report.py (after --)");
+  c->add_option("extra", o->extra, "further options for python3 -m uamc_analysis report (after --)");
   actions[c] = [o]() {
-    const std::string script = analysis_dir() + "/report.py";
-    if (!std::filesystem::exists(script))
-      throw InputError(InputProblem{{script, 0, 0}, "", "", "analysis/report.py not found; set UAMC_ANALYSIS_DIR to the analysis folder"});
+    const fs::path dir = analysis_dir();
+    if (!holds_package(dir))
+      throw InputError(InputProblem{{(dir / "uamc_analysis").string(), 0, 0}, "", "",
+                                    "the Python package uamc_analysis is not there; set UAMC_ANALYSIS_DIR to the folder holding it"});
     check_output_path(o->out, {o->file, o->compare}, "-o", /*folder=*/true);
     // The one verification check does (verify_complete_results: every checksum, a campaign
     // complete and consistent), before Python starts: the same refusals, messages and exit
-    // codes (analysis/uamc_io.py checks the checksums too, for scripts run directly).
+    // codes (uamc_analysis checks the checksums too, when run directly).
     for (const auto& file : {o->file, o->compare})
       if (!file.empty()) (void)verify_complete_results(file);
-    std::vector<std::string> args = {o->python, script, o->file, "-o", o->out};
+    std::vector<std::string> args = {o->python, "-m", "uamc_analysis", "report", o->file, "-o", o->out};
     if (!o->compare.empty()) {
       args.push_back("--compare");
       args.push_back(o->compare);
@@ -70,7 +85,7 @@ void add_report(CLI::App& app, Actions& actions) {
     }
     // this binary evaluates the requirements (uamc check) and runs the nominal trial (uamc sim)
     std::error_code ec;
-    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const auto self = fs::read_symlink("/proc/self/exe", ec);
     if (!ec) {
       args.push_back("--uamc");
       args.push_back(self.string());
@@ -80,9 +95,18 @@ void add_report(CLI::App& app, Actions& actions) {
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
+    // The environment with the package's folder first on PYTHONPATH (built before fork).
+    std::vector<std::string> env_strings;
+    const char* old_path = std::getenv("PYTHONPATH");
+    env_strings.push_back("PYTHONPATH=" + dir.string() + (old_path && *old_path ? std::string(":") + old_path : ""));
+    for (char** e = environ; *e; ++e)
+      if (std::string_view(*e).rfind("PYTHONPATH=", 0) != 0) env_strings.emplace_back(*e);
+    std::vector<char*> envp;
+    for (auto& e : env_strings) envp.push_back(e.data());
+    envp.push_back(nullptr);
     const pid_t pid = fork();
     if (pid == 0) {
-      execv(argv[0], argv.data());
+      execve(argv[0], argv.data(), envp.data());
       std::perror(("uamc report: cannot run " + o->python).c_str());
       _exit(127);
     }

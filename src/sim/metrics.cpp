@@ -52,32 +52,31 @@ void MetricsAccumulator::add_actuators(double dt, const std::array<bool, 4>& sat
 }
 
 TrialMetrics MetricsAccumulator::finish(double t_end) const {
-  TrialMetrics m;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const auto set = [&](const char* name, double v) { m[metric_index(name)] = v; };
-  set("rms_pos_err", window_time_ > 0 ? std::sqrt(sum_e2_ / window_time_) : nan);
-  set("max_pos_err", window_time_ > 0 ? max_e_ : nan);
-  set("final_pos_err", last_e_);
-  set("rms_yaw_err", window_time_ > 0 ? std::sqrt(sum_y2_ / window_time_) : nan);
-  set("max_yaw_err", window_time_ > 0 ? max_y_ : nan);
-  set("settling_time", std::min(last_unsettled_, t_end));
-  set("effort_thrust", effort_u_);
-  set("effort_torque", effort_tau_);
-  set("max_tilt", max_tilt_);
-  set("thrust_limit_fraction", total_time_ > 0 ? clamp_time_ / total_time_ : 0.0);
-  set("a_hat_bound_fraction", total_time_ > 0 ? bound_time_ / total_time_ : 0.0);
-  set("max_joint_err", max_joint_);
-  set("sim_time", t_end);
+  MetricValues m;
+  m.rms_pos_err = window_time_ > 0 ? std::sqrt(sum_e2_ / window_time_) : nan;
+  m.max_pos_err = window_time_ > 0 ? max_e_ : nan;
+  m.final_pos_err = last_e_;
+  m.rms_yaw_err = window_time_ > 0 ? std::sqrt(sum_y2_ / window_time_) : nan;
+  m.max_yaw_err = window_time_ > 0 ? max_y_ : nan;
+  m.settling_time = std::min(last_unsettled_, t_end);
+  m.effort_thrust = effort_u_;
+  m.effort_torque = effort_tau_;
+  m.max_tilt = max_tilt_;
+  m.thrust_limit_fraction = total_time_ > 0 ? clamp_time_ / total_time_ : 0.0;
+  m.a_hat_bound_fraction = total_time_ > 0 ? bound_time_ / total_time_ : 0.0;
+  m.max_joint_err = max_joint_;
+  m.sim_time = t_end;
   const auto fraction = [&](double x) { return total_time_ > 0 ? x / total_time_ : 0.0; };
-  set("rotor1_saturation_fraction", fraction(sat_time_[0]));
-  set("rotor2_saturation_fraction", fraction(sat_time_[1]));
-  set("rotor3_saturation_fraction", fraction(sat_time_[2]));
-  set("rotor4_saturation_fraction", fraction(sat_time_[3]));
-  set("max_rotor_cmd", max_rotor_cmd_);
-  set("rms_alloc_err_thrust", std::sqrt(fraction(alloc_err_u_)));
-  set("rms_alloc_err_torque", std::sqrt(fraction(alloc_err_tau_)));
-  set("a_outside_bounds", a_outside_ ? 1.0 : 0.0);
-  return m;
+  m.rotor1_saturation_fraction = fraction(sat_time_[0]);
+  m.rotor2_saturation_fraction = fraction(sat_time_[1]);
+  m.rotor3_saturation_fraction = fraction(sat_time_[2]);
+  m.rotor4_saturation_fraction = fraction(sat_time_[3]);
+  m.max_rotor_cmd = max_rotor_cmd_;
+  m.rms_alloc_err_thrust = std::sqrt(fraction(alloc_err_u_));
+  m.rms_alloc_err_torque = std::sqrt(fraction(alloc_err_tau_));
+  m.a_outside_bounds = a_outside_ ? 1.0 : 0.0;
+  return TrialMetrics::from(m);
 }
 
 }  // namespace uamc

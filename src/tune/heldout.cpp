@@ -44,7 +44,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
     f.set_attr(group, "gain_names", names);
     f.set_attr(group, "gains", gains);
     f.set_attr(group, "evaluation", evaluation);
-    storage::TrialTable::create(f, tpath, trial_table_spec(c));
+    create_trial_table(f, tpath, c);
   }
   storage::TrialTable t = storage::TrialTable::open(f, tpath);
   const auto status = t.status();
@@ -91,7 +91,7 @@ std::optional<TrialSet> run_heldout_arm(storage::H5File& f, const std::string& g
 
 void write_comparison(storage::H5File& f, const TuneSpec& spec, const TuneSummary& sum, const HeldoutComparison& h,
                       const TrialSet& ts_start, const TrialSet& ts_best) {
-  // Attributes are named STAT.FIELD (analysis/report.py groups them by STAT).
+  // Attributes are named STAT.FIELD (the Python report groups them by STAT).
   const std::string g = "/heldout/comparison";
   if (f.has(g)) f.remove(g);
   f.create_group(g);

@@ -1,15 +1,16 @@
-"""Shared fixtures of the analysis tests: synthetic uamc files (analysis/synthetic.py)."""
+"""Shared fixtures of the analysis tests: synthetic uamc files (synthetic.py here)."""
 import os
 import struct
-import sys
 import zlib
 
 import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 ANALYSIS = os.path.join(ROOT, "analysis")
-sys.path.insert(0, ANALYSIS)
 os.environ.setdefault("MPLBACKEND", "Agg")
+# The commands the tests run (python3 -m uamc_analysis ...) import the package from the
+# source tree, as pytest.ini's pythonpath does for the tests themselves.
+os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (ANALYSIS, os.environ.get("PYTHONPATH")) if p)
 
 import synthetic  # noqa: E402
 

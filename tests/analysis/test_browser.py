@@ -18,7 +18,7 @@ import tempfile
 import numpy as np
 import pytest
 
-import report
+from uamc_analysis import report
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

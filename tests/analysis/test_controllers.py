@@ -9,8 +9,8 @@ import h5py
 import numpy as np
 import pytest
 
-import controllers as C
-from uamc_io import TrialTable
+from uamc_analysis import controllers as C
+from uamc_analysis.uamc_io import TrialTable
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 UAMC = os.path.join(os.environ.get("UAMC_BINARY_DIR", os.path.join(ROOT, "build", "release")), "uamc")
@@ -117,7 +117,7 @@ def paired_file(tmp_path_factory):
 def test_report_of_a_paired_campaign_holds_the_files_paired_numbers(paired_file):
     d, path = paired_file
     out = d / "report"
-    r = subprocess.run([PY, os.path.join(ROOT, "analysis", "report.py"), str(path), "-o", str(out),
+    r = subprocess.run([PY, "-m", "uamc_analysis", "report", str(path), "-o", str(out),
                         "--n-boot", "300"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     s = json.loads((out / "summary.json").read_text())["controllers"]
@@ -146,7 +146,7 @@ def test_report_of_a_paired_campaign_holds_the_files_paired_numbers(paired_file)
 def test_report_reference_names_the_controller_every_other_is_compared_with(paired_file):
     d, path = paired_file
     out = d / "report_ref"
-    r = subprocess.run([PY, os.path.join(ROOT, "analysis", "report.py"), str(path), "-o", str(out),
+    r = subprocess.run([PY, "-m", "uamc_analysis", "report", str(path), "-o", str(out),
                         "--n-boot", "300", "--reference", "soft"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     s = json.loads((out / "summary.json").read_text())["controllers"]
@@ -159,7 +159,7 @@ def test_report_reference_names_the_controller_every_other_is_compared_with(pair
     assert diff["mean_diff"] == pytest.approx(np.mean(b - a), rel=1e-12)  # table3 − soft
     assert "table3 − soft" in (out / "index.html").read_text()
     bad = d / "report_bad"
-    r = subprocess.run([PY, os.path.join(ROOT, "analysis", "report.py"), str(path), "-o", str(bad),
+    r = subprocess.run([PY, "-m", "uamc_analysis", "report", str(path), "-o", str(bad),
                         "--reference", "sfot"], capture_output=True, text=True)
     assert r.returncode == 2
     assert "--reference sfot: not a controller of this file" in r.stderr and "soft" in r.stderr

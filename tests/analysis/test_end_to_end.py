@@ -1,5 +1,5 @@
 """End to end: a small real campaign run by the uamc binary, then its report and a
-comparison, and a real trace through plot_trace.py. ctest sets UAMC_BINARY_DIR; run by
+comparison, and a real trace through uamc_analysis plot. ctest sets UAMC_BINARY_DIR; run by
 hand with UAMC_BINARY_DIR=build/release."""
 import json
 import os
@@ -46,7 +46,7 @@ def campaign(tmp_path_factory):
 def test_report_of_a_real_campaign_holds_the_numbers_of_the_file(campaign):
     d, a, _ = campaign
     out = d / "report"
-    run(PY, os.path.join(ROOT, "analysis", "report.py"), str(a), "-o", str(out))
+    run(PY, "-m", "uamc_analysis", "report", str(a), "-o", str(out))
     summary = json.loads((out / "summary.json").read_text())
     assert (out / "index.html").stat().st_size > 10000
     with h5py.File(a) as f:
@@ -95,7 +95,7 @@ def test_plot_trace_on_a_real_replayed_trial(campaign):
     trace = d / "t3.h5"
     run(UAMC, "replay", str(a), "--trial", "3", "-o", str(trace))
     out = d / "plots"
-    run(PY, os.path.join(ROOT, "analysis", "plot_trace.py"), str(trace), "-o", str(out))
+    run(PY, "-m", "uamc_analysis", "plot", str(trace), "-o", str(out))
     pngs = sorted(p.name for p in out.glob("*.png"))
     assert "b_position_error.png" in pngs and "c_df_a.png" in pngs
     for p in out.glob("*.png"):
@@ -115,7 +115,7 @@ def test_tune_report_draws_the_stored_pareto_front_and_the_race(campaign):
                                "racing: {first_trials: 2, eta: 2}\n")
     for name in ("tp", "tr"):
         run(UAMC, "tune", str(d / f"{name}.yaml"), "-o", str(d / f"{name}.h5"), "-q")
-        run(PY, os.path.join(ROOT, "analysis", "report.py"), str(d / f"{name}.h5"), "-o",
+        run(PY, "-m", "uamc_analysis", "report", str(d / f"{name}.h5"), "-o",
             str(d / f"{name}_report"))
     sp = json.loads((d / "tp_report" / "summary.json").read_text())["pareto"]
     with h5py.File(d / "tp.h5") as f:
@@ -163,8 +163,7 @@ def test_report_draws_each_signal_gate_bound_as_uamc_check_parsed_it(campaign):
 
 
 def test_overshoot_bound_is_the_level_where_the_overshoot_equals_the_bound():
-    sys.path.insert(0, os.path.join(ROOT, "analysis"))
-    import report_gates
+    from uamc_analysis import report_gates
     t = np.linspace(0, 10, 1001)
     y = 1 - np.exp(-0.3 * t) * np.cos(2 * t)        # a step 0 -> 1 with overshoot
     geo = {"func": "overshoot", "t0": None, "t1": None, "bound": 0.25}
@@ -179,8 +178,7 @@ def test_python_readers_refuse_a_file_changed_after_uamc_wrote_it(campaign, tmp_
     """The readers check the checksums as uamc does, so a script run directly on a damaged
     file (not through `uamc report`, which checks first) refuses it, naming what changed."""
     import shutil
-    sys.path.insert(0, os.path.join(ROOT, "analysis"))
-    import uamc_io
+    from uamc_analysis import uamc_io
 
     _, a, _ = campaign
     assert uamc_io.damaged_records(h5py.File(a, "r")) == []  # intact: nothing named
@@ -232,7 +230,7 @@ def test_python_readers_refuse_a_file_changed_after_uamc_wrote_it(campaign, tmp_
     msg, _ = damaged(seed)
     assert "the root attributes" in msg
     # The scripts exit 1 for a damaged file, as uamc does (2 stays for bad input).
-    r = subprocess.run([PY, os.path.join(ROOT, "analysis", "margin.py"), str(p), "--factor", "vehicle.mass", "-o",
+    r = subprocess.run([PY, "-m", "uamc_analysis", "margin", str(p), "--factor", "vehicle.mass", "-o",
                         str(tmp_path / "m")], capture_output=True, text=True)
     assert r.returncode == 1 and "damaged records" in r.stderr
 
@@ -242,14 +240,13 @@ def test_a_tuning_file_with_a_changed_evaluation_is_refused_by_python_check_and_
     a changed objective is named by the Python readers and by uamc check, and a resume of the
     damaged .part refuses it (exit 1) instead of continuing the search from a wrong value."""
     import shutil
-    sys.path.insert(0, os.path.join(ROOT, "analysis"))
-    import uamc_io
+    from uamc_analysis import uamc_io, uamc_tune_io
 
     tuning = os.path.join(ROOT, "tests", "campaign", "data", "mpi_tune.yaml")
     good = tmp_path / "t.h5"
     run(UAMC, "tune", tuning, "-o", str(good), "-q")
     assert uamc_io.damaged_records(h5py.File(good, "r")) == []
-    uamc_io.load_tune(str(good))
+    uamc_tune_io.load_tune(str(good))
     part = tmp_path / "r.h5.part"
     shutil.copy(good, part)
     with h5py.File(part, "r+") as f:
@@ -258,7 +255,7 @@ def test_a_tuning_file_with_a_changed_evaluation_is_refused_by_python_check_and_
         v[2] += 1e-9
         d[...] = v
     with pytest.raises(uamc_io.DamagedFileError) as e:
-        uamc_io.load_tune(str(part))
+        uamc_tune_io.load_tune(str(part))
     assert "row 2 of /evaluations" in str(e.value)
     r = subprocess.run([UAMC, "check", str(part), "--require", "trials == 4"], capture_output=True, text=True)
     assert r.returncode == 1 and "row 2 of /evaluations" in r.stderr
@@ -271,7 +268,7 @@ def test_report_shows_the_verification_uamc_stored_and_check_gates_the_same_numb
     v = tmp_path / "v.h5"
     run(UAMC, "run", str(d / "small.yaml"), "-o", str(v), "-q", "--verify", "2")
     out = tmp_path / "report"
-    run(PY, os.path.join(ROOT, "analysis", "report.py"), str(v), "-o", str(out))
+    run(PY, "-m", "uamc_analysis", "report", str(v), "-o", str(out))
     summary = json.loads((out / "summary.json").read_text())
     ver = summary["verification"]
     with h5py.File(v) as f:
@@ -286,13 +283,13 @@ def test_report_shows_the_verification_uamc_stored_and_check_gates_the_same_numb
 
 def test_compare_runs_finds_no_disagreement_of_a_file_with_itself_and_some_with_another_integration(campaign, tmp_path):
     d, a, _ = campaign
-    r = run(PY, os.path.join(ROOT, "analysis", "compare_runs.py"), str(a), str(a))
+    r = run(PY, "-m", "uamc_analysis", "compare", str(a), str(a))
     assert "24 trials in both, outcome differs in 0" in r.stdout
     assert all(float(line.split()[1]) == 0.0 for line in r.stdout.splitlines()[1:])
     rk = tmp_path / "rk4.h5"
     camp = tmp_path / "rk4.yaml"
     camp.write_text((d / "small.yaml").read_text().replace("controller.dt: 0.001}", "controller.dt: 0.001, physics.integrator: rk4, physics.substeps: 4}"))
     run(UAMC, "run", str(camp), "-o", str(rk), "-q")
-    r = run(PY, os.path.join(ROOT, "analysis", "compare_runs.py"), str(a), str(rk))
+    r = run(PY, "-m", "uamc_analysis", "compare", str(a), str(rk))
     largest = max(float(line.split()[1]) for line in r.stdout.splitlines()[1:])
     assert 0 < largest < 0.05  # two integrations of the same trials: close, not equal

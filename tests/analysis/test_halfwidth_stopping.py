@@ -7,7 +7,7 @@ rule with checkpoints every 100 trials up to 5000."""
 import numpy as np
 from scipy import stats as sps
 
-import stats as S
+from uamc_analysis import stats as S
 
 
 def coverage_at_stop(draw, true, h, reps, rng):

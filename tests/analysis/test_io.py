@@ -1,10 +1,11 @@
-"""The HDF5 readers of analysis/uamc_io.py on files in the docs/FORMAT.md layouts."""
+"""The HDF5 readers of uamc_analysis (uamc_io, uamc_file, uamc_tune_io) on files in the docs/FORMAT.md layouts."""
 import h5py
 import numpy as np
 import pytest
 
 import synthetic
-import uamc_io as io
+from uamc_analysis import uamc_io as io
+from uamc_analysis import uamc_tune_io
 
 
 def test_trace_reader_returns_every_signal_metric_and_outcome(files):
@@ -14,7 +15,8 @@ def test_trace_reader_returns_every_signal_metric_and_outcome(files):
     n = tr.signals["t"].size
     assert tr.signals["p"].shape == (n, 3) and tr.signals["J_v_hat"].shape == (n, 6)
     assert tr.signal_meta["p"]["unit"] == "m" and tr.signal_meta["p"]["frame"] == "W"
-    assert set(io.METRIC_UNITS) <= set(tr.metrics)
+    assert list(tr.metrics) == list(synthetic.METRIC_UNITS)  # the file's order (names)
+    assert tr.metric_units == synthetic.METRIC_UNITS       # the units the file states
     assert tr.outcome == 0 and tr.outcome_name == "success" and tr.succeeded
     assert 'name: "figure8_moving_arm"' in tr.scenario
 
@@ -41,7 +43,8 @@ def test_campaign_reader_keeps_only_completed_rows(files):
     assert t.n_rows_total == 400 and t.n_done == 385 and len(t) == 385
     assert t.index.tolist() == list(range(385))
     assert len(t.params) == 6 and "vehicle.mass" in t.params
-    assert set(io.METRIC_UNITS) <= set(t.metrics)
+    assert list(t.metrics) == list(synthetic.METRIC_UNITS)  # the file's order, not sorted
+    assert {m: t.metric_unit(m) for m in t.metrics} == synthetic.METRIC_UNITS
     assert all(np.all(np.isfinite(v)) for v in t.metrics.values())
     assert t.outcome_names[:3] == ["success", "non_finite_state", "tilt_limit"]
     assert t.metric_unit("rms_pos_err") == "m" and t.param_unit("vehicle.mass") == "kg"
@@ -74,7 +77,7 @@ def test_campaign_without_timeseries_reads(files):
 
 
 def test_tune_reader(files):
-    tu = io.load_tune(files["tune"])
+    tu = uamc_tune_io.load_tune(files["tune"])
     assert tu.n_evaluations == 30 and len(tu.gains) == 8
     assert tu.gain_bounds("k4") == (1.0, 30.0)
     assert tu.start_gains()["k4"] == 7.0
@@ -83,7 +86,7 @@ def test_tune_reader(files):
     assert "p95_rms_pos_err.heldout_best" in tu.heldout_comparison
     b = tu.best_evaluation()
     assert tu.feasible()[b]
-    assert io.load_tune(files["tune_noheldout"]).heldout == {}
+    assert uamc_tune_io.load_tune(files["tune_noheldout"]).heldout == {}
 
 
 @pytest.mark.parametrize("key,expected", [("trace", "uamc-trace"),
@@ -104,61 +107,23 @@ def test_missing_plain_and_wrong_kind_files_raise_a_clear_error(files, tmp_path)
         io.load_trace(files["campaign"])
 
 
-SCENARIO = """\
-# a resolved scenario
-name: pick_place
-vehicle:
-  mass: 1.8            # kg
-  inertia_B: [[0.0169572, 0, 0], [0, 0.0169572, 0], [0, 0, 0.0338078]]
-  arm:
-    present: true
-    links:
-      - mass: 0.1
-        length: 0.3
-      - {mass: 0.15, length: 0.3}
-      -
-        mass: 0.05
-payload: {mass: 0.1, size: 0.1}
-physics:
-  plant: bullet
-note: "a: b # not a comment"
-flags: [true, false, null, .inf]
-"""
+def test_derived_facts_are_read_from_the_file_not_from_the_scenario_text(tmp_path):
+    p = synthetic.write_trace(str(tmp_path / "t.h5"), duration=2.0)
+    with h5py.File(p, "a") as f:  # facts that no scenario text would give
+        f["derived"].attrs["a_true"] = 0.625
+        f["derived"].attrs["a_true_payload_attached"] = 0.5
+        f["derived"].attrs["metric_window_start"] = 0.5
+    d = io.load_trace(p).derived
+    assert d.a_true == 0.625 and d.model_mass == pytest.approx(1.6)
+    assert d.a_true_payload_attached == 0.5
+    assert d.metric_window_start == 0.5 and d.metric_window_end == 2.0
+    assert d.scenario_name == "figure8_moving_arm"
 
 
-def test_tiny_yaml_parser_reads_a_resolved_scenario():
-    d = io.parse_simple_yaml(SCENARIO)
-    assert d["name"] == "pick_place"
-    assert d["vehicle"]["mass"] == 1.8
-    assert d["vehicle"]["inertia_B"][2][2] == 0.0338078
-    assert [li["mass"] for li in d["vehicle"]["arm"]["links"]] == [0.1, 0.15, 0.05]
-    assert d["payload"] == {"mass": 0.1, "size": 0.1}
-    assert d["note"] == "a: b # not a comment"
-    assert d["flags"][:3] == [True, False, None] and d["flags"][3] == float("inf")
-    try:
-        import yaml
-    except ImportError:
-        return
-    assert d == yaml.safe_load(SCENARIO)
-
-
-def test_true_a_is_one_over_vehicle_plus_link_masses():
-    f = io.scenario_facts(SCENARIO)
-    assert f.name == "pick_place"
-    assert f.total_mass == pytest.approx(1.8 + 0.1 + 0.15 + 0.05)
-    assert f.a_true == pytest.approx(1 / 2.1)
-    assert f.payload_mass == 0.1
-    nominal = io.scenario_facts(SCENARIO.replace("plant: bullet", "plant: nominal\n  "
-                                                 "nominal: {lump_arm_mass: false}"))
-    assert nominal.total_mass == pytest.approx(1.8)
-    assert io.scenario_facts("").a_true is None
-    assert io.scenario_facts("not: [valid").a_true is None
-
-
-def test_scenario_facts_read_uamcs_link1_link2_link3_layout():
-    text = synthetic.SCENARIO_YAML.format(name="x", mass=1.7, m1=0.1, m2=0.2, m3=0.05,
-                                          duration=5, dt=0.01)
-    f = io.scenario_facts(text)
-    assert f.name == "x" and f.link_masses == [0.1, 0.2, 0.05]
-    assert f.total_mass == pytest.approx(2.05)
-    assert io.parse_simple_yaml(text)["vehicle"]["arm"]["link2"]["mass"] == 0.2
+def test_a_file_without_derived_facts_reads_with_none_for_them(tmp_path):
+    p = synthetic.write_trace(str(tmp_path / "t.h5"), duration=2.0)
+    with h5py.File(p, "a") as f:
+        del f["derived"]
+    d = io.load_trace(p).derived
+    assert d.a_true is None and d.model_mass is None and d.metric_window_end is None
+    assert d.scenario_name is None

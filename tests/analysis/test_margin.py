@@ -5,7 +5,7 @@ import subprocess
 
 import numpy as np
 
-import margin as M
+from uamc_analysis import margin as M
 import synthetic
 from conftest import PYTHON, ROOT
 
@@ -52,12 +52,12 @@ def test_cli_writes_json_and_plot_and_refuses_an_unknown_factor(tmp_path):
     synthetic.write_campaign(path, n_trials=200, with_timeseries=False)
     factor = synthetic.PARAMS[0][0]
     out = tmp_path / "m"
-    r = subprocess.run([PYTHON, os.path.join(ROOT, "analysis", "margin.py"), path, "--factor", factor,
+    r = subprocess.run([PYTHON, "-m", "uamc_analysis", "margin", path, "--factor", factor,
                         "-o", str(out), "--bootstrap", "100"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     res = json.load(open(out / "margin.json"))
     assert res["factor"] == factor and res["n_trials"] == 200
     assert (out / "margin.png").stat().st_size > 1000
-    r = subprocess.run([PYTHON, os.path.join(ROOT, "analysis", "margin.py"), path, "--factor", "no.such",
+    r = subprocess.run([PYTHON, "-m", "uamc_analysis", "margin", path, "--factor", "no.such",
                         "-o", str(out)], capture_output=True, text=True)
     assert r.returncode == 2 and "no parameter column 'no.such'" in r.stderr

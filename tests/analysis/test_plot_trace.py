@@ -1,12 +1,12 @@
-"""analysis/plot_trace.py: the paper-style figures of one trace."""
+"""uamc_analysis plot (plot_trace.py): the paper-style figures of one trace."""
 import os
 import subprocess
 
 import pytest
 
-import plot_trace
+from uamc_analysis import plot_trace
 import synthetic
-from conftest import ANALYSIS, PYTHON, png_size
+from conftest import PYTHON, png_size
 
 ALL = ["a_pose.png", "b_position_error.png", "c_df_a.png", "d_dtau.png", "e_Jv.png",
        "f_inputs.png", "lyapunov.png", "arm.png", "xy.png"]
@@ -46,7 +46,7 @@ def test_true_a_follows_the_scenario_masses_and_the_payload(tmp_path):
 
 def run_cli(*args):
     env = dict(os.environ, MPLBACKEND="Agg")
-    return subprocess.run([PYTHON, os.path.join(ANALYSIS, "plot_trace.py"), *args],
+    return subprocess.run([PYTHON, "-m", "uamc_analysis", "plot", *args],
                           capture_output=True, text=True, env=env, timeout=300)
 
 

@@ -13,10 +13,11 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-import report
-import stats as S
-import uamc_io as io
-from conftest import ANALYSIS, PYTHON, png_size
+from uamc_analysis import report
+from uamc_analysis import stats as S
+from uamc_analysis import uamc_io as io
+from uamc_analysis import uamc_tune_io
+from conftest import PYTHON, png_size
 
 N_BOOT = 300
 
@@ -95,7 +96,7 @@ def test_campaign_metric_statistics_are_over_the_successful_trials(files, campai
     t = io.load_campaign(files["campaign"]).trials
     ok = ~t.failed
     assert 0 < np.count_nonzero(t.failed) and "successful trials" in s["run"]["metrics_on"]
-    names = report.ordered_metrics(t.metrics)
+    names = list(t.metrics)
     constant = {m for m in names if np.ptp(t.metrics[m][ok]) == 0}
     assert set(s["constant_metrics"]) == constant and "sim_time" in constant
     assert list(s["metrics"]) == [m for m in names if m not in constant]
@@ -304,7 +305,7 @@ def test_saltelli_campaign_report_has_sobol_indices(files, tmp_path_factory):
     rows = rows[:, good]
     y = t.metrics["rms_pos_err"]
     ref = S.sobol_indices(y[rows[0]], y[rows[1]], y[rows[2:]].T, n_boot=200,
-                          seed=0 + 31 * report.ordered_metrics(t.metrics).index("rms_pos_err"))
+                          seed=0 + 31 * list(t.metrics).index("rms_pos_err"))
     assert si["S1"] == pytest.approx(ref["S1"])
     assert np.ravel(si["ST_ci"]) == pytest.approx(np.ravel(ref["ST_ci"]))
     # Spearman/PRCC on the A and B rows only (the successful ones for the metrics)
@@ -348,7 +349,7 @@ def test_tune_report_end_to_end(files, tmp_path_factory):
     out, s, html = build(tmp_path_factory, files["tune"])
     assert s["kind"] == "tune"
     check_figures(s, html)
-    tu = io.load_tune(files["tune"])
+    tu = uamc_tune_io.load_tune(files["tune"])
     feas = tu.feasible()
     ev = s["evaluations"]
     assert ev["feasible"] == feas.tolist()
@@ -384,7 +385,7 @@ def test_report_exit_code_2_on_bad_input(files, tmp_path, capsys):
     assert report.main([str(tmp_path / "missing.h5"), "-o", str(tmp_path)]) == 2
     assert "no such file" in capsys.readouterr().err
     assert report.main([files["trace"], "-o", str(tmp_path)]) == 2
-    assert "plot_trace.py" in capsys.readouterr().err
+    assert "uamc_analysis plot" in capsys.readouterr().err
     assert report.main([files["plain"], "-o", str(tmp_path)]) == 2
     assert "root attribute 'format'" in capsys.readouterr().err
     assert report.main([files["campaign"], "--compare", files["tune"], "-o",
@@ -396,7 +397,7 @@ def test_report_exit_code_2_on_bad_input(files, tmp_path, capsys):
 
 def test_report_cli_runs_as_a_program_and_exits_2_on_a_non_hdf5_file(files, tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg")
-    cmd = [PYTHON, os.path.join(ANALYSIS, "report.py")]
+    cmd = [PYTHON, "-m", "uamc_analysis", "report"]
     r = subprocess.run(cmd + [files["not_hdf5"], "-o", str(tmp_path)], capture_output=True,
                        text=True, env=env, timeout=300)
     assert r.returncode == 2 and "not a readable HDF5" in r.stderr
@@ -441,7 +442,7 @@ def test_zero_failures_are_reported_as_an_upper_bound_never_as_zero(tmp_path,
 
 
 def test_the_report_counts_trials_outside_the_assumptions_and_their_failures():
-    import report_outcomes as RO
+    from uamc_analysis import report_outcomes as RO
     rng = np.random.default_rng(3)
     n = 200
     outside = rng.random(n) < 0.3

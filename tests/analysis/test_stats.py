@@ -4,7 +4,7 @@ import pytest
 from scipy import stats as sps
 from scipy.stats import qmc
 
-import stats as S
+from uamc_analysis import stats as S
 
 
 # ----------------------------------------------------------------------------------------

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-import stats as S
+from uamc_analysis import stats as S
 
 
 @pytest.mark.parametrize("n", [1, 16, 100, 3000])

@@ -7,7 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 
-import stats as S
+from uamc_analysis import stats as S
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 

@@ -1,7 +1,7 @@
 uamc_add_test(test_sampling SOURCES test_sampling.cpp test_distributions.cpp
               LIBS uamc_sampling Boost::headers OpenMP::OpenMP_CXX)
 
-uamc_add_test(test_campaign SOURCES test_campaign.cpp test_campaign_files.cpp test_controllers.cpp LIBS uamc_campaign)
+uamc_add_test(test_campaign SOURCES test_campaign.cpp test_campaign_files.cpp test_controllers.cpp test_metric_table.cpp LIBS uamc_campaign)
 
 # Paired trials share their noise realisations (noise key = (seed, trial index)).
 uamc_add_test(test_noise_key SOURCES test_noise_key.cpp LIBS uamc_campaign)

@@ -25,3 +25,9 @@ set_tests_properties(faults_bit_flips_and_killed_merge PROPERTIES TIMEOUT 240)
 add_test(NAME tune_nonfinite_proposal
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_tune_nonfinite.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tune_nonfinite_proposal PROPERTIES TIMEOUT 120)
+
+# `cmake --install` into a temporary prefix, and the installed `uamc report` on a small file.
+add_test(NAME install_and_installed_report
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh $<TARGET_FILE:uamc> ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_COMMAND})
+set_tests_properties(install_and_installed_report PROPERTIES TIMEOUT 300 ENVIRONMENT "MPLBACKEND=Agg")

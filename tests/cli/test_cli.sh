@@ -159,7 +159,7 @@ expect 2 "report -o FILE" -- "$UAMC" report "$T/ci.h5" -o "$T/afile"
 has "is a file"
 grep -q Traceback "$T/err.txt" && { echo "FAIL: a traceback"; fail=1; } || echo "ok: no traceback"
 expect 2 "report onto its results file" -- "$UAMC" report "$T/ci.h5" -o "$T/ci.h5"
-# A report process that creates its folder, then fails (as report.py does on an error).
+# A report process that creates its folder, then fails (as the Python report does on an error).
 printf '#!/bin/sh\nmkdir -p "$4"\nexit 3\n' > "$T/failing_python"; chmod +x "$T/failing_python"
 expect 3 "a report that fails" -- "$UAMC" report "$T/ci.h5" -o "$T/failed_report" --python "$T/failing_python"
 no_file "$T/failed_report" "a failed report leaves no folder"

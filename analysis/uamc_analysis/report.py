@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """HTML + JSON report of a uamc campaign or tuning file.
 
 Usage:
-    /usr/bin/python3 analysis/report.py FILE.h5 -o DIR [--compare OTHER.h5]
+    /usr/bin/python3 -m uamc_analysis report FILE.h5 -o DIR [--compare OTHER.h5]
         [--require 'p95(rms_pos_err) < 0.05' ...] [--uamc build/release/uamc]
         [--worst-metric rms_pos_err] [--n-worst 10] [--key-metrics a,b,c]
         [--n-boot 2000] [--level 0.95] [--seed 0] [--max-scatter 2000]
@@ -24,13 +23,12 @@ import datetime as _dt
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import controllers  # noqa: E402
-from report_campaign import CampaignReport  # noqa: E402
-from report_page import Report, clean, fmt, ordered_metrics  # noqa: E402,F401 (re-exported)
-from report_tune import TuneReport  # noqa: E402
-from uamc_io import DamagedFileError, UamcFileError, file_kind  # noqa: E402
+from . import controllers
+from .report_campaign import CampaignReport
+from .report_page import Report, clean, fmt  # noqa: F401 (re-exported)
+from .report_tune import TuneReport
+from .uamc_io import DamagedFileError, UamcFileError, file_kind
 
 DEFAULT_KEY_METRICS = ("rms_pos_err", "max_pos_err", "rms_yaw_err", "settling_time",
                        "max_tilt")
@@ -72,14 +70,14 @@ def build_report(args) -> Report:
         TuneReport(args, rep).build()
     else:
         raise UamcFileError(f"{args.file}: a {kind} file has no report; use "
-                            f"analysis/plot_trace.py for traces")
+                            f"python3 -m uamc_analysis plot for traces")
     rep.write()
     return rep
 
 
 def parse_args(argv=None):
     ap = argparse.ArgumentParser(
-        prog="report.py",
+        prog="python3 -m uamc_analysis report",
         description="HTML + JSON report of a uamc campaign or tuning file.")
     ap.add_argument("file", help="uamc-campaign or uamc-tune HDF5 file")
     ap.add_argument("-o", "--out", default="report", help="output directory (created)")
@@ -133,11 +131,11 @@ def main(argv=None) -> int:
     try:
         rep = build_report(args)
     except UamcFileError as exc:
-        print(f"report.py: error: {exc}", file=sys.stderr)
+        print(f"uamc_analysis report: error: {exc}", file=sys.stderr)
         return 1 if isinstance(exc, DamagedFileError) else 2
     except OSError as exc:  # a full disk, a read-only folder: one line, exit 1 (README, Guarantees)
         where = exc.filename or args.out
-        print(f"report.py: error: {where}: cannot write the report: {exc.strerror or exc}", file=sys.stderr)
+        print(f"uamc_analysis report: error: {where}: cannot write the report: {exc.strerror or exc}", file=sys.stderr)
         return 1
     print(os.path.join(args.out, "index.html"))
     print(os.path.join(args.out, "summary.json"))
@@ -145,7 +143,4 @@ def main(argv=None) -> int:
           f"({rep.summary.get('build_cpu_s', float('nan')):.1f} s CPU)", file=sys.stderr)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())
 

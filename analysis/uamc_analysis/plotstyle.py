@@ -7,7 +7,7 @@ import os
 import matplotlib
 
 matplotlib.use("Agg")  # before pyplot: the scripts never open a window
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
 AXIS_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b")
 REF_STYLE = dict(color="k", linestyle="--", linewidth=1.0)

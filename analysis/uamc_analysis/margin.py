@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """Robustness margin of a one-factor sweep campaign: where the failure rate crosses a level.
 
 A margin campaign (campaigns/margin_*.yaml) disperses one scenario value x (a delay, a noise
-level, a turbulence intensity, a motor time constant) and nothing else. This script fits the
+level, a turbulence intensity, a motor time constant) and nothing else. This command fits the
 failure probability as a logistic function of x by maximum likelihood,
 
     P(fail | x) = 1 / (1 + exp(-(b0 + b1 x))),
@@ -13,7 +12,7 @@ resample whose fit has b1 <= 0 or crosses outside the swept range counts as "no 
 and the interval is reported as open on that side). It also writes a plot of the binned
 failure rate with its Clopper-Pearson intervals, the fitted curve and the margin.
 
-    /usr/bin/python3 analysis/margin.py results.h5 --factor sensors.delay -o DIR [--level 0.05]
+    /usr/bin/python3 -m uamc_analysis margin results.h5 --factor sensors.delay -o DIR [--level 0.05]
 
 Writes DIR/margin.json and DIR/margin.png; exit code 2 on a bad file or factor.
 """
@@ -26,10 +25,9 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import stats as S  # noqa: E402
-from uamc_io import DamagedFileError, UamcFileError, load_campaign  # noqa: E402
+from . import stats as S
+from .uamc_io import DamagedFileError, UamcFileError, load_campaign
 
 
 def fit_logistic(x: np.ndarray, y: np.ndarray, iters: int = 100):
@@ -143,7 +141,7 @@ def plot(x, failed, result, factor, unit, path, bins=10):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="python3 -m uamc_analysis margin", description=__doc__.split("\n\n")[0])
     ap.add_argument("results", help="campaign result file (uamc run)")
     ap.add_argument("--factor", required=True, help="the dispersed scenario path, e.g. sensors.delay")
     ap.add_argument("-o", "--output", required=True, help="output directory")
@@ -177,6 +175,3 @@ def main(argv=None) -> int:
           f"{100 * res['ci_level']:g} % CI {res['crossing_ci']} ({res['n_failed']}/{res['n_trials']} failed)")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -8,13 +8,13 @@ from typing import Dict
 
 import numpy as np
 
-import plotstyle as ps
-from plotstyle import plt
-import stats as S
-from report_compare import cdf_overlay_figure, compare_tables, comparison_html
-from report_page import (FAIL_COLOR, SUCCESS_COLOR, Report, esc, fmt, fmt_ci,
-                         ordered_metrics, pretty_unit, run_table, table)
-from uamc_io import load_tune
+from . import plotstyle as ps
+from .plotstyle import plt
+from . import stats as S
+from .report_compare import cdf_overlay_figure, compare_tables, comparison_html
+from .report_page import (FAIL_COLOR, SUCCESS_COLOR, Report, esc, fmt, fmt_ci,
+                         pretty_unit, run_table, table)
+from .uamc_tune_io import load_tune
 
 
 def non_dominated_pairs(err: np.ndarray, eff: np.ndarray):
@@ -242,7 +242,7 @@ class TuneReport:
                 table(["statistic"] + [esc(f) for f in fields], rows)
         if "start" in tu.heldout and "best" in tu.heldout:
             a, b = tu.heldout["start"], tu.heldout["best"]
-            metrics = ordered_metrics(set(a.metrics) & set(b.metrics))
+            metrics = [m for m in a.metrics if m in b.metrics]
             cmp = compare_tables(a, b, metrics, self.level, self.a.n_boot, self.a.seed,
                                  not self.a.all_trials)
             cmp["name_a"], cmp["name_b"] = "start", "best"

@@ -20,33 +20,24 @@ from typing import Dict, List
 
 import numpy as np
 
-import plotstyle as ps
-import report_gates
-from plotstyle import plt
-from report_page import esc, fmt, pretty_unit
-from uamc_io import UamcFileError, load_trace, load_yaml_text
+from . import plotstyle as ps
+from . import report_gates
+from .plotstyle import plt
+from .report_page import esc, fmt, pretty_unit
+from .uamc_io import UamcFileError, load_trace
 
 WORST_COLORS = ("#d62728", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#bcbd22",
                 "#17becf", "#7f7f7f")
 MAX_WORST_LINES = 8
 
 
-def metric_window(base_scenario: str, t_end: float):
-    """(start, end) of the metric window from the resolved base scenario (metrics.
-    window_start, window_end; a negative end is the end of the run), or None."""
-    try:
-        sc = load_yaml_text(base_scenario) if base_scenario else None
-    except Exception:  # noqa: BLE001 - an unparsable scenario only loses the shading
+def metric_window(derived, t_end: float):
+    """(start, end) of the base scenario's metric window as the file states it
+    (``/derived``), cut at t_end; None for a file without it (no shading then)."""
+    start, end = derived.metric_window_start, derived.metric_window_end
+    if start is None or end is None:
         return None
-    m = (sc or {}).get("metrics") if isinstance(sc, dict) else None
-    if not isinstance(m, dict):
-        return None
-    try:
-        start = float(m.get("window_start", 0.0))
-        end = float(m.get("window_end", -1.0))
-    except (TypeError, ValueError):
-        return None
-    return start, (t_end if end < 0 else min(end, t_end))
+    return start, min(end, t_end)
 
 
 def nominal_trace(ctx, period: float):
@@ -99,7 +90,7 @@ def section(ctx):
     t = ts.t
     period = float(np.median(np.diff(t))) if t.size > 1 else 0.1
     nominal, nominal_note = nominal_trace(ctx, period)
-    window = metric_window(ctx.camp.base_scenario, float(t[-1]))
+    window = metric_window(ctx.camp.derived, float(t[-1]))
     out = {"selection": ts.selection, "n_trials": int(ts.trial_index.size),
            "trial_index": ts.trial_index.tolist(), "t": t,
            "band_trials": ts.trial_index[band_rows].tolist(),

@@ -5,7 +5,7 @@ metric. The disagreement is the one ``uamc run --verify`` stores (docs/CAMPAIGN.
 |x - r| / max(|r|, 1e-3 max |r|), and the absolute difference for a fraction of the run
 (unit "1"); trials whose outcomes differ are counted, trials that fail in both are left out.
 
-    /usr/bin/python3 analysis/compare_runs.py RUN.h5 REFERENCE.h5 [--markdown]
+    /usr/bin/python3 -m uamc_analysis compare RUN.h5 REFERENCE.h5 [--markdown]
 """
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from uamc_io import UamcFileError, load_campaign
+from .uamc_io import UamcFileError, load_campaign
 
 
 def compare(a_path: str, b_path: str):
@@ -40,7 +40,7 @@ def compare(a_path: str, b_path: str):
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python3 -m uamc_analysis compare", description=__doc__.splitlines()[0])
     p.add_argument("run")
     p.add_argument("reference")
     p.add_argument("--markdown", action="store_true", help="a Markdown table")
@@ -60,6 +60,3 @@ def main(argv=None) -> int:
             print(f"{m:28s} {d:10.2e} (trial {t}), among its 10 largest {top:.2e}")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

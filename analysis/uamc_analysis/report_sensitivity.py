@@ -7,10 +7,10 @@ from typing import Dict
 
 import numpy as np
 
-import plotstyle as ps
-from plotstyle import plt
-import stats as S
-from report_page import (FAIL_COLOR, SUCCESS_COLOR, axis_label, esc, fmt, fmt_ci, fmt_p,
+from . import plotstyle as ps
+from .plotstyle import plt
+from . import stats as S
+from .report_page import (FAIL_COLOR, SUCCESS_COLOR, axis_label, esc, fmt, fmt_ci, fmt_p,
                          heat_cell, table, wants_log)
 
 

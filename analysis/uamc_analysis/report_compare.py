@@ -6,12 +6,12 @@ from typing import Dict, List
 
 import numpy as np
 
-import plotstyle as ps
-from plotstyle import plt
-import stats as S
-from report_page import (SUCCESS_COLOR, Report, axis_label, esc, fmt, fmt_ci, fmt_p,
+from . import plotstyle as ps
+from .plotstyle import plt
+from . import stats as S
+from .report_page import (SUCCESS_COLOR, Report, axis_label, esc, fmt, fmt_ci, fmt_p,
                          pretty_unit, table, wants_log)
-from uamc_io import TrialTable
+from .uamc_io import TrialTable
 
 
 def compare_tables(a: TrialTable, b: TrialTable, metrics: List[str], level: float,

@@ -6,11 +6,11 @@ from typing import Dict
 
 import numpy as np
 
-import plotstyle as ps
-from plotstyle import plt
-import stats as S
-from report_page import FAIL_COLOR, esc, fmt, fmt_ci, table
-from uamc_io import TrialTable
+from . import plotstyle as ps
+from .plotstyle import plt
+from . import stats as S
+from .report_page import FAIL_COLOR, esc, fmt, fmt_ci, table
+from .uamc_io import TrialTable
 
 
 def outcome_counts(tt: TrialTable) -> Dict[str, int]:

@@ -16,8 +16,7 @@ from typing import Dict, List, Optional
 
 import numpy as np
 
-import plotstyle as ps
-from uamc_io import METRIC_UNITS
+from . import plotstyle as ps
 
 REPORT_VERSION = 2
 SUCCESS_COLOR, FAIL_COLOR = "#1f77b4", "#d62728"
@@ -162,7 +161,7 @@ class Report:
         doc = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
                f"<link rel=\"icon\" href=\"data:,\"><title>{esc(self.title)}</title><style>{CSS}</style></head><body>"
                f"<h1>{esc(self.title)}</h1><p class=\"note\">Generated {esc(gen)} by "
-               f"analysis/report.py; every number here is also in <code>summary.json</code>."
+               f"uamc_analysis report; every number here is also in <code>summary.json</code>."
                f"</p><nav><ul>{nav}</ul></nav>{body}</body></html>\n")
         with open(os.path.join(self.outdir, "index.html"), "w", encoding="utf-8") as fh:
             fh.write(doc)
@@ -173,11 +172,6 @@ class Report:
 
 # ----------------------------------------------------------------------------------------
 # Shared pieces
-
-def ordered_metrics(names) -> List[str]:
-    known = [m for m in METRIC_UNITS if m in names]
-    return known + sorted(m for m in names if m not in METRIC_UNITS)
-
 
 def pretty_unit(u: str) -> str:
     return (u or "").replace("^2", "²").replace("^3", "³")

@@ -8,7 +8,7 @@ import math
 import h5py
 import numpy as np
 
-from report_page import esc, fmt, table
+from .report_page import esc, fmt, table
 
 
 def read(path: str, group: str = "/verify"):

@@ -23,10 +23,10 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-import plotstyle as ps
-from plotstyle import plt
-import stats as S
-from uamc_io import TrialTable, UamcFileError, _names_attr, load_trial_table, open_uamc
+from . import plotstyle as ps
+from .plotstyle import plt
+from . import stats as S
+from .uamc_io import TrialTable, UamcFileError, _names_attr, load_trial_table, open_uamc
 
 # Metrics compared by default (lower is better for each of them).
 DEFAULT_METRICS = ("rms_pos_err", "max_pos_err", "rms_yaw_err", "settling_time", "max_tilt",

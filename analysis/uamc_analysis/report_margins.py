@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-import margin as M
-from plotstyle import plt
-from report_page import esc, fmt, table
+from . import margin as M
+from .plotstyle import plt
+from .report_page import esc, fmt, table
 
 LEVEL = 0.05
 N_BOOT = 1000
@@ -64,7 +64,7 @@ def section(ctx):
             "Holm-Bonferroni). This is a marginal margin: the failure rate averaged over "
             "the other parameters' draws. A one-factor margin, the others held at their "
             "nominal values, is what a sweep campaign measures "
-            "(<code>campaigns/margin_*.yaml</code>, <code>analysis/margin.py</code>).</p>")
+            "(<code>campaigns/margin_*.yaml</code>, <code>python3 -m uamc_analysis margin</code>).</p>")
     if not chosen:
         body += "<p>No parameter is significantly associated with failure.</p>"
     else:

@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """Paper-style figures of one uamc trace (adaptive-backstepping-uam.md, Figs. 4/5 (a)-(f)).
 
 Usage:
-    /usr/bin/python3 analysis/plot_trace.py TRACE.h5 -o DIR [--t-max 20] [--dpi 110]
+    /usr/bin/python3 -m uamc_analysis plot TRACE.h5 -o DIR [--t-max 20] [--dpi 110]
 
 Writes into DIR (each only when the file has the signals it needs):
     a_pose.png            (a) p against p_d per axis, ψ against ψ_d
@@ -25,11 +24,10 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import plotstyle as ps  # noqa: E402  (sets the Agg backend)
-from plotstyle import plt  # noqa: E402
-from uamc_io import DamagedFileError, UamcFileError, load_trace, scenario_facts  # noqa: E402
+from . import plotstyle as ps
+from .plotstyle import plt
+from .uamc_io import DamagedFileError, UamcFileError, load_trace
 
 AX = ("x", "y", "z")
 
@@ -61,7 +59,7 @@ class TracePlotter:
         self.tr = trace
         self.out = outdir
         self.dpi = dpi
-        self.facts = scenario_facts(trace.scenario or trace.scenario_source)
+        self.facts = trace.derived  # the scenario facts uamc wrote (/derived)
         t = trace.signals.get("t")
         if t is None:
             # no time axis: fall back to the sample number so something is plotted
@@ -94,7 +92,7 @@ class TracePlotter:
         return self.t[self.sel]
 
     def title(self, what: str) -> str:
-        name = self.facts.name or os.path.splitext(os.path.basename(self.tr.path))[0]
+        name = self.facts.scenario_name or os.path.splitext(os.path.basename(self.tr.path))[0]
         if self.tr.succeeded:
             outcome = "success"
         else:
@@ -197,7 +195,7 @@ class TracePlotter:
             ax.plot(self.tt, a, color=ps.AXIS_COLORS[3], label="â")
             a_true = self.true_a()
             if a_true is not None:
-                m = self.facts.total_mass
+                m = self.facts.model_mass
                 ax.plot(self.tt, a_true, label=f"true a = 1/m (m = {m:.3g} kg)",
                         **ps.REF_STYLE)
                 ps.legend_above(ax)
@@ -205,15 +203,17 @@ class TracePlotter:
         self.finish(fig, axes, "c_df_a.png", "(c) Estimates d̂_f and â")
 
     def true_a(self):
-        """True a = 1/m over time (m = vehicle + arm links, + payload while attached)."""
-        m = self.facts.total_mass
-        if m is None:
+        """True a = 1/m of model (4) over time, as uamc wrote it (/derived: a_true, and
+        a_true_payload_attached while payload_attached is 1); None for a file without it."""
+        a = self.facts.a_true
+        if a is None:
             return None
-        mt = np.full(self.tt.size, m)
+        out = np.full(self.tt.size, a)
         held = self.sig("payload_attached", 1)
-        if held is not None and self.facts.payload_mass:
-            mt = mt + self.facts.payload_mass * (held > 0.5)
-        return 1.0 / mt
+        a_held = self.facts.a_true_payload_attached
+        if held is not None and a_held is not None:
+            out = np.where(held > 0.5, a_held, out)
+        return out
 
     def fig_d(self):
         dt = self.sig("d_tau_hat", 3)
@@ -352,7 +352,7 @@ def plot_trace(path: str, outdir: str, t_max=None, dpi=None):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(
-        prog="plot_trace.py",
+        prog="python3 -m uamc_analysis plot",
         description="Paper-style figures (Figs. 4/5 (a)-(f), V, arm) of a uamc trace file.")
     ap.add_argument("trace", help="uamc-trace HDF5 file (uamc sim / uamc replay)")
     ap.add_argument("-o", "--out", default=".", help="output directory (created)")
@@ -363,12 +363,9 @@ def main(argv=None) -> int:
     try:
         files = plot_trace(args.trace, args.out, args.t_max, args.dpi)
     except UamcFileError as exc:
-        print(f"plot_trace.py: error: {exc}", file=sys.stderr)
+        print(f"uamc_analysis plot: error: {exc}", file=sys.stderr)
         return 1 if isinstance(exc, DamagedFileError) else 2
     for f in files:
         print(f)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,4 +1,8 @@
-"""Synthetic uamc HDF5 files in the layouts of docs/FORMAT.md, for tests and benchmarks.
+"""Synthetic uamc HDF5 files in the layouts of docs/FORMAT.md: the analysis tests' fixtures.
+
+Long (about 680 lines) because it mirrors every layout of docs/FORMAT.md in one place (trace,
+campaign with series, Saltelli and paired designs, tuning with held-out, Pareto and racing
+tables), with the made-up physics that gives each its known answers.
 
 The numbers are made up (plausible shapes, known dependences) but every group, dataset,
 dtype and attribute follows docs/FORMAT.md, so the readers and reports exercised on these
@@ -15,8 +19,34 @@ from typing import Dict, Optional, Sequence
 import h5py
 import numpy as np
 
-from uamc_io import DEFAULT_OUTCOME_NAMES, METRIC_UNITS
-import stats as S
+from uamc_analysis import stats as S
+from uamc_analysis.uamc_io import DEFAULT_OUTCOME_NAMES
+
+#: The metrics these files hold, with the units uamc's metric table gives them
+#: (src/sim/metrics.h; test_end_to_end.py checks them against a file uamc wrote). A fixture:
+#: the analysis itself reads names and units from the file.
+METRIC_UNITS = {
+    "rms_pos_err": "m", "max_pos_err": "m", "final_pos_err": "m",
+    "rms_yaw_err": "rad", "max_yaw_err": "rad", "settling_time": "s",
+    "effort_thrust": "N^2 s", "effort_torque": "N^2 m^2 s", "max_tilt": "rad",
+    "thrust_limit_fraction": "1", "a_hat_bound_fraction": "1", "max_joint_err": "rad",
+    "sim_time": "s",
+}
+
+
+PAYLOAD_MASS = 0.1  # kg, as SCENARIO_YAML's payload.mass
+
+
+def _derived(f, group: str, name: str, mass: float, link_masses, payload_mass: float,
+             window_end: float) -> None:
+    """The /derived group uamc writes (docs/FORMAT.md, "Derived facts")."""
+    g = f.create_group(group)
+    m = mass + sum(link_masses)
+    g.attrs["scenario_name"] = name
+    g.attrs["a_true"] = np.float64(1.0 / m)
+    g.attrs["a_true_payload_attached"] = np.float64(1.0 / (m + payload_mass))
+    g.attrs["metric_window_start"] = np.float64(0.0)
+    g.attrs["metric_window_end"] = np.float64(window_end)
 
 STR = h5py.string_dtype("utf-8")
 
@@ -266,8 +296,14 @@ def write_trace(path: str, name: str = "figure8_moving_arm", duration: float = 2
                 m3=link_masses[2], duration=duration, dt=dt))
             _text(f, "scenario_source", f"name: {name}\nbase: defaults\n")
         g = f.create_group("metrics")
-        for k, v in trace_metrics(sig, duration).items():
+        tm = trace_metrics(sig, duration)
+        for k, v in tm.items():
             g.attrs[k] = np.float64(v)
+        g.attrs["names"] = np.array(list(tm), dtype=object)
+        g.attrs["units"] = np.array([METRIC_UNITS[k] for k in tm], dtype=object)
+        g.attrs["descriptions"] = np.array([f"per-trial metric {k}" for k in tm], dtype=object)
+        if with_scenario:
+            _derived(f, "derived", name, mass, link_masses, PAYLOAD_MASS, duration)
         g.attrs["outcome"] = np.int32(outcome)
         g.attrs["outcome_name"] = DEFAULT_OUTCOME_NAMES[outcome]
         g.attrs["failure_reason"] = failure_reason or \
@@ -367,6 +403,7 @@ def write_trial_table(g, P, names, metrics, outcome, ftime, status, units=None):
         unit = (units or {}).get(nm, "1")
         _ds(gp, nm, P[:, i], unit, f"dispersed scenario parameter {nm}")
     gm = g.create_group("metrics")
+    gm.attrs["names"] = np.array(list(metrics), dtype=object)
     for k, v in metrics.items():
         d = _ds(gm, k, v, METRIC_UNITS.get(k, "1"), f"per-trial metric {k}")
         if k == "settling_time":   # the censoring rule, as uamc run declares it
@@ -450,6 +487,7 @@ def write_campaign(path: str, n_trials: int = 400, n_params: int = 6, seed: int 
         _text(f, "base_scenario", SCENARIO_YAML.format(
             name="figure8_moving_arm", mass=1.6, m1=0.1, m2=0.1, m3=0.1,
             duration=duration, dt=0.01))
+        _derived(f, "derived", "figure8_moving_arm", 1.6, (0.1, 0.1, 0.1), PAYLOAD_MASS, duration)
         g = f.create_group("trials")
         write_trial_table(g, P, names, metrics, outcome, ftime, status, units)
         g.attrs["design_dims"] = np.array(names, dtype=object)
@@ -595,3 +633,27 @@ def write_tune(path: str, n_eval: int = 40, seed: int = 3, n_heldout: int = 200,
                 c.attrs[f"{stat}.heldout_best"] = np.float64(vb)
                 c.attrs[f"{stat}.diff_ci"] = np.array([vb - vs - 0.01, vb - vs + 0.01])
     return path
+
+
+def main(argv=None) -> int:
+    """``python3 -m synthetic OUT.h5 [--paired OTHER.h5]``: the benchmark's campaign (10,000
+    trials, 15 parameters, 100 series of 1001 samples; analysis/README.md, "Benchmark")."""
+    import argparse
+    ap = argparse.ArgumentParser(prog="python3 -m synthetic", description=main.__doc__.split("\n")[0])
+    ap.add_argument("out")
+    ap.add_argument("--paired", help="also write a paired campaign (rms_pos_err x 0.9) here")
+    ap.add_argument("--trials", type=int, default=10_000)
+    ap.add_argument("--params", type=int, default=15)
+    ap.add_argument("--series", type=int, default=100, help="trials with /timeseries")
+    ap.add_argument("--samples", type=int, default=1001, help="time samples per series")
+    a = ap.parse_args(argv)
+    kw = dict(n_trials=a.trials, n_params=a.params, n_timeseries=a.series,
+              n_samples=a.samples, duration=100.0)
+    write_campaign(a.out, **kw)
+    if a.paired:
+        write_campaign(a.paired, scale={"rms_pos_err": 0.9}, **kw)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

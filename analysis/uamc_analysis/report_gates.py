@@ -13,8 +13,8 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from plotstyle import plt
-from report_page import FAIL_COLOR, esc, pretty_unit
+from .plotstyle import plt
+from .report_page import FAIL_COLOR, esc, pretty_unit
 
 STORED_COLOR, WORST_COLOR = "#7a9cc6", "#d62728"
 

@@ -17,17 +17,17 @@ from typing import Dict
 
 import numpy as np
 
-import report_margins
-import report_metrics
-import report_outcomes
-import report_sensitivity
-import report_timeseries
-import report_verify
-from report_checks import run_checks
-from report_compare import cdf_overlay_figure, compare_tables, comparison_html
-from report_metrics import show_ci
-from report_page import Report, esc, fmt, ordered_metrics, pretty_unit, run_table, table
-from uamc_io import load_campaign
+from . import report_margins
+from . import report_metrics
+from . import report_outcomes
+from . import report_sensitivity
+from . import report_timeseries
+from . import report_verify
+from .report_checks import run_checks
+from .report_compare import cdf_overlay_figure, compare_tables, comparison_html
+from .report_metrics import show_ci
+from .report_page import Report, esc, fmt, pretty_unit, run_table, table
+from .uamc_io import load_campaign
 
 
 class CampaignReport:
@@ -38,7 +38,7 @@ class CampaignReport:
         self._checks = None
         self.tt = self.camp.trials
         self.level = args.level
-        self.metrics = ordered_metrics(self.tt.metrics.keys())
+        self.metrics = list(self.tt.metrics)  # the file's metric table order
         self.params = list(self.tt.params.keys())
         self.name = os.path.basename(args.file)
         # The trials metric statistics use: the successful ones, as `uamc check` and the
@@ -134,7 +134,7 @@ class CampaignReport:
         body = (f"<p>The {len(trials)} trials with the largest <code>{esc(m)}</code> "
                 f"among the {esc(self.metrics_on)} (failed trials: see Outcomes) "
                 f"(change with <code>--worst-metric</code>). Plot a replayed trace with "
-                f"<code>analysis/plot_trace.py trial_N.h5 -o DIR</code>.</p>")
+                f"<code>python3 -m uamc_analysis plot trial_N.h5 -o DIR</code>.</p>")
         body += '<div class="scroll" style="max-width:100%; overflow-x:auto">' + \
             table(hdr, rows) + "</div>"
         self.rep.section("worst", f"Worst trials by {m}", body)

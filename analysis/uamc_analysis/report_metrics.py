@@ -13,10 +13,10 @@ from typing import Dict
 
 import numpy as np
 
-import plotstyle as ps
-from plotstyle import plt
-import stats as S
-from report_page import (FAIL_COLOR, axis_label, esc, fmt, fmt_ci, pretty_unit, table,
+from . import plotstyle as ps
+from .plotstyle import plt
+from . import stats as S
+from .report_page import (FAIL_COLOR, axis_label, esc, fmt, fmt_ci, pretty_unit, table,
                          wants_log)
 
 #: metric -> the metric that holds its censoring bound (value >= bound: censored), for files
