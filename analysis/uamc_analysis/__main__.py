@@ -1,10 +1,10 @@
 """``python3 -m uamc_analysis COMMAND [options]``: the analysis commands.
 
-    report   HTML report and summary.json of a campaign or tuning file (report)
-    plot     the paper-style figures of one trace (plot_trace)
-    margin   the failure-rate margin of a one-factor sweep (margin)
-    compare  metric disagreement of two campaigns run on the same trials (compare_runs)
-    bench    time the campaign report of given files (bench_report)
+    report   HTML report and summary.json of a campaign or tuning file (report.py)
+    plot     the paper-style figures of one trace (plot_trace.py)
+    margin   the failure-rate margin of a one-factor sweep (margin.py)
+    compare  metric disagreement of two campaigns run on the same trials (compare_runs.py)
+    bench    time the campaign report of given files (bench_report.py)
 
 ``python3 -m uamc_analysis COMMAND --help`` lists a command's options. Exit codes: 0 done,
 1 a damaged file (or a failed comparison or budget), 2 bad input or arguments.

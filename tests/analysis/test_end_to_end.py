@@ -293,3 +293,33 @@ def test_compare_runs_finds_no_disagreement_of_a_file_with_itself_and_some_with_
     r = run(PY, "-m", "uamc_analysis", "compare", str(a), str(rk))
     largest = max(float(line.split()[1]) for line in r.stdout.splitlines()[1:])
     assert 0 < largest < 0.05  # two integrations of the same trials: close, not equal
+
+
+def test_a_real_files_metrics_come_in_the_metric_tables_order_with_the_fixtures_units(campaign):
+    """The readers take names, order and units from the file (the metric table uamc writes);
+    the synthetic fixture's units are those uamc writes."""
+    import synthetic
+    from uamc_analysis import uamc_io
+    _, a, _ = campaign
+    with h5py.File(a, "r") as f:
+        names = [n.decode() if isinstance(n, bytes) else str(n)
+                 for n in f["trials/metrics"].attrs["names"]]
+    t = uamc_io.load_campaign(str(a)).trials
+    assert list(t.metrics) == names and len(names) > len(synthetic.METRIC_UNITS)
+    assert {m: t.metric_unit(m) for m in synthetic.METRIC_UNITS} == synthetic.METRIC_UNITS
+
+
+def test_the_trace_plots_true_a_is_the_one_uamc_used_without_the_arms_mass(tmp_path):
+    """With physics.nominal.lump_arm_mass false, model (4)'s m is the vehicle's mass alone:
+    a = 1/1.6 = 0.625, not 1/(1.6 + the links' masses); the plot draws what the file states."""
+    from uamc_analysis import plot_trace, uamc_io
+    trace = tmp_path / "t.h5"
+    run(UAMC, "sim", os.path.join(ROOT, "campaigns", "scenarios", "nominal_figure8.yaml"), "-o", str(trace),
+        "--set", "physics.plant=nominal", "--set", "physics.nominal.lump_arm_mass=false",
+        "--set", "vehicle.mass=1.6", "--set", "run.duration=0.5")
+    tr = uamc_io.load_trace(str(trace))
+    assert tr.derived.a_true == pytest.approx(0.625, rel=1e-15)
+    assert tr.derived.model_mass == pytest.approx(1.6, rel=1e-15)
+    drawn = plot_trace.TracePlotter(tr, str(tmp_path / "plots")).true_a()
+    assert drawn is not None and np.all(drawn == tr.derived.a_true)
+    assert tr.metric_units["rms_pos_err"] == "m"
