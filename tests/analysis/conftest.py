@@ -9,7 +9,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 ANALYSIS = os.path.join(ROOT, "analysis")
 os.environ.setdefault("MPLBACKEND", "Agg")
 # The commands the tests run (python3 -m uamc_analysis ...) import the package from the
-# source tree, as pytest.ini's pythonpath does for the tests themselves.
+# source tree, as the pythonpath of pytest.ini (at the root) does for the tests themselves.
 os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (ANALYSIS, os.environ.get("PYTHONPATH")) if p)
 
 import synthetic  # noqa: E402
