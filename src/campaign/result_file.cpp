@@ -10,7 +10,7 @@
 #include <map>
 #include <numeric>
 
-#include "campaign/censoring.h"
+#include "stats/censoring.h"
 #include "campaign/output_file.h"
 #include "campaign/trace_file.h"
 #include "common/error.h"
@@ -122,7 +122,7 @@ storage::TrialTableSpec trial_table_spec(const Campaign& c) {
 
 void create_trial_table(storage::H5File& f, const std::string& group, const Campaign& c) {
   storage::TrialTable::create(f, group, trial_table_spec(c));
-  mark_censored_metrics(f, group);  // settling_time's censoring rule (campaign/censoring.h)
+  mark_censored_metrics(f, group);  // settling_time's censoring rule (stats/censoring.h)
   std::vector<std::string> names;   // the metric table's order (HDF5 lists datasets by name)
   for (const auto& m : kMetricDefs) names.emplace_back(m.name);
   f.set_attr(group + "/metrics", "names", names);
