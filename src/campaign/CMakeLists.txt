@@ -8,7 +8,7 @@ target_link_libraries(uamc_sampling PUBLIC uamc_common Eigen3::Eigen
 
 # uamc_campaign: the campaign engine and the glue between sim, config and storage
 # (trace files, campaign result files, resume, replay, merge).
-add_library(uamc_campaign STATIC output_file.cpp output_lock.cpp trace_file.cpp campaign.cpp campaign_reader.cpp campaign_resolved.cpp support_check.cpp engine.cpp result_file.cpp
+add_library(uamc_campaign STATIC output_file.cpp output_lock.cpp trace_file.cpp campaign.cpp campaign_keys.cpp campaign_reader.cpp campaign_resolved.cpp support_check.cpp engine.cpp result_file.cpp
                           interrupt.cpp progress.cpp runner.cpp replay.cpp check.cpp signal_gate.cpp signal_check.cpp statistics.cpp
                           merge.cpp intervals.cpp confidence_sequence.cpp censoring.cpp stat_expr.cpp sequential.cpp subset_simulation.cpp cluster.cpp verify.cpp)
 target_link_libraries(uamc_campaign PUBLIC uamc_sim uamc_config uamc_storage uamc_sampling OpenMP::OpenMP_CXX

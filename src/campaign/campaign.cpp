@@ -6,7 +6,7 @@
 #include <span>
 #include <sstream>
 
-#include "config/scenario_yaml.h"
+#include "config/scenario_access.h"
 #include "config/schema.h"
 #include "control/controller.h"
 

@@ -17,6 +17,7 @@
 #include "campaign/distributions.h"
 #include "campaign/sampling.h"
 #include "common/error.h"
+#include "config/key_table.h"
 #include "config/schema.h"
 #include "model/scenario.h"
 
@@ -71,6 +72,10 @@ struct ControllerEntry {
 
 enum class CampaignDesign { kRandom, kLatinHypercube, kSobol, kSaltelli };
 std::string design_name(CampaignDesign d);
+
+/// The keys of a campaign file (campaign_keys.cpp): the reader accepts these, and the key
+/// table of docs/CAMPAIGN.md is generated from them.
+const keys::Table& campaign_keys();
 
 struct Campaign {
   std::string file;             // campaign file path as given ("" when from text)

@@ -25,11 +25,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kTopKeys = {"name", "scenario", "trials", "seed", "design", "set", "dispersions", "timeseries", "controllers"};
-const std::vector<std::string> kControllerKeys = {"name", "set"};
-const std::vector<std::string> kDistKeys = {"path", "distribution", "relative", "value", "lo", "hi", "mean", "sd",
-                                            "values", "weights", "scale", "max_angle_deg"};
-const std::vector<std::string> kTsKeys = {"every_nth", "worst_k", "worst_metric", "period", "signals"};
+/// The keys of a distribution map other than `distribution` (campaign_keys(): the keys of an
+/// inertia scale, which is a distribution map).
+const std::vector<std::string>& distribution_parameters() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& k : campaign_keys().children("dispersions[].scale"))
+      if (k != "distribution") v.push_back(k);
+    return v;
+  }();
+  return names;
+}
 
 std::optional<Distribution> read_distribution(Reader& rd, const YAML::Node& n, const std::string& key) {
   const YAML::Node dn = n["distribution"];
@@ -59,12 +65,12 @@ std::optional<Distribution> read_distribution(Reader& rd, const YAML::Node& n, c
       ok = false;
       return;
     }
-    if (auto x = rd.number(v, key + "." + k)) out = *x;
+    if (auto x = rd.any_number(v, key + "." + k)) out = *x;
     else ok = false;
   };
   auto forbid_others = [&](std::initializer_list<const char*> used) {
-    for (const char* k : {"value", "lo", "hi", "mean", "sd", "values", "weights"}) {
-      if (!n[k]) continue;
+    for (const std::string& k : distribution_parameters()) {
+      if (k == "relative" || !n[k]) continue;
       bool allowed = false;
       for (const char* u : used) allowed |= std::string(u) == k;
       if (!allowed) {
@@ -99,7 +105,7 @@ std::optional<Distribution> read_distribution(Reader& rd, const YAML::Node& n, c
           return;
         }
         for (std::size_t i = 0; i < v.size(); ++i) {
-          if (auto x = rd.number(v[i], key + "." + k + "[" + std::to_string(i) + "]")) out.push_back(*x);
+          if (auto x = rd.any_number(v[i], key + "." + k + "[" + std::to_string(i) + "]")) out.push_back(*x);
           else ok = false;
         }
       };
@@ -178,64 +184,15 @@ bool valid_controller_name(const std::string& n) {
   return true;
 }
 
-}  // namespace
-
-Campaign load_campaign_from_text(const std::string& campaign_text, const std::string& campaign_file,
-                                 const std::string& scenario_text, const std::string& scenario_file,
-                                 const CampaignOverrides& ov, bool dry_run) {
-  Campaign c;
-  c.file = campaign_file;
-  c.source = campaign_text;
-  c.scenario_file = scenario_file;
-  c.scenario_source = scenario_text;
-  Reader rd{campaign_file, {}};
-  const YAML::Node root = load_yaml_text(campaign_text, campaign_file);
-  if (!root.IsMap()) throw InputError(InputProblem{rd.at(root), "", "", "expected a campaign (a YAML map with keys scenario, trials, seed, dispersions, ...)"});
-  rd.check_keys(root, "", kTopKeys);
-
-  c.name = root["name"] ? rd.string(root["name"], "name").value_or("") : fs::path(campaign_file).stem().string();
-  c.n_trials = 100;
-  if (root["trials"])
-    if (auto v = rd.integer(root["trials"], "trials", 1, kMaxTrials)) c.n_trials = *v;
-  if (ov.trials) c.n_trials = *ov.trials;
-  if (root["seed"])
-    if (auto v = rd.integer(root["seed"], "seed", 0)) c.seed = static_cast<std::uint64_t>(*v);
-  if (ov.seed) c.seed = *ov.seed;
-  if (root["design"]) {
-    const auto s = rd.string(root["design"], "design").value_or("");
-    if (s == "random") c.design = CampaignDesign::kRandom;
-    else if (s == "latin_hypercube") c.design = CampaignDesign::kLatinHypercube;
-    else if (s == "sobol") c.design = CampaignDesign::kSobol;
-    else if (s == "saltelli") c.design = CampaignDesign::kSaltelli;
-    else rd.problem(root["design"], "design", "expected one of random, latin_hypercube, sobol, saltelli");
-  }
-
-  // Base scenario and the fixed overrides of `set` (each value read as the scenario file
-  // would read it for that key), validated once; a problem names where its value came from.
-  const YAML::Node base_root = load_yaml_text(scenario_text, scenario_file);
-  ScenarioReading base = read_scenario(base_root, scenario_file);
-  if (base_root.IsDefined() && !base_root.IsNull() && !base_root.IsMap()) throw InputError(base.problems);
-  if (const YAML::Node set = root["set"]; set && !ov.base_is_resolved)
-    apply_set_map(rd, set, "set", base.scenario, base.origins, nullptr);
-  if (!rd.problems.empty()) throw InputError(rd.problems);
-  c.base = validated(std::move(base), &c.base_origins);
-
-  // Dispersions.
+/// `dispersions:` into c.dispersions (each scalar, component or tensor once).
+void read_dispersions(Reader& rd, const YAML::Node& root, Campaign& c) {
   std::set<std::string> seen;
-  if (const YAML::Node ds = root["dispersions"]) {
-    if (!ds.IsSequence()) rd.problem(ds, "dispersions", "expected a list of dispersions (- path: ..., distribution: ...)");
-    else
-      for (std::size_t i = 0; i < ds.size(); ++i) {
-        const YAML::Node n = ds[i];
-        const std::string key = "dispersions[" + std::to_string(i) + "]";
-        if (!n.IsMap()) {
-          rd.problem(n, key, "expected a map with path and distribution");
-          continue;
-        }
-        rd.check_keys(n, key, kDistKeys);
+  if (const YAML::Node ds = root["dispersions"])
+    rd.each_map(ds, "dispersions", false, "expected a list of dispersions (- path: ..., distribution: ...)",
+                [&](const YAML::Node& n, const std::string& key) {
         if (!n["path"]) {
           rd.problem(n, key + ".path", "missing; expected a scenario path such as vehicle.mass");
-          continue;
+          return;
         }
         const std::string path = rd.string(n["path"], key + ".path").value_or("");
         const bool inertia = n["distribution"] && n["distribution"].IsScalar() && n["distribution"].Scalar() == "inertia";
@@ -249,16 +206,16 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
               for (const auto& p : matrix_paths()) s += " " + p;
               return s;
             }());
-            continue;
+            return;
           }
-          for (const char* k : {"value", "lo", "hi", "mean", "sd", "values", "weights", "relative"})
+          for (const std::string& k : distribution_parameters())
             if (n[k]) rd.problem(n[k], key + "." + k, "not a parameter of distribution inertia (use scale: {...} and max_angle_deg)");
           d.kind = DispersionKind::kInertia;
           d.path = path;
           if (const YAML::Node s = n["scale"]) {
             if (!s.IsMap()) rd.problem(s, key + ".scale", "expected a distribution map for the principal-moment scale, e.g. {distribution: uniform, lo: -0.4, hi: 0.4}");
             else {
-              rd.check_keys(s, key + ".scale", {"distribution", "relative", "value", "lo", "hi", "mean", "sd", "values", "weights"});
+              rd.check_keys(s, key + ".scale");
               if (auto dist = read_distribution(rd, s, key + ".scale")) {
                 d.inertia.scale = *dist;
                 d.inertia.scale.relative = true;  // always relative: J_i = J_i0 (1 + x)
@@ -266,33 +223,30 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
             }
           }
           if (n["max_angle_deg"])
-            if (auto a = rd.number(n["max_angle_deg"], key + ".max_angle_deg", " (degrees, 0 to 180)")) {
-              if (*a < 0 || *a > 180) rd.problem(n["max_angle_deg"], key + ".max_angle_deg", "expected an angle in [0, 180] degrees");
-              d.inertia.max_angle = *a * kPi / 180.0;
-            }
+            if (auto a = rd.number(n["max_angle_deg"], key + ".max_angle_deg")) d.inertia.max_angle = *a * kPi / 180.0;
           if (auto p = validate_inertia_dispersion(d.inertia, *get_matrix(c.base, path)))
             rd.problem(n, key + "." + p->field, p->message);
           if (!seen.insert(path).second) rd.problem(n["path"], key + ".path", "dispersed twice");
           c.dispersions.push_back(d);
-          continue;
+          return;
         }
         if (is_matrix_path(path)) {
           rd.problem(n["path"], key + ".path",
                      "is a tensor: use distribution: inertia (principal moments and rotation, always physical), or address one entry as " + path + "[i][j]");
-          continue;
+          return;
         }
         std::vector<std::string> targets;
         if (auto bad = check_path(path)) {
           targets = component_paths(path);
           if (targets.empty()) {
             rd.problem(n["path"], key + ".path", *bad);
-            continue;
+            return;
           }
         } else {
           targets = {path};
         }
         const auto dist = read_distribution(rd, n, key);
-        if (!dist) continue;
+        if (!dist) return;
         for (const auto& t : targets) {
           if (!seen.insert(t).second) {
             rd.problem(n["path"], key + ".path", "parameter " + t + " is dispersed twice");
@@ -303,45 +257,19 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
           e.dist = *dist;
           c.dispersions.push_back(e);
         }
-      }
-  }
-  std::uint32_t dim = 0;
-  for (auto& d : c.dispersions) {
-    d.first_dim = dim;
-    dim += d.n_dims();
-  }
-  c.n_dims = dim;
-  if (c.design == CampaignDesign::kSaltelli) {
-    c.n_base = c.n_trials;
-    const std::int64_t per_base = static_cast<std::int64_t>(c.n_dims) + 2;
-    if (c.n_base > kMaxTrials / per_base) {
-      rd.problem(root["trials"] ? root["trials"] : root, "trials",
-                 "expected at most " + std::to_string(kMaxTrials / per_base) + " base samples: saltelli runs N (k + 2) = N * " +
-                     std::to_string(per_base) + " trials, at most " + std::to_string(kMaxTrials));
-      c.n_base = 1;
-    }
-    c.n_trials = c.n_base * per_base;
-    if (c.n_dims == 0) rd.problem(root["design"], "design", "saltelli needs at least one dispersion");
-  }
+      });
+}
 
-  // Controllers: named overrides of controller.* and joints.*, none of a dispersed path.
+/// `controllers:` named overrides of controller.* and joints.*, none of a dispersed path.
+void read_controllers(Reader& rd, const YAML::Node& root, Campaign& c) {
   if (const YAML::Node cs = root["controllers"]) {
-    if (!cs.IsSequence() || cs.size() == 0)
-      rd.problem(cs, "controllers", "expected a non-empty list of controllers, e.g. - {name: adaptive, set: {controller.k4: 12}}");
-    else
-      for (std::size_t i = 0; i < cs.size(); ++i) {
-        const YAML::Node n = cs[i];
-        const std::string key = "controllers[" + std::to_string(i) + "]";
-        if (!n.IsMap()) {
-          rd.problem(n, key, "expected a map with name and set");
-          continue;
-        }
-        rd.check_keys(n, key, kControllerKeys);
+    rd.each_map(cs, "controllers", true, "expected a non-empty list of controllers, e.g. - {name: adaptive, set: {controller.k4: 12}}",
+                [&](const YAML::Node& n, const std::string& key) {
         ControllerEntry e;
         e.where = rd.at(n);
         if (!n["name"]) {
           rd.problem(n, key + ".name", "missing; expected a controller name (letters, digits, _ and -)");
-          continue;
+          return;
         }
         e.name = rd.string(n["name"], key + ".name").value_or("");
         if (!valid_controller_name(e.name)) rd.problem(n["name"], key + ".name", "expected a name of letters, digits, _ and - only");
@@ -359,35 +287,28 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
           apply_set_map(rd, set, key + ".set", e.base, e.origins, &e.set, allowed);
         }
         c.controllers.push_back(std::move(e));
-      }
+      });
     if (rd.problems.empty())
       for (auto& e : c.controllers)
         for (auto p : schema::validate(e.base, e.origins)) rd.problems.push_back(std::move(p));
   }
 
-  // Time series selection.
+}
+
+/// `timeseries:` the down-sampled series stored in the result file.
+void read_timeseries(Reader& rd, const YAML::Node& root, Campaign& c) {
   if (const YAML::Node ts = root["timeseries"]) {
-    if (!ts.IsMap()) rd.problem(ts, "timeseries", "expected a map with every_nth, worst_k, worst_metric, period, signals");
+    if (!ts.IsMap()) rd.problem(ts, "timeseries", "expected a map with keys " + join(campaign_keys().children("timeseries")));
     else {
-      rd.check_keys(ts, "timeseries", kTsKeys);
+      rd.check_keys(ts, "timeseries");
       if (ts["every_nth"])
-        if (auto v = rd.integer(ts["every_nth"], "timeseries.every_nth", 0)) c.timeseries.every_nth = *v;
+        if (auto v = rd.integer(ts["every_nth"], "timeseries.every_nth")) c.timeseries.every_nth = *v;
       if (ts["worst_k"])
-        if (auto v = rd.integer(ts["worst_k"], "timeseries.worst_k", 0)) c.timeseries.worst_k = *v;
-      if (ts["worst_metric"]) {
-        const auto m = rd.string(ts["worst_metric"], "timeseries.worst_metric").value_or("");
-        if (metric_index(m) < 0) {
-          std::vector<std::string> names;
-          for (const auto& md : kMetricDefs) names.push_back(md.name);
-          const std::string s = closest_match(m, names);
-          rd.problem(ts["worst_metric"], "timeseries.worst_metric", "expected a metric name" + (s.empty() ? std::string() : "; did you mean '" + s + "'?"));
-        } else c.timeseries.worst_metric = m;
-      }
+        if (auto v = rd.integer(ts["worst_k"], "timeseries.worst_k")) c.timeseries.worst_k = *v;
+      if (ts["worst_metric"])
+        if (auto m = rd.word(ts["worst_metric"], "timeseries.worst_metric")) c.timeseries.worst_metric = *m;
       if (ts["period"])
-        if (auto v = rd.number(ts["period"], "timeseries.period", " (s)")) {
-          if (!(*v > 0) || !std::isfinite(*v)) rd.problem(ts["period"], "timeseries.period", "expected a positive time step in s");
-          else c.timeseries.period = *v;
-        }
+        if (auto v = rd.number(ts["period"], "timeseries.period")) c.timeseries.period = *v;
       if (const YAML::Node sg = ts["signals"]) {
         if (!sg.IsSequence()) rd.problem(sg, "timeseries.signals", "expected a list of trace signal names");
         else {
@@ -413,6 +334,68 @@ Campaign load_campaign_from_text(const std::string& campaign_text, const std::st
         rd.problem(ts["period"] ? ts["period"] : ts, "timeseries.period", "expected at least the physics step " + format_double(c.base.physics.dt) + " s");
     }
   }
+}
+
+}  // namespace
+
+Campaign load_campaign_from_text(const std::string& campaign_text, const std::string& campaign_file,
+                                 const std::string& scenario_text, const std::string& scenario_file,
+                                 const CampaignOverrides& ov, bool dry_run) {
+  Campaign c;
+  c.file = campaign_file;
+  c.source = campaign_text;
+  c.scenario_file = scenario_file;
+  c.scenario_source = scenario_text;
+  Reader rd{campaign_file, &campaign_keys()};
+  const YAML::Node root = load_yaml_text(campaign_text, campaign_file);
+  if (!root.IsMap()) throw InputError(InputProblem{rd.at(root), "", "", "expected a campaign (a YAML map with keys scenario, trials, seed, dispersions, ...)"});
+  rd.check_keys(root, "");
+
+  c.name = root["name"] ? rd.string(root["name"], "name").value_or("") : fs::path(campaign_file).stem().string();
+  c.n_trials = 100;
+  if (root["trials"])
+    if (auto v = rd.integer(root["trials"], "trials")) c.n_trials = *v;
+  if (ov.trials) c.n_trials = *ov.trials;
+  if (root["seed"])
+    if (auto v = rd.integer(root["seed"], "seed")) c.seed = static_cast<std::uint64_t>(*v);
+  if (ov.seed) c.seed = *ov.seed;
+  if (root["design"])
+    if (const auto s = rd.word(root["design"], "design"))
+      for (auto d : {CampaignDesign::kRandom, CampaignDesign::kLatinHypercube, CampaignDesign::kSobol, CampaignDesign::kSaltelli})
+        if (design_name(d) == *s) c.design = d;
+
+  // Base scenario and the fixed overrides of `set` (each value read as the scenario file
+  // would read it for that key), validated once; a problem names where its value came from.
+  const YAML::Node base_root = load_yaml_text(scenario_text, scenario_file);
+  ScenarioReading base = read_scenario(base_root, scenario_file);
+  if (base_root.IsDefined() && !base_root.IsNull() && !base_root.IsMap()) throw InputError(base.problems);
+  if (const YAML::Node set = root["set"]; set && !ov.base_is_resolved)
+    apply_set_map(rd, set, "set", base.scenario, base.origins, nullptr);
+  if (!rd.problems.empty()) throw InputError(rd.problems);
+  c.base = validated(std::move(base), &c.base_origins);
+
+  read_dispersions(rd, root, c);
+  std::uint32_t dim = 0;
+  for (auto& d : c.dispersions) {
+    d.first_dim = dim;
+    dim += d.n_dims();
+  }
+  c.n_dims = dim;
+  if (c.design == CampaignDesign::kSaltelli) {
+    c.n_base = c.n_trials;
+    const std::int64_t per_base = static_cast<std::int64_t>(c.n_dims) + 2;
+    if (c.n_base > kMaxTrials / per_base) {
+      rd.problem(root["trials"] ? root["trials"] : root, "trials",
+                 "expected at most " + std::to_string(kMaxTrials / per_base) + " base samples: saltelli runs N (k + 2) = N * " +
+                     std::to_string(per_base) + " trials, at most " + std::to_string(kMaxTrials));
+      c.n_base = 1;
+    }
+    c.n_trials = c.n_base * per_base;
+    if (c.n_dims == 0) rd.problem(root["design"], "design", "saltelli needs at least one dispersion");
+  }
+
+  read_controllers(rd, root, c);
+  read_timeseries(rd, root, c);
   if (!rd.problems.empty()) throw InputError(rd.problems);
   if (auto bad = c.design == CampaignDesign::kSaltelli
                      ? validate_saltelli({DesignKind::kSobol, c.seed, static_cast<std::uint64_t>(c.n_base), c.n_dims, {}})

@@ -51,6 +51,37 @@ void flatten(const YAML::Node& n, const std::string& prefix, std::map<std::strin
   out[prefix] = n.IsNull() ? std::string("null") : n.Scalar();
 }
 
+/// The scenario's resolved values as "scenario.PATH: value" lines, walking the schema: a field
+/// per line, a matrix or waypoint table a row per line ("PATH[i]"), strings unquoted; the
+/// name is not part of the records.
+void scenario_lines(const Scenario& s, std::map<std::string, std::string>& out) {
+  for (const schema::Field& f : schema::fields()) {
+    if (f.path == "name") continue;
+    const std::string key = "scenario." + f.path;
+    const schema::FieldRef r = schema::cref(f, s);
+    auto row = [](const double* v, std::size_t n) {
+      std::string t = "[";
+      for (std::size_t k = 0; k < n; ++k) t += (k ? ", " : "") + format_double(v[k]);
+      return t + "]";
+    };
+    if (f.type == schema::FieldType::kString) {
+      out[key] = *std::get<std::string*>(r);
+    } else if (f.type == schema::FieldType::kMat3) {
+      const Mat3& a = *std::get<Mat3*>(r);
+      for (int i = 0; i < 3; ++i) {
+        const double v[3] = {a(i, 0), a(i, 1), a(i, 2)};
+        out[key + "[" + std::to_string(i) + "]"] = row(v, 3);
+      }
+    } else if (f.type == schema::FieldType::kWaypoints) {
+      const auto& rows = std::get<WaypointTable*>(r)->rows();
+      if (rows.empty()) out[key] = "[]";
+      for (std::size_t i = 0; i < rows.size(); ++i) out[key + "[" + std::to_string(i) + "]"] = row(rows[i].data(), rows[i].size());
+    } else {
+      out[key] = field_text(f, s);
+    }
+  }
+}
+
 std::map<std::string, std::string> parse_fingerprint(const std::string& text) {
   std::map<std::string, std::string> m;
   std::size_t i = 0;
@@ -71,8 +102,7 @@ std::string record_fingerprint(const Campaign& c) {
   flatten(YAML::Load(emit_campaign_resolved(c)), "", m);
   m.erase("name");
   m.erase("scenario");  // the path; its content is below
-  flatten(YAML::Load(emit_scenario(c.base)), "scenario", m);
-  m.erase("scenario.name");
+  scenario_lines(c.base, m);
   m["record_version"] = std::to_string(kRecordVersion);
   m["sampling_algorithm_version"] = std::to_string(kSamplingAlgorithmVersion);
   std::string out;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "config/scenario_yaml.h"
+#include "config/scenario_access.h"
 
 namespace uamc {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/math.h"
-#include "config/scenario_yaml.h"
+#include "config/scenario_access.h"
 #include "config/schema.h"
 
 namespace uamc::schema {
@@ -244,3 +244,72 @@ void require_valid(const Scenario& s, const Origins& origins) {
 }
 
 }  // namespace uamc::schema
+
+namespace uamc {
+
+using schema::Field;
+using schema::FieldType;
+
+std::vector<std::string> numeric_paths() {
+  std::vector<std::string> out;
+  for (const Field& f : schema::fields()) {
+    switch (f.type) {
+      case FieldType::kDouble:
+        out.push_back(f.path);
+        break;
+      case FieldType::kVec2:
+      case FieldType::kVec3:
+      case FieldType::kVec6:
+        for (int i = 0; i < f.components(); ++i) out.push_back(f.path + "[" + std::to_string(i) + "]");
+        break;
+      case FieldType::kMat3:
+        for (int i = 0; i < 3; ++i)
+          for (int j = i; j < 3; ++j)
+            out.push_back(f.path + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+        break;
+      default:
+        break;
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> matrix_paths() {
+  std::vector<std::string> out;
+  for (const Field& f : schema::fields())
+    if (f.type == FieldType::kMat3) out.push_back(f.path);
+  return out;
+}
+
+std::optional<std::string> check_path(const std::string& path) {
+  std::string error;
+  if (schema::resolve(path, true, &error)) return std::nullopt;
+  return error;
+}
+
+std::optional<double> get_numeric(const Scenario& s, const std::string& path) {
+  const auto t = schema::resolve(path, true, nullptr);
+  if (!t) return std::nullopt;
+  return schema::get(s, *t);
+}
+
+std::optional<std::string> unit_of_path(const std::string& path) {
+  const auto t = schema::resolve(path, false, nullptr);
+  if (!t) return std::nullopt;
+  return t->field->unit.empty() ? std::string("1") : t->field->unit;
+}
+
+std::optional<Mat3> get_matrix(const Scenario& s, const std::string& path) {
+  const Field* f = schema::find_field(path);
+  if (!f || f->type != FieldType::kMat3) return std::nullopt;
+  return *std::get<Mat3*>(schema::cref(*f, s));
+}
+
+bool set_numeric(Scenario& s, const std::string& path, double value) {
+  const auto t = schema::resolve(path, true, nullptr);
+  if (!t) return false;
+  schema::set(s, *t, value);
+  return true;
+}
+
+}  // namespace uamc

@@ -180,7 +180,7 @@ std::string schema_markdown() {
   const Scenario defaults;
   std::ostringstream os;
   os << "## Key reference\n\n"
-        "Generated from the schema table in `src/config/schema.cpp` (the `reference.*` rows from the kinds "
+        "Generated from the schema table in `src/config/schema_table.cpp` (the `reference.*` rows from the kinds "
         "registered in `src/model/reference/kinds.h`) by `schema_markdown()`; "
         "do not edit by hand. Regenerate with `uamc_scenario_doc --update docs/SCENARIO.md`.\n"
         "Every key is optional; the default is the value of `src/model/scenario.h`.\n";

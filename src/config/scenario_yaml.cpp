@@ -34,53 +34,22 @@ namespace {
 
 bool has_location(const YAML::Mark& m) { return m.pos > 0 || m.line > 0 || m.column > 0; }
 
-/// A node's value as written, for messages (flow style for collections).
-std::string as_text(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "";
-  if (n.IsScalar()) return n.Scalar();
-  std::vector<std::string> parts;
-  if (n.IsSequence()) {
-    for (const auto& e : n) parts.push_back(as_text(e));
-    return "[" + join(parts, ", ") + "]";
-  }
-  for (const auto& kv : n) parts.push_back(as_text(kv.first) + ": " + as_text(kv.second));
-  return "{" + join(parts, ", ") + "}";
-}
-
-/// What a node is, for "got ..." in messages.
-std::string what_it_is(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "an empty value";
-  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
-  if (n.IsMap()) return "a map";
-  if (n.Tag() == "!") return "a quoted string";
-  return "text";
-}
-
 std::string unit_in_parens(const Field& f) { return f.unit.empty() ? "" : " (" + f.unit + ")"; }
 
 // ---------------------------------------------------------------------------------------
 // Parsing
 
-struct Ctx {
-  std::string file, prefix;
-  bool located = true;        // false: every value is reported at `fixed` (a command-line argument)
-  SourceLocation fixed;
-  std::vector<InputProblem> problems;
+/// The scenario reader: the one located Reader (config/yaml_reader.h), plus where every value
+/// read came from and which fields could not be read.
+struct Ctx : Reader {
   schema::Origins* origins = nullptr;  // receives where every value read came from
   std::set<std::string> unread;        // fields whose value could not be read (keep their default)
 
-  SourceLocation where(const YAML::Mark& m) const {
-    if (!located) return fixed;
-    return SourceLocation{file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
-  }
-  void add(const YAML::Mark& m, const std::string& path, std::string value,
-           const std::string& expected) {
-    constexpr size_t kMaxValue = 100;  // a whole misplaced section is not worth quoting in full
-    if (value.size() > kMaxValue) value = value.substr(0, kMaxValue - 3) + "...";
-    problems.push_back(InputProblem{where(m), prefix + path, std::move(value), expected});
+  void add(const YAML::Mark& m, const std::string& path, std::string value, const std::string& expected) {
+    problem_at(at(m), path, std::move(value), expected);
   }
   void record(const YAML::Mark& m, const std::string& key, const YAML::Node& v) {
-    if (origins) origins->record(key, schema::Origin{where(m), as_text(v)});
+    if (origins) origins->record(key, schema::Origin{at(m), text(v)});
   }
 };
 
@@ -99,7 +68,7 @@ bool read_number(const YAML::Node& n, const std::string& key, const Field& f,
   std::optional<double> x;
   if (n.IsDefined() && n.IsScalar() && !is_quoted(n)) x = config::parse_number(n.Scalar());
   if (!x) {
-    ctx.add(m, key, as_text(n), "expected a number" + unit_in_parens(f) + ", got " + what_it_is(n));
+    ctx.add(m, key, Reader::text(n), "expected a number" + unit_in_parens(f) + ", got " + Reader::kind(n));
     return false;
   }
   if (!std::isfinite(*x)) {
@@ -115,9 +84,9 @@ template <int N>
 bool read_vector(const YAML::Node& n, const Field& f, const YAML::Mark& fallback, Ctx& ctx,
                  Eigen::Matrix<double, N, 1>* out) {
   if (!n.IsDefined() || !n.IsSequence() || n.size() != static_cast<size_t>(N)) {
-    ctx.add(value_mark(n, fallback), f.path, as_text(n),
+    ctx.add(value_mark(n, fallback), f.path, Reader::text(n),
             "expected a list of " + std::to_string(N) + " numbers" + unit_in_parens(f) +
-                ", got " + what_it_is(n));
+                ", got " + Reader::kind(n));
     return false;
   }
   Eigen::Matrix<double, N, 1> v;
@@ -149,9 +118,9 @@ bool read_matrix(const YAML::Node& n, const Field& f, const YAML::Mark& fallback
     for (int i = 0; i < 3; ++i) {
       const YAML::Node row = n[i];
       if (!row.IsSequence() || row.size() != 3) {
-        ctx.add(value_mark(row, m), f.path + "[" + std::to_string(i) + "]", as_text(row),
+        ctx.add(value_mark(row, m), f.path + "[" + std::to_string(i) + "]", Reader::text(row),
                 "expected row " + std::to_string(i) + " of a 3x3 matrix: a list of 3 numbers" +
-                    unit_in_parens(f) + ", got " + what_it_is(row));
+                    unit_in_parens(f) + ", got " + Reader::kind(row));
         ok = false;
         continue;
       }
@@ -161,10 +130,10 @@ bool read_matrix(const YAML::Node& n, const Field& f, const YAML::Mark& fallback
     }
     if (!ok) return false;
   } else {
-    std::string got = what_it_is(n);
+    std::string got = Reader::kind(n);
     if (n.IsSequence() && n.size() == 3)
       got += " numbers (principal moments alone are written [Jxx, Jyy, Jzz, 0, 0, 0])";
-    ctx.add(m, f.path, as_text(n), shape + ", got " + got);
+    ctx.add(m, f.path, Reader::text(n), shape + ", got " + got);
     return false;
   }
   *out = J;
@@ -179,7 +148,7 @@ bool read_waypoints(const YAML::Node& v, const Field& f, const YAML::Mark& m, Ct
   if (v.IsDefined() && v.IsScalar() && !config::parse_number(v.Scalar())) {
     namespace fs = std::filesystem;
     fs::path csv(v.Scalar());
-    if (csv.is_relative() && ctx.located && !ctx.file.empty()) csv = fs::path(ctx.file).parent_path() / csv;
+    if (csv.is_relative() && !ctx.fixed && !ctx.file.empty()) csv = fs::path(ctx.file).parent_path() / csv;
     errno = 0;
     std::ifstream in(csv, std::ios::binary);
     if (!in || fs::is_directory(csv)) {
@@ -212,7 +181,7 @@ bool read_waypoints(const YAML::Node& v, const Field& f, const YAML::Mark& m, Ct
       const std::string key = f.path + "[" + std::to_string(i) + "]";
       const YAML::Mark rm = value_mark(row, m);
       if (!row.IsSequence()) {
-        ctx.add(rm, key, as_text(row), "expected a waypoint [t, x, y, z] or [t, x, y, z, yaw] (s, m, rad), got " + what_it_is(row));
+        ctx.add(rm, key, Reader::text(row), "expected a waypoint [t, x, y, z] or [t, x, y, z, yaw] (s, m, rad), got " + Reader::kind(row));
         continue;
       }
       WaypointTable::Row r(row.size());
@@ -225,11 +194,11 @@ bool read_waypoints(const YAML::Node& v, const Field& f, const YAML::Mark& m, Ct
       if (const auto p = WaypointTable::check(rows)) {
         const bool at_row = p->row < rows.size() && !rows.empty();
         const std::string key = at_row ? f.path + "[" + std::to_string(p->row) + "]" : f.path;
-        ctx.add(at_row ? marks[p->row] : m, key, at_row ? as_text(v[p->row]) : as_text(v), p->expected);
+        ctx.add(at_row ? marks[p->row] : m, key, at_row ? Reader::text(v[p->row]) : Reader::text(v), p->expected);
       }
   } else {
-    ctx.add(m, f.path, as_text(v),
-            "expected a CSV file path or a list of waypoints [[t, x, y, z(, yaw)], ...], got " + what_it_is(v));
+    ctx.add(m, f.path, Reader::text(v),
+            "expected a CSV file path or a list of waypoints [[t, x, y, z(, yaw)], ...], got " + Reader::kind(v));
     return false;
   }
   if (ctx.problems.size() != before) return false;
@@ -253,12 +222,12 @@ void parse_field(const Field& f, const YAML::Node& v, const YAML::Mark& key_mark
             const std::string t = v.IsScalar() && !is_quoted(v) ? v.Scalar() : "";
             if (t == "true" || t == "True" || t == "TRUE") return *p = true, true;
             if (t == "false" || t == "False" || t == "FALSE") return *p = false, true;
-            ctx.add(m, f.path, as_text(v), "expected true or false, got " + what_it_is(v));
+            ctx.add(m, f.path, Reader::text(v), "expected true or false, got " + Reader::kind(v));
             return false;
           },
           [&](std::string* p) {
             if (!v.IsScalar()) {
-              ctx.add(m, f.path, as_text(v), "expected a string, got " + what_it_is(v));
+              ctx.add(m, f.path, Reader::text(v), "expected a string, got " + Reader::kind(v));
               return false;
             }
             *p = v.Scalar();
@@ -272,10 +241,10 @@ void parse_field(const Field& f, const YAML::Node& v, const YAML::Mark& key_mark
               return true;
             }
             std::string expected = "expected one of: " + join(f.enum_names, ", ");
-            if (!v.IsScalar()) expected += "; got " + what_it_is(v);
+            if (!v.IsScalar()) expected += "; got " + Reader::kind(v);
             const std::string guess = closest_match(t, f.enum_names);
             if (!guess.empty()) expected += " (did you mean '" + guess + "'?)";
-            ctx.add(m, f.path, as_text(v), expected);
+            ctx.add(m, f.path, Reader::text(v), expected);
             return false;
           },
           [&](Vec2* p) { return read_vector<2>(v, f, key_mark, ctx, p); },
@@ -313,7 +282,7 @@ void walk(const YAML::Node& map, const std::string& section, Scenario& s, Ctx& c
     YAML::Mark km = k.Mark();
     if (!has_location(km) && !(section.empty() && first)) km = YAML::Mark::null_mark();
     if (!k.IsScalar()) {
-      ctx.add(km, section, as_text(k), "expected a key name (text), got " + what_it_is(k));
+      ctx.add(km, section, Reader::text(k), "expected a key name (text), got " + Reader::kind(k));
       continue;
     }
     const std::string name = k.Scalar();
@@ -330,11 +299,11 @@ void walk(const YAML::Node& map, const std::string& section, Scenario& s, Ctx& c
     } else if (schema::is_section(path)) {
       if (v.IsMap()) walk(v, path, s, ctx);
       else if (!v.IsNull())
-        ctx.add(value_mark(v, km), path, as_text(v),
+        ctx.add(value_mark(v, km), path, Reader::text(v),
                 "expected a map with keys " + join(schema::section_children(path), ", ") +
-                    ", got " + what_it_is(v));
+                    ", got " + Reader::kind(v));
     } else {
-      ctx.add(km, path, as_text(v),
+      ctx.add(km, path, Reader::text(v),
               "unknown key" + std::string(section.empty() ? "" : " in '" + section + "'") + "; " +
                   suggest_key(section, name));
     }
@@ -357,9 +326,9 @@ ScenarioReading read_scenario(const YAML::Node& root, const std::string& file, c
   if (root.IsDefined() && !root.IsNull()) {
     if (!root.IsMap()) {
       ctx.problems.push_back(InputProblem{
-          ctx.where(root.Mark()), key_prefix, as_text(root),
+          ctx.at(root.Mark()), key_prefix, Reader::text(root),
           "expected a map of scenario sections (" + join(schema::section_children(""), ", ") +
-              "), got " + what_it_is(root)});
+              "), got " + Reader::kind(root)});
     } else {
       walk(root, "", r.scenario, ctx);
     }
@@ -416,14 +385,13 @@ std::vector<InputProblem> set_value(Scenario& s, const std::string& path, const 
                                     const SourceLocation& origin, schema::Origins& origins) {
   Ctx ctx;
   ctx.file = origin.file;
-  ctx.located = origin.line > 0;
-  ctx.fixed = origin;
+  if (origin.line <= 0) ctx.fixed = origin;
   ctx.origins = &origins;
   std::string error;
   const auto t = schema::resolve(path, false, &error);
   const YAML::Mark m = value.IsDefined() ? value.Mark() : YAML::Mark::null_mark();
   if (!t) {
-    ctx.add(m, path, as_text(value), error);
+    ctx.add(m, path, Reader::text(value), error);
     return ctx.problems;
   }
   if (t->component < 0 || t->field->type == FieldType::kDouble) {
@@ -453,68 +421,6 @@ std::vector<InputProblem> set_argument(Scenario& s, const std::string& argument,
   }
   if (text.empty()) return {InputProblem{where, path, "", "expected a value after '='"}};
   return set_value(s, path, value, where, origins);
-}
-
-std::vector<std::string> numeric_paths() {
-  std::vector<std::string> out;
-  for (const Field& f : schema::fields()) {
-    switch (f.type) {
-      case FieldType::kDouble:
-        out.push_back(f.path);
-        break;
-      case FieldType::kVec2:
-      case FieldType::kVec3:
-      case FieldType::kVec6:
-        for (int i = 0; i < f.components(); ++i) out.push_back(f.path + "[" + std::to_string(i) + "]");
-        break;
-      case FieldType::kMat3:
-        for (int i = 0; i < 3; ++i)
-          for (int j = i; j < 3; ++j)
-            out.push_back(f.path + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
-        break;
-      default:
-        break;
-    }
-  }
-  return out;
-}
-
-std::vector<std::string> matrix_paths() {
-  std::vector<std::string> out;
-  for (const Field& f : schema::fields())
-    if (f.type == FieldType::kMat3) out.push_back(f.path);
-  return out;
-}
-
-std::optional<std::string> check_path(const std::string& path) {
-  std::string error;
-  if (schema::resolve(path, true, &error)) return std::nullopt;
-  return error;
-}
-
-std::optional<double> get_numeric(const Scenario& s, const std::string& path) {
-  const auto t = schema::resolve(path, true, nullptr);
-  if (!t) return std::nullopt;
-  return schema::get(s, *t);
-}
-
-std::optional<std::string> unit_of_path(const std::string& path) {
-  const auto t = schema::resolve(path, false, nullptr);
-  if (!t) return std::nullopt;
-  return t->field->unit.empty() ? std::string("1") : t->field->unit;
-}
-
-std::optional<Mat3> get_matrix(const Scenario& s, const std::string& path) {
-  const Field* f = schema::find_field(path);
-  if (!f || f->type != FieldType::kMat3) return std::nullopt;
-  return *std::get<Mat3*>(schema::cref(*f, s));
-}
-
-bool set_numeric(Scenario& s, const std::string& path, double value) {
-  const auto t = schema::resolve(path, true, nullptr);
-  if (!t) return false;
-  schema::set(s, *t, value);
-  return true;
 }
 
 }  // namespace uamc

@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/error.h"
+#include "config/scenario_access.h"
 #include "config/schema.h"
 #include "config/yaml_reader.h"
 #include "model/scenario.h"
@@ -75,50 +76,11 @@ std::vector<InputProblem> set_value(Scenario& s, const std::string& path, const 
 /// true, nominal, [0.001, 0, 0, 0, 0, 0]); problems name the argument.
 std::vector<InputProblem> set_argument(Scenario& s, const std::string& argument, schema::Origins& origins);
 
-/// The resolved value of a field as YAML text (as emit_scenario writes it).
-std::string field_text(const schema::Field& f, const Scenario& s);
-
 /// The complete resolved scenario (every field, in schema order, each with a comment
 /// giving unit and meaning) as YAML text. Doubles are written in their shortest form that
 /// round-trips exactly: parse_scenario(YAML::Load(emit_scenario(s)), "") == s, bit for bit,
 /// for every valid s.
 std::string emit_scenario(const Scenario& s);
-
-/// Shortest decimal text that reads back as exactly `x` (std::to_chars); a scientific
-/// form always carries a '.' ("1.0e-05") so that YAML 1.1 readers see a float.
-std::string format_double(double x);
-
-/// Paths of the fields whose values differ between `a` and `b` (bitwise comparison of
-/// doubles), in schema order; empty when the scenarios are identical.
-std::vector<std::string> differing_fields(const Scenario& a, const Scenario& b);
-
-// ---------------------------------------------------------------------------------------
-// Dispersion support (used by the campaign engine)
-
-/// Every dispersible numeric scalar path, in schema order: scalars, vector components
-/// `path[i]`, and the upper triangle `path[i][j]` (i <= j) of matrix fields.
-std::vector<std::string> numeric_paths();
-
-/// Paths of the 3x3 matrix fields (for get_matrix), e.g. "vehicle.inertia".
-std::vector<std::string> matrix_paths();
-
-/// nullopt when `path` addresses a numeric scalar (any i, j for matrices); otherwise a
-/// problem text, with a "did you mean ...?" suggestion for unknown keys.
-std::optional<std::string> check_path(const std::string& path);
-
-/// Sets the numeric scalar at `path` (check_path must accept it; a matrix entry [i][j] also
-/// sets [j][i]). Returns false, leaving `s` unchanged, for any other path.
-bool set_numeric(Scenario& s, const std::string& path, double value);
-
-/// The resolved value at `path` (defaults included), nullopt when check_path fails.
-std::optional<double> get_numeric(const Scenario& s, const std::string& path);
-
-/// The resolved matrix at a matrix path, nullopt for any other path.
-std::optional<Mat3> get_matrix(const Scenario& s, const std::string& path);
-
-/// The schema's SI unit of the numeric field a scalar path addresses ("kg", "N m"; "1" for a
-/// dimensionless field), as written on result datasets; nullopt when check_path fails.
-std::optional<std::string> unit_of_path(const std::string& path);
 
 // ---------------------------------------------------------------------------------------
 // Documentation

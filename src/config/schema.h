@@ -1,7 +1,7 @@
 // The scenario schema: one table of field descriptors, from which the YAML parser, the
 // emitter, the validation, the reference documentation (docs/SCENARIO.md) and the list of
 // dispersible numeric paths are all derived. Nothing about a key is written twice: to add
-// a parameter, add a member to model/scenario.h and one row to the table in schema.cpp (a
+// a parameter, add a member to model/scenario.h and one row to the table in schema_table.cpp (a
 // reference parameter: a member and its r.add row in its section, model/reference/kinds/*.h).
 //
 // A field is addressed by its dotted path (snake_case, mirroring the structs of

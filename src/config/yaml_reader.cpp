@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "config/number.h"
 
@@ -245,15 +247,33 @@ SourceLocation node_location(const std::string& file, const YAML::Node& n) {
 // Reader
 
 std::string Reader::text(const YAML::Node& n) {
-  if (!n || !n.IsDefined()) return "";
+  if (!n.IsDefined() || n.IsNull()) return "";
   if (n.IsScalar()) return n.Scalar();
-  if (n.IsSequence()) return "<list>";
-  if (n.IsMap()) return "<map>";
-  return "";
+  std::vector<std::string> parts;
+  if (n.IsSequence()) {
+    for (const auto& e : n) parts.push_back(text(e));
+    return "[" + join(parts, ", ") + "]";
+  }
+  for (const auto& kv : n) parts.push_back(text(kv.first) + ": " + text(kv.second));
+  return "{" + join(parts, ", ") + "}";
+}
+
+std::string Reader::kind(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "an empty value";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+  if (n.IsMap()) return "a map";
+  if (n.Tag() == "!") return "a quoted string";
+  return "text";
+}
+
+void Reader::problem_at(const SourceLocation& where, const std::string& key, std::string value, const std::string& expected) {
+  constexpr std::size_t kMaxValue = 100;  // a whole misplaced section is not worth quoting in full
+  if (value.size() > kMaxValue) value = value.substr(0, kMaxValue - 3) + "...";
+  problems.push_back(InputProblem{where, prefix + key, std::move(value), expected});
 }
 
 void Reader::problem(const YAML::Node& n, const std::string& key, const std::string& expected) {
-  problems.push_back({at(n), key, text(n), expected});
+  problem_at(at(n), key, text(n), expected);
 }
 
 std::string Reader::suggest(const std::string& what, const std::string& word, const std::vector<std::string>& allowed) {
@@ -262,36 +282,61 @@ std::string Reader::suggest(const std::string& what, const std::string& word, co
   return what + "; expected one of " + join(allowed);
 }
 
-void Reader::check_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& allowed) {
+void Reader::check_keys(const YAML::Node& map, const std::string& map_key) {
+  const std::vector<std::string> allowed = table->children(map_key);
   for (auto it = map.begin(); it != map.end(); ++it) {
     if (!it->first.IsScalar()) {
-      problems.push_back({at(it->first), prefix, "", "expected a key name (text)"});
+      problem_at(at(it->first), map_key, "", "expected a key name (text)");
       continue;
     }
     const std::string k = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-      problems.push_back({at(it->first), prefix.empty() ? k : prefix + "." + k, k, suggest("unknown key", k, allowed)});
+      problem_at(at(it->first), map_key.empty() ? k : map_key + "." + k, k, suggest("unknown key", k, allowed));
   }
 }
 
-std::optional<double> Reader::number(const YAML::Node& n, const std::string& key, const char* unit_hint) {
+const keys::Key& Reader::spec(const std::string& key, keys::KeyType type) const {
+  const keys::Key* k = table ? table->find(key) : nullptr;
+  if (!k || k->type != type) throw std::logic_error("key table: " + key + " is not a key of this type");
+  return *k;
+}
+
+std::optional<double> Reader::any_number(const YAML::Node& n, const std::string& key, const char* unit_hint) {
   if (n.IsScalar() && !is_quoted(n)) {
     const auto v = config::parse_number(n.Scalar());
     if (v && *v == *v) return v;
   }
-  problem(n, key, std::string("expected a number") + unit_hint + (is_quoted(n) ? ", got a quoted string" : ""));
+  problem(n, key, std::string("expected a number") + unit_hint + ", got " + kind(n));
   return std::nullopt;
 }
 
-std::optional<double> Reader::number_where(const YAML::Node& n, const std::string& key, bool (*ok)(double),
-                                           const std::string& expected) {
-  auto v = number(n, key);
-  if (!v) return std::nullopt;
-  if (!std::isfinite(*v) || !ok(*v)) {
-    problem(n, key, expected);
-    return std::nullopt;
-  }
-  return v;
+std::optional<double> Reader::number(const YAML::Node& n, const std::string& key) {
+  const keys::Key& k = spec(key, keys::KeyType::kNumber);
+  if (n.IsScalar() && !is_quoted(n))
+    if (const auto v = config::parse_number(n.Scalar()); v && std::isfinite(*v) && k.constraint.admits(*v)) return v;
+  const bool number = n.IsScalar() && !is_quoted(n) && config::parse_number(n.Scalar());
+  problem(n, key, keys::expectation(k) + (number ? "" : ", got " + kind(n)));
+  return std::nullopt;
+}
+
+std::optional<std::string> Reader::word(const YAML::Node& n, const std::string& key) {
+  const keys::Key& k = spec(key, keys::KeyType::kWord);
+  if (n.IsScalar() && std::find(k.words.begin(), k.words.end(), n.Scalar()) != k.words.end()) return n.Scalar();
+  const std::string close = n.IsScalar() ? closest_match(n.Scalar(), k.words) : "";
+  problem(n, key, keys::expectation(k) + (close.empty() ? "" : "; did you mean '" + close + "'?"));
+  return std::nullopt;
+}
+
+std::optional<std::int64_t> Reader::integer(const YAML::Node& n, const std::string& key) {
+  const keys::Key& k = spec(key, keys::KeyType::kInteger);
+  using C = schema::Constraint::Kind;
+  const schema::Constraint& c = k.constraint;
+  const std::int64_t lo = c.kind == C::kPositive ? 1 : c.kind == C::kNonNegative ? 0 : c.kind == C::kRange ? static_cast<std::int64_t>(c.lo) : INT64_MIN;
+  const std::int64_t hi = c.kind == C::kRange ? static_cast<std::int64_t>(c.hi) : INT64_MAX;
+  if (n.IsScalar() && !is_quoted(n))
+    if (auto v = config::parse_integer(n.Scalar(), lo, hi, nullptr)) return v;
+  problem(n, key, keys::expectation(k));
+  return std::nullopt;
 }
 
 std::optional<std::int64_t> Reader::integer(const YAML::Node& n, const std::string& key, std::int64_t min, std::int64_t max) {

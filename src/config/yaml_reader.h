@@ -19,9 +19,11 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
+#include "config/key_table.h"
 
 namespace uamc {
 
@@ -46,22 +48,67 @@ SourceLocation node_location(const std::string& file, const YAML::Node& n);
 inline bool is_quoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
 
 /// Collects problems while reading a YAML file (campaign, tuning), with 1-based
-/// locations: file:line:col, key, value as written and what was expected.
+/// locations: file:line:col, key, value as written and what was expected. With a key table
+/// (config/key_table.h), the accepted keys of every map and the constraints of numbers come
+/// from it.
+///
+/// It is also the scenario reader's (scenario_yaml.cpp): `prefix` is prepended to every key
+/// (a scenario embedded in another file), and with `fixed` every problem is reported there
+/// (a value from a command-line argument). One message format for every file.
 struct Reader {
+  explicit Reader(std::string file_ = {}, const keys::Table* table_ = nullptr) : file(std::move(file_)), table(table_) {}
   std::string file;
   std::vector<InputProblem> problems;
+  const keys::Table* table = nullptr;
+  std::string prefix;                   // prepended to keys in messages
+  std::optional<SourceLocation> fixed;  // every problem at this place instead
 
-  SourceLocation at(const YAML::Node& n) const { return node_location(file, n); }
+  SourceLocation at(const YAML::Node& n) const { return fixed ? *fixed : node_location(file, n); }
+  SourceLocation at(const YAML::Mark& m) const {
+    return fixed ? *fixed : SourceLocation{file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
+  }
+  /// A node's value as written, for messages (flow style for collections).
   static std::string text(const YAML::Node& n);
+  /// What a node is, for "got ..." in messages ("text", "a quoted string", "a map", ...).
+  static std::string kind(const YAML::Node& n);
   void problem(const YAML::Node& n, const std::string& key, const std::string& expected);
+  /// The one way a problem is added: `prefix` before the key, a long value shortened.
+  void problem_at(const SourceLocation& where, const std::string& key, std::string value, const std::string& expected);
   /// "unknown ...; did you mean 'x'?" or the list of accepted words.
   static std::string suggest(const std::string& what, const std::string& word, const std::vector<std::string>& allowed);
-  void check_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& allowed);
+  /// Every key of `map` (the map at key `prefix`, "" = the root) must be one of the table's
+  /// keys of that map.
+  void check_keys(const YAML::Node& map, const std::string& map_key);
+  /// The list of maps at `key` (`list` is its node; `nonempty`: at least one entry): each
+  /// entry must be a map whose keys are the table's keys of `key[]`; `each(entry, "key[i]")`
+  /// is called for every entry that is. A node that is not a list is reported with
+  /// `expected`.
+  template <class Each>
+  void each_map(const YAML::Node& list, const std::string& key, bool nonempty, const std::string& expected, Each&& each) {
+    if (!list.IsSequence() || (nonempty && list.size() == 0)) {
+      problem(list, key, expected);
+      return;
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node n = list[i];
+      const std::string k = key + "[" + std::to_string(i) + "]";
+      if (!n.IsMap()) {
+        problem(n, k, "expected a map with keys " + join(table->children(k)));
+        continue;
+      }
+      check_keys(n, k);
+      each(n, k);
+    }
+  }
+  /// The value of the table's number or integer key `key` (a concrete key such as
+  /// "dispersions[2].lo"): its type and constraint are the table's.
+  std::optional<double> number(const YAML::Node& n, const std::string& key);
+  std::optional<std::int64_t> integer(const YAML::Node& n, const std::string& key);
+  /// The value of the table's word key `key`: one of its words (with a suggestion if not).
+  std::optional<std::string> word(const YAML::Node& n, const std::string& key);
   /// A number (YAML .inf / -.inf accepted; NaN and quoted text refused). `unit_hint` is
   /// appended to the expectation, e.g. " (s)".
-  std::optional<double> number(const YAML::Node& n, const std::string& key, const char* unit_hint = "");
-  /// A finite number satisfying `ok`, else a problem with `expected`.
-  std::optional<double> number_where(const YAML::Node& n, const std::string& key, bool (*ok)(double), const std::string& expected);
+  std::optional<double> any_number(const YAML::Node& n, const std::string& key, const char* unit_hint = "");
   /// An integer in [min, max].
   std::optional<std::int64_t> integer(const YAML::Node& n, const std::string& key, std::int64_t min,
                                       std::int64_t max = INT64_MAX);
@@ -69,6 +116,9 @@ struct Reader {
   std::optional<std::string> string(const YAML::Node& n, const std::string& key);
   /// true / false (also True, TRUE, False, FALSE), as in scenario files.
   std::optional<bool> boolean(const YAML::Node& n, const std::string& key);
+
+ private:
+  const keys::Key& spec(const std::string& key, keys::KeyType type) const;
 };
 
 }  // namespace uamc

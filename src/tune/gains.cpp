@@ -5,7 +5,7 @@
 #include <variant>
 
 
-#include "config/scenario_yaml.h"
+#include "config/scenario_access.h"
 
 namespace uamc::tune {
 

@@ -31,6 +31,26 @@ std::string algorithm_name(Algorithm a) {
   return "";
 }
 
+namespace {
+constexpr Algorithm kAlgorithms[] = {Algorithm::kBobyqa, Algorithm::kSbplx, Algorithm::kNelderMead, Algorithm::kCobyla, Algorithm::kIsres,
+                                     Algorithm::kCrs2,   Algorithm::kMlsl,  Algorithm::kAuglag,     Algorithm::kGrid};
+bool is_local(Algorithm a) { return !is_global(a) && a != Algorithm::kAuglag && a != Algorithm::kGrid; }
+}  // namespace
+
+std::vector<std::string> local_algorithm_words() {
+  std::vector<std::string> w;
+  for (Algorithm a : kAlgorithms)
+    if (is_local(a)) w.push_back(algorithm_name(a));
+  return w;
+}
+
+std::vector<std::string> algorithm_words() {
+  std::vector<std::string> w;
+  for (Algorithm a : kAlgorithms) w.push_back(algorithm_name(a));
+  for (const auto& l : local_algorithm_words()) w.push_back("auglag_" + l);
+  return w;
+}
+
 bool handles_constraints(Algorithm a) { return a == Algorithm::kCobyla || a == Algorithm::kIsres || a == Algorithm::kAuglag; }
 bool is_global(Algorithm a) { return a == Algorithm::kIsres || a == Algorithm::kCrs2 || a == Algorithm::kMlsl; }
 
@@ -72,21 +92,8 @@ std::vector<StatRef> TuneSpec::recorded_stats() const {
 namespace {
 
 
-const std::vector<std::string> kTopKeys = {"name", "campaign", "controller", "trials", "seed", "free", "objective", "constraints", "algorithm", "heldout",
-                                           "pareto", "racing"};
-const std::vector<std::string> kFreeKeys = {"path", "lo", "hi", "log", "scalar", "start"};
-const std::vector<std::string> kObjectiveKeys = {"terms", "failure_penalty", "no_success_value"};
-const std::vector<std::string> kTermKeys = {"metric", "statistic", "weight"};
-const std::vector<std::string> kConstraintKeys = {"metric", "statistic", "max", "min", "failure_rate"};
-const std::vector<std::string> kAlgorithmKeys = {"name", "local", "max_evaluations", "max_time_s", "xtol_rel", "xtol_abs", "ftol_rel", "ftol_abs",
-                                                 "initial_step", "multistart", "population", "seed", "constraint_tol", "grid_points"};
-const std::vector<std::string> kAlgorithmNames = {"bobyqa", "sbplx", "neldermead", "cobyla", "isres", "crs2", "mlsl",
-                                                  "auglag", "auglag_bobyqa", "auglag_sbplx", "auglag_neldermead", "auglag_cobyla", "grid"};
-const std::vector<std::string> kLocalNames = {"bobyqa", "sbplx", "neldermead", "cobyla"};
-
 std::optional<Algorithm> algorithm_from(const std::string& s) {
-  for (Algorithm a : {Algorithm::kBobyqa, Algorithm::kSbplx, Algorithm::kNelderMead, Algorithm::kCobyla, Algorithm::kIsres,
-                      Algorithm::kCrs2, Algorithm::kMlsl, Algorithm::kAuglag, Algorithm::kGrid})
+  for (Algorithm a : kAlgorithms)
     if (algorithm_name(a) == s) return a;
   return std::nullopt;
 }
@@ -138,9 +145,6 @@ std::optional<StatRef> read_stat(Reader& rd, const YAML::Node& n, const std::str
   return StatRef{*metric, *stat};
 }
 
-bool non_negative(double v) { return v >= 0; }
-bool any_finite(double) { return true; }
-bool step_ok(double v) { return v > 0 && v <= 1; }
 
 /// Whether the base scenario accepts the value at every target (schema::validate).
 std::optional<std::string> scenario_rejects(const Campaign& c, const std::vector<GainTarget>& targets, double v) {
@@ -157,35 +161,25 @@ void read_free(Reader& rd, const YAML::Node& root, const Campaign* camp, TuneSpe
     rd.problem(root, "free", "missing; expected a list of free gains, e.g. - {path: controller.k4, lo: 1, hi: 30, log: true}");
     return;
   }
-  if (!fr.IsSequence() || fr.size() == 0) {
-    rd.problem(fr, "free", "expected a non-empty list of free gains (- {path: ..., lo: ..., hi: ...})");
-    return;
-  }
   std::set<std::string> dispersed, seen_targets;
   if (camp)
     for (const auto& d : camp->dispersions) dispersed.insert(d.path);
   const std::vector<std::string> paths = gain_paths();
-  for (std::size_t i = 0; i < fr.size(); ++i) {
-    const YAML::Node n = fr[i];
-    const std::string key = "free[" + std::to_string(i) + "]";
-    if (!n.IsMap()) {
-      rd.problem(n, key, "expected a map with path, lo, hi and optionally log, scalar, start");
-      continue;
-    }
-    rd.check_keys(n, key, kFreeKeys);
+  rd.each_map(fr, "free", true, "expected a non-empty list of free gains (- {path: ..., lo: ..., hi: ...})",
+              [&](const YAML::Node& n, const std::string& key) {
     if (!n["path"]) {
       rd.problem(n, key + ".path", "missing; expected a gain path such as controller.k4");
-      continue;
+      return;
     }
     const auto path = rd.string(n["path"], key + ".path");
-    if (!path) continue;
+    if (!path) return;
     std::vector<GainTarget> targets = resolve_gain_path(*path);
     if (targets.empty()) {
       if (!check_path(*path))
         rd.problem(n["path"], key + ".path", "is a scenario value but not a controller or joint gain; gain paths: " + join(paths));
       else
         rd.problem(n["path"], key + ".path", Reader::suggest("unknown gain path", *path, paths));
-      continue;
+      return;
     }
     // Cross-check the table against the schema: the path must be a numeric scenario path.
     for (const auto& t : targets)
@@ -206,17 +200,17 @@ void read_free(Reader& rd, const YAML::Node& root, const Campaign* camp, TuneSpe
     }
     std::optional<double> lo, hi, start;
     if (!n["lo"]) rd.problem(n, key + ".lo", "missing; expected the lower bound of the gain"), ok = false;
-    else lo = rd.number_where(n["lo"], key + ".lo", any_finite, "expected a finite lower bound");
+    else lo = rd.number(n["lo"], key + ".lo");
     if (!n["hi"]) rd.problem(n, key + ".hi", "missing; expected the upper bound of the gain"), ok = false;
-    else hi = rd.number_where(n["hi"], key + ".hi", any_finite, "expected a finite upper bound");
+    else hi = rd.number(n["hi"], key + ".hi");
     if (!lo || !hi) ok = false;
     if (ok && !(*lo < *hi)) rd.problem(n["hi"], key + ".hi", "expected hi > lo (" + format_double(*lo) + ")"), ok = false;
     if (ok && g.log && !(*lo > 0)) rd.problem(n["lo"], key + ".lo", "expected lo > 0 for a log-scale gain (log: true)"), ok = false;
     if (n["start"]) {
-      start = rd.number_where(n["start"], key + ".start", any_finite, "expected a finite start value");
+      start = rd.number(n["start"], key + ".start");
       if (!start) ok = false;
     }
-    if (!ok || !camp) continue;
+    if (!ok || !camp) return;
     g.lo = *lo;
     g.hi = *hi;
     // One free gain per component unless scalar.
@@ -267,7 +261,7 @@ void read_free(Reader& rd, const YAML::Node& root, const Campaign* camp, TuneSpe
       m.x0 = m.to_unit(m.start);
       s.free.push_back(m);
     }
-  }
+  });
 }
 
 void read_objective(Reader& rd, const YAML::Node& root, TuneSpec& s) {
@@ -277,80 +271,61 @@ void read_objective(Reader& rd, const YAML::Node& root, TuneSpec& s) {
     return;
   }
   if (!ob.IsMap()) {
-    rd.problem(ob, "objective", "expected a map with terms, failure_penalty, no_success_value");
+    rd.problem(ob, "objective", "expected a map with keys " + join(tune_keys().children("objective")));
     return;
   }
-  rd.check_keys(ob, "objective", kObjectiveKeys);
+  rd.check_keys(ob, "objective");
   const YAML::Node terms = ob["terms"];
   if (!terms) rd.problem(ob, "objective.terms", "missing; expected a list of {metric, statistic, weight}");
-  else if (!terms.IsSequence() || terms.size() == 0) rd.problem(terms, "objective.terms", "expected a non-empty list of {metric, statistic, weight}");
   else
-    for (std::size_t i = 0; i < terms.size(); ++i) {
-      const YAML::Node t = terms[i];
-      const std::string key = "objective.terms[" + std::to_string(i) + "]";
-      if (!t.IsMap()) {
-        rd.problem(t, key, "expected a map with metric, statistic, weight");
-        continue;
-      }
-      rd.check_keys(t, key, kTermKeys);
-      ObjectiveTerm term;
-      auto st = read_stat(rd, t, key, false);
-      if (t["weight"])
-        if (auto w = rd.number_where(t["weight"], key + ".weight", any_finite, "expected a finite weight")) term.weight = *w;
-      if (st) {
-        term.stat = *st;
-        s.objective.terms.push_back(term);
-      }
-    }
+    rd.each_map(terms, "objective.terms", true, "expected a non-empty list of {metric, statistic, weight}",
+                [&](const YAML::Node& t, const std::string& key) {
+                  ObjectiveTerm term;
+                  auto st = read_stat(rd, t, key, false);
+                  if (t["weight"])
+                    if (auto w = rd.number(t["weight"], key + ".weight")) term.weight = *w;
+                  if (st) {
+                    term.stat = *st;
+                    s.objective.terms.push_back(term);
+                  }
+                });
   if (ob["failure_penalty"])
-    if (auto v = rd.number_where(ob["failure_penalty"], "objective.failure_penalty", non_negative, "expected a finite penalty >= 0 (objective units per unit failure rate)"))
-      s.objective.failure_penalty = *v;
+    if (auto v = rd.number(ob["failure_penalty"], "objective.failure_penalty")) s.objective.failure_penalty = *v;
   if (ob["no_success_value"])
-    if (auto v = rd.number_where(ob["no_success_value"], "objective.no_success_value", any_finite, "expected a finite number"))
-      s.objective.no_success_value = *v;
+    if (auto v = rd.number(ob["no_success_value"], "objective.no_success_value")) s.objective.no_success_value = *v;
 }
 
 void read_constraints(Reader& rd, const YAML::Node& root, TuneSpec& s) {
   const YAML::Node cs = root["constraints"];
   if (!cs) return;
-  if (!cs.IsSequence()) {
-    rd.problem(cs, "constraints", "expected a list of {metric, statistic, max|min} or {failure_rate: {max: ...}}");
-    return;
-  }
-  for (std::size_t i = 0; i < cs.size(); ++i) {
-    const YAML::Node c = cs[i];
-    const std::string key = "constraints[" + std::to_string(i) + "]";
-    if (!c.IsMap()) {
-      rd.problem(c, key, "expected a map {metric, statistic, max|min} or {failure_rate: {max: ...}}");
-      continue;
-    }
-    rd.check_keys(c, key, kConstraintKeys);
+  rd.each_map(cs, "constraints", false, "expected a list of {metric, statistic, max|min} or {failure_rate: {max: ...}}",
+              [&](const YAML::Node& c, const std::string& key) {
     std::optional<StatRef> st;
     YAML::Node bounds = c;
     std::string bkey = key;
     if (c["failure_rate"]) {
       if (c["metric"] || c["statistic"] || c["max"] || c["min"]) {
         rd.problem(c, key, "expected either {failure_rate: {max: ...}} or {metric, statistic, max|min}, not both");
-        continue;
+        return;
       }
       bounds = c["failure_rate"];
       bkey = key + ".failure_rate";
       if (!bounds.IsMap()) {
         rd.problem(bounds, bkey, "expected a map with max and/or min, e.g. {max: 0}");
-        continue;
+        return;
       }
-      rd.check_keys(bounds, bkey, {"max", "min"});
+      rd.check_keys(bounds, bkey);
       st = StatRef{"failure_rate", ""};
     } else {
       st = read_stat(rd, c, key, true);
     }
     if (!bounds["max"] && !bounds["min"]) {
       rd.problem(bounds, bkey + ".max", "missing; expected a bound max: (stat <= max) and/or min: (stat >= min)");
-      continue;
+      return;
     }
     for (const char* k : {"max", "min"}) {
       if (!bounds[k]) continue;
-      const auto v = rd.number_where(bounds[k], bkey + "." + k, any_finite, "expected a finite bound");
+      const auto v = rd.number(bounds[k], bkey + "." + k);
       if (!v || !st) continue;
       if (st->is_failure_rate() && (*v < 0 || *v > 1)) {
         rd.problem(bounds[k], bkey + "." + k, "expected a failure rate in [0, 1]");
@@ -358,7 +333,7 @@ void read_constraints(Reader& rd, const YAML::Node& root, TuneSpec& s) {
       }
       s.constraints.push_back({*st, std::string(k) == "max", *v});
     }
-  }
+  });
   std::set<std::string> names;
   for (const auto& c : s.constraints)
     if (!names.insert(c.name()).second) rd.problem(cs, "constraints", "constraint " + c.name() + " is given twice");
@@ -371,48 +346,38 @@ void read_algorithm(Reader& rd, const YAML::Node& root, TuneSpec& s) {
     rd.problem(al, "algorithm", "expected a map with name, max_evaluations, ...");
     return;
   }
-  rd.check_keys(al, "algorithm", kAlgorithmKeys);
+  rd.check_keys(al, "algorithm");
   AlgorithmSpec& a = s.algorithm;
   bool local_from_name = false;
   if (al["name"])
     if (auto n = rd.string(al["name"], "algorithm.name")) {
       std::string name = *n;
-      if (name.rfind("auglag_", 0) == 0 && algorithm_from(name.substr(7)) &&
-          std::find(kLocalNames.begin(), kLocalNames.end(), name.substr(7)) != kLocalNames.end()) {
+      if (name.rfind("auglag_", 0) == 0 && algorithm_from(name.substr(7)) && is_local(*algorithm_from(name.substr(7)))) {
         a.local = *algorithm_from(name.substr(7));
         local_from_name = true;
         name = "auglag";
       }
       if (auto k = algorithm_from(name)) a.name = *k;
-      else rd.problem(al["name"], "algorithm.name", Reader::suggest("unknown algorithm", *n, kAlgorithmNames));
+      else rd.problem(al["name"], "algorithm.name", Reader::suggest("unknown algorithm", *n, algorithm_words()));
     }
   if (al["local"]) {
     if (a.name != Algorithm::kAuglag && a.name != Algorithm::kMlsl)
       rd.problem(al["local"], "algorithm.local", "only auglag and mlsl take a local (subsidiary) algorithm");
     else if (local_from_name)
       rd.problem(al["local"], "algorithm.local", "the algorithm name already names the local algorithm");
-    else if (auto n = rd.string(al["local"], "algorithm.local")) {
-      if (std::find(kLocalNames.begin(), kLocalNames.end(), *n) == kLocalNames.end())
-        rd.problem(al["local"], "algorithm.local", Reader::suggest("unknown local algorithm", *n, kLocalNames));
-      else a.local = *algorithm_from(*n);
-    }
+    else if (auto n = rd.word(al["local"], "algorithm.local"))
+      a.local = *algorithm_from(*n);
   }
   if (a.name == Algorithm::kMlsl && a.local == Algorithm::kCobyla && al["local"])
     rd.problem(al["local"], "algorithm.local", "mlsl takes no constraints; expected bobyqa, sbplx or neldermead");
-  if (al["max_evaluations"])
-    if (auto v = rd.integer(al["max_evaluations"], "algorithm.max_evaluations", 1)) a.max_evaluations = *v;
-  if (al["max_time_s"])
-    if (auto v = rd.number_where(al["max_time_s"], "algorithm.max_time_s", non_negative, "expected a time in s >= 0 (0 = no limit)")) a.max_time_s = *v;
-  for (auto [k, out] : {std::pair{"xtol_rel", &a.xtol_rel}, std::pair{"xtol_abs", &a.xtol_abs}, std::pair{"ftol_rel", &a.ftol_rel}, std::pair{"ftol_abs", &a.ftol_abs},
-                        std::pair{"constraint_tol", &a.constraint_tol}})
+  for (auto [k, out] : {std::pair{"max_evaluations", &a.max_evaluations}, std::pair{"multistart", &a.multistart}, std::pair{"population", &a.population}})
     if (al[k])
-      if (auto v = rd.number_where(al[k], std::string("algorithm.") + k, non_negative, "expected a tolerance >= 0 (0 = not used)")) *out = *v;
-  if (al["initial_step"])
-    if (auto v = rd.number_where(al["initial_step"], "algorithm.initial_step", step_ok, "expected a step in (0, 1] of the normalised box")) a.initial_step = *v;
-  if (al["multistart"])
-    if (auto v = rd.integer(al["multistart"], "algorithm.multistart", 1)) a.multistart = *v;
-  if (al["population"])
-    if (auto v = rd.integer(al["population"], "algorithm.population", 0)) a.population = *v;
+      if (auto v = rd.integer(al[k], std::string("algorithm.") + k)) *out = *v;
+  for (auto [k, out] : {std::pair{"max_time_s", &a.max_time_s}, std::pair{"xtol_rel", &a.xtol_rel}, std::pair{"xtol_abs", &a.xtol_abs},
+                        std::pair{"ftol_rel", &a.ftol_rel}, std::pair{"ftol_abs", &a.ftol_abs}, std::pair{"constraint_tol", &a.constraint_tol},
+                        std::pair{"initial_step", &a.initial_step}})
+    if (al[k])
+      if (auto v = rd.number(al[k], std::string("algorithm.") + k)) *out = *v;
   if (al["seed"])
     if (auto v = rd.seed(al["seed"], "algorithm.seed")) a.seed = *v;
   if (a.multistart > a.max_evaluations)
@@ -458,11 +423,11 @@ TuneSpec load_tune_from_text(const std::string& text, const std::string& file, c
   TuneSpec s;
   s.file = file;
   s.source = text;
-  Reader rd{file, {}};
+  Reader rd{file, &tune_keys()};
   const YAML::Node root = load_yaml_text(text, file);
   if (!root.IsMap())
     throw InputError(InputProblem{rd.at(root), "", "", "expected a tuning file (a YAML map with keys campaign, free, objective, algorithm, ...)"});
-  rd.check_keys(root, "", kTopKeys);
+  rd.check_keys(root, "");
   s.name = fs::path(file).stem().string();
   if (root["name"])
     if (auto n = rd.string(root["name"], "name")) s.name = *n;
@@ -470,7 +435,7 @@ TuneSpec load_tune_from_text(const std::string& text, const std::string& file, c
   // The evaluation campaign (relative to the tuning file), with the trials/seed overrides.
   CampaignOverrides ov;
   if (root["trials"])
-    if (auto v = rd.integer(root["trials"], "trials", 1, kMaxTrials)) ov.trials = *v;
+    if (auto v = rd.integer(root["trials"], "trials")) ov.trials = *v;
   if (root["seed"])
     if (auto v = rd.seed(root["seed"], "seed")) ov.seed = *v;
   bool have_campaign = false;
@@ -501,72 +466,6 @@ TuneSpec load_tune_from_text(const std::string& text, const std::string& file, c
 TuneSpec load_tune_file(const std::string& path) {
   const std::string text = read_input_file(path);
   return load_tune_from_text(text, path, fs::path(path).parent_path().string());
-}
-
-std::string emit_tune_resolved(const TuneSpec& s) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  e << YAML::Key << "name" << YAML::Value << s.name;
-  e << YAML::Key << "campaign" << YAML::Value << s.campaign_file;
-  if (!s.controller.empty()) {  // absent when the campaign names no controllers
-    e << YAML::Key << "controller" << YAML::Value << s.controller;
-    e << YAML::Key << "controller_set" << YAML::Value << YAML::BeginMap;
-    for (const auto& [path, value] : s.controller_set) e << YAML::Key << path << YAML::Value << value;
-    e << YAML::EndMap;
-  }
-  e << YAML::Key << "trials" << YAML::Value << s.campaign.n_trials;
-  e << YAML::Key << "seed" << YAML::Value << s.campaign.seed;
-  e << YAML::Key << "free" << YAML::Value << YAML::BeginSeq;
-  for (const auto& g : s.free) {
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << g.name;
-    e << YAML::Key << "targets" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (const auto& t : g.targets) e << t.path;
-    e << YAML::EndSeq;
-    e << YAML::Key << "lo" << YAML::Value << format_double(g.lo) << YAML::Key << "hi" << YAML::Value << format_double(g.hi);
-    e << YAML::Key << "log" << YAML::Value << g.log << YAML::Key << "start" << YAML::Value << format_double(g.start);
-    e << YAML::EndMap;
-  }
-  e << YAML::EndSeq;
-  e << YAML::Key << "objective" << YAML::Value << YAML::BeginMap << YAML::Key << "terms" << YAML::Value << YAML::BeginSeq;
-  for (const auto& t : s.objective.terms)
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "metric" << YAML::Value << t.stat.metric << YAML::Key << "statistic" << YAML::Value
-      << t.stat.statistic << YAML::Key << "weight" << YAML::Value << format_double(t.weight) << YAML::EndMap;
-  e << YAML::EndSeq;
-  e << YAML::Key << "failure_penalty" << YAML::Value << format_double(s.objective.failure_penalty);
-  e << YAML::Key << "no_success_value" << YAML::Value << format_double(s.objective.no_success_value) << YAML::EndMap;
-  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginSeq;
-  for (const auto& c : s.constraints)
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "metric" << YAML::Value << c.stat.metric << YAML::Key << "statistic" << YAML::Value
-      << c.stat.statistic << YAML::Key << (c.upper ? "max" : "min") << YAML::Value << format_double(c.bound) << YAML::EndMap;
-  e << YAML::EndSeq;
-  const AlgorithmSpec& a = s.algorithm;
-  e << YAML::Key << "algorithm" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "name" << YAML::Value << algorithm_name(a.name);
-  e << YAML::Key << "local" << YAML::Value << algorithm_name(a.local);
-  e << YAML::Key << "max_evaluations" << YAML::Value << a.max_evaluations;
-  e << YAML::Key << "max_time_s" << YAML::Value << format_double(a.max_time_s);
-  e << YAML::Key << "xtol_rel" << YAML::Value << format_double(a.xtol_rel);
-  e << YAML::Key << "xtol_abs" << YAML::Value << format_double(a.xtol_abs);
-  e << YAML::Key << "ftol_rel" << YAML::Value << format_double(a.ftol_rel);
-  e << YAML::Key << "ftol_abs" << YAML::Value << format_double(a.ftol_abs);
-  e << YAML::Key << "initial_step" << YAML::Value << format_double(a.initial_step);
-  e << YAML::Key << "multistart" << YAML::Value << a.multistart;
-  e << YAML::Key << "population" << YAML::Value << a.population;
-  e << YAML::Key << "seed" << YAML::Value << a.seed;
-  e << YAML::Key << "constraint_tol" << YAML::Value << format_double(a.constraint_tol);
-  if (a.name == Algorithm::kGrid) e << YAML::Key << "grid_points" << YAML::Value << a.grid_points;
-  e << YAML::EndMap;
-  detail::emit_pareto_racing(e, s);
-  e << YAML::Key << "heldout" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "campaign" << YAML::Value << s.heldout.campaign_file;
-  e << YAML::Key << "trials" << YAML::Value << s.heldout.trials << YAML::Key << "seed" << YAML::Value << s.heldout.seed;
-  e << YAML::Key << "bootstrap" << YAML::Value << s.heldout.bootstrap << YAML::Key << "confidence" << YAML::Value
-    << format_double(s.heldout.confidence);
-  e << YAML::EndMap;
-  e << YAML::Key << "evaluation_campaign" << YAML::Value << YAML::Literal << emit_campaign_resolved(s.campaign);
-  if (s.heldout_campaign) e << YAML::Key << "heldout_campaign" << YAML::Value << YAML::Literal << emit_campaign_resolved(*s.heldout_campaign);
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
 }
 
 }  // namespace uamc::tune

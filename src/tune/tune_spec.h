@@ -55,6 +55,14 @@ enum class Algorithm { kBobyqa, kSbplx, kNelderMead, kCobyla, kIsres, kCrs2, kMl
 std::string algorithm_name(Algorithm a);
 /// COBYLA, ISRES and AUGLAG take the constraints; the others report their violations.
 bool handles_constraints(Algorithm a);
+/// The words of `algorithm.name` (every algorithm, and auglag_LOCAL) and of `algorithm.local`
+/// (the local algorithms: neither global, nor auglag, nor grid).
+std::vector<std::string> algorithm_words();
+std::vector<std::string> local_algorithm_words();
+
+/// The keys of a tuning file (tune_keys.cpp): the reader accepts these, and the key table of
+/// docs/TUNE.md is generated from them.
+const keys::Table& tune_keys();
 /// ISRES, CRS2 and MLSL search the whole box (global); the others are local.
 bool is_global(Algorithm a);
 

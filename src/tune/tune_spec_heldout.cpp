@@ -11,10 +11,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kHeldoutKeys = {"campaign", "trials", "seed", "bootstrap", "confidence"};
-
-bool unit_open(double v) { return v > 0 && v < 1; }
-
 }  // namespace
 
 std::optional<std::string> campaign_path(Reader& rd, const YAML::Node& n, const std::string& key, const std::string& base_dir) {
@@ -42,20 +38,20 @@ void read_heldout(Reader& rd, const YAML::Node& root, TuneSpec& s, bool have_eva
   const YAML::Node ho = root["heldout"];
   if (ho) {
     if (!ho.IsMap()) {
-      rd.problem(ho, "heldout", "expected a map with campaign, seed, trials, bootstrap, confidence");
+      rd.problem(ho, "heldout", "expected a map with keys " + join(tune_keys().children("heldout")));
       return;
     }
-    rd.check_keys(ho, "heldout", kHeldoutKeys);
+    rd.check_keys(ho, "heldout");
     if (ho["campaign"])
       if (auto p = campaign_path(rd, ho["campaign"], "heldout.campaign", base_dir)) h.campaign_file = *p;
     if (ho["trials"])
-      if (auto v = rd.integer(ho["trials"], "heldout.trials", 0, kMaxTrials)) h.trials = *v;
+      if (auto v = rd.integer(ho["trials"], "heldout.trials")) h.trials = *v;
     if (ho["seed"])
       if (auto v = rd.seed(ho["seed"], "heldout.seed")) h.seed = *v;
     if (ho["bootstrap"])
-      if (auto v = rd.integer(ho["bootstrap"], "heldout.bootstrap", 0)) h.bootstrap = *v;
+      if (auto v = rd.integer(ho["bootstrap"], "heldout.bootstrap")) h.bootstrap = *v;
     if (ho["confidence"])
-      if (auto v = rd.number_where(ho["confidence"], "heldout.confidence", unit_open, "expected a level in (0, 1), e.g. 0.95")) h.confidence = *v;
+      if (auto v = rd.number(ho["confidence"], "heldout.confidence")) h.confidence = *v;
   }
   // Also for another held-out campaign: the same seed and dispersions would draw the trials
   // the search saw (at another fidelity).

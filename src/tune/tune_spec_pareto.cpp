@@ -10,9 +10,6 @@ namespace uamc::tune::detail {
 
 namespace {
 
-const std::vector<std::string> kParetoKeys = {"error", "effort", "weights", "epsilons", "max_evaluations"};
-const std::vector<std::string> kRacingKeys = {"first_trials", "eta"};
-
 bool non_negative(double v) { return v >= 0; }
 bool finite(double) { return true; }
 
@@ -26,7 +23,9 @@ std::vector<double> read_list(Reader& rd, const YAML::Node& n, const std::string
   }
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string k = key + "[" + std::to_string(i) + "]";
-    if (auto v = rd.number_where(n[i], k, ok, item)) {
+    if (auto v = rd.any_number(n[i], k); v && (!std::isfinite(*v) || !ok(*v))) {
+      rd.problem(n[i], k, item);
+    } else if (v) {
       for (double prev : out)
         if (prev == *v) rd.problem(n[i], k, format_double(*v) + " is given twice");
       out.push_back(*v);
@@ -44,7 +43,7 @@ void read_pareto(Reader& rd, const YAML::Node& root, TuneSpec& s) {
     rd.problem(p, "pareto", "expected a map with weights or epsilons and optionally error, effort, max_evaluations");
     return;
   }
-  rd.check_keys(p, "pareto", kParetoKeys);
+  rd.check_keys(p, "pareto");
   ParetoSpec& ps = s.pareto;
   ps.enabled = true;
   ps.max_evaluations = s.algorithm.max_evaluations;
@@ -58,7 +57,7 @@ void read_pareto(Reader& rd, const YAML::Node& root, TuneSpec& s) {
       rd.problem(n, key, "expected {metric: ..., statistic: ...}, e.g. {metric: rms_pos_err, statistic: p95}");
       continue;
     }
-    rd.check_keys(n, key, {"metric", "statistic"});
+    rd.check_keys(n, key);
     if (auto st = read_stat_ref(rd, n, key)) (std::string(k) == "error" ? ps.error : ps.effort) = *st;
   }
   if (ps.error.name() == ps.effort.name()) rd.problem(p, "pareto.effort", "expected a statistic other than the error's (" + ps.error.name() + ")");
@@ -74,7 +73,7 @@ void read_pareto(Reader& rd, const YAML::Node& root, TuneSpec& s) {
                                        "cobyla, isres or auglag (not " + algorithm_name(s.algorithm.name) + ")");
   }
   if (p["max_evaluations"])
-    if (auto v = rd.integer(p["max_evaluations"], "pareto.max_evaluations", 1)) ps.max_evaluations = *v;
+    if (auto v = rd.integer(p["max_evaluations"], "pareto.max_evaluations")) ps.max_evaluations = *v;
 }
 
 void read_racing(Reader& rd, const YAML::Node& root, TuneSpec& s) {
@@ -82,7 +81,7 @@ void read_racing(Reader& rd, const YAML::Node& root, TuneSpec& s) {
     AlgorithmSpec& a = s.algorithm;
     if (al["grid_points"]) {
       if (a.name != Algorithm::kGrid) rd.problem(al["grid_points"], "algorithm.grid_points", "only algorithm.name: grid takes grid_points");
-      else if (auto v = rd.integer(al["grid_points"], "algorithm.grid_points", 2, 1000)) a.grid_points = *v;
+      else if (auto v = rd.integer(al["grid_points"], "algorithm.grid_points")) a.grid_points = *v;
     }
     if (a.name == Algorithm::kGrid && al["multistart"])
       rd.problem(al["multistart"], "algorithm.multistart", "the grid has no starts; remove multistart (or choose an NLopt algorithm)");
@@ -101,7 +100,7 @@ void read_racing(Reader& rd, const YAML::Node& root, TuneSpec& s) {
     rd.problem(r, "racing", "expected a map with first_trials and eta, e.g. {first_trials: 4, eta: 2}");
     return;
   }
-  rd.check_keys(r, "racing", kRacingKeys);
+  rd.check_keys(r, "racing");
   RacingSpec& rs = s.racing;
   rs.enabled = true;
   const std::int64_t n = s.campaign.n_trials;
@@ -109,9 +108,9 @@ void read_racing(Reader& rd, const YAML::Node& root, TuneSpec& s) {
   if (s.algorithm.name != Algorithm::kGrid)
     rd.problem(r, "racing", "successive halving races the candidates of a grid; expected algorithm.name: grid");
   if (r["first_trials"])
-    if (auto v = rd.integer(r["first_trials"], "racing.first_trials", 1)) rs.first_trials = *v;
+    if (auto v = rd.integer(r["first_trials"], "racing.first_trials")) rs.first_trials = *v;
   if (r["eta"])
-    if (auto v = rd.integer(r["eta"], "racing.eta", 2, 64)) rs.eta = *v;
+    if (auto v = rd.integer(r["eta"], "racing.eta")) rs.eta = *v;
   if (n > 0 && rs.first_trials >= n)
     rd.problem(r["first_trials"] ? r["first_trials"] : r, "racing.first_trials",
                "expected fewer first trials than the evaluation trials (" + std::to_string(n) + "), or no racing");

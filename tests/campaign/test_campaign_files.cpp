@@ -2,9 +2,13 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
+#include <map>
 
+#include "campaign/result_file.h"
 #include "campaign/stat_expr.h"
+#include "config/scenario_yaml.h"
 #include "campaign_fixture.h"
 
 using namespace uamc;
@@ -231,4 +235,103 @@ TEST_CASE("every shipped campaign file loads and validates", "[campaign][input][
     ++count;
   }
   CHECK(count >= 10);
+}
+
+TEST_CASE("docs CAMPAIGN.md's key table is the one generated from campaign_keys", "[campaign][docs]") {
+  std::ifstream in(std::string(UAMC_SOURCE_DIR) + "/docs/CAMPAIGN.md");
+  REQUIRE(in);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string generated = keys::with_generated_block(doc, campaign_keys());
+  REQUIRE_FALSE(generated.empty());  // the markers are there
+  INFO("docs/CAMPAIGN.md is stale: run `uamc_key_doc campaign --update docs/CAMPAIGN.md`");
+  CHECK(generated == doc);
+}
+
+TEST_CASE("the campaign key table's checks name file line column key and expectation", "[campaign][input]") {
+  // An unknown key in a nested map, a wrong type, and values out of the table's ranges.
+  const auto early = problems_of("scenario: s.yaml\ntrials: ten\n");  // refused before the dispersions are read
+  const auto ps = problems_of(
+      "scenario: s.yaml\n"
+      "trials: 10\n"
+      "timeseries: {every_nth: 2, perod: 0.1}\n"
+      "dispersions:\n"
+      "  - {path: vehicle.inertia, distribution: inertia, max_angle_deg: 200}\n"
+      "  - {path: vehicle.mass, distribution: uniform, lo: -0.1, hi: 0.1, relative: true, sd: 1}\n");
+  INFO(dump(early) + dump(ps));
+  auto at = [&](const std::string& key, int line, int col, const std::string& text) {
+    for (const auto& p : key == "trials" ? early : ps)
+      if (p.key == key && p.where.line == line && p.where.column == col && p.format().find(text) != std::string::npos &&
+          p.format().find("bad.yaml:" + std::to_string(line) + ":" + std::to_string(col)) != std::string::npos)
+        return true;
+    return false;
+  };
+  CHECK(at("trials", 2, 9, "expected an integer in [1, 1000000000]"));
+  CHECK(at("timeseries.perod", 3, 28, "did you mean 'period'?"));
+  CHECK(at("dispersions[0].max_angle_deg", 5, 67, "expected a finite number in [0, 180] (degrees)"));
+  CHECK(at("dispersions[1].sd", 6, 88, "not a parameter of distribution uniform"));
+}
+
+namespace {
+
+/// The scenario lines of the record fingerprint as uamc wrote them before it walked the
+/// schema: the resolved scenario emitted as YAML, parsed back and flattened.
+void yaml_lines(const YAML::Node& n, const std::string& prefix, std::map<std::string, std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) yaml_lines(kv.second, prefix + "." + kv.first.Scalar(), out);
+    return;
+  }
+  if (n.IsSequence()) {
+    bool scalars = true;
+    for (const auto& e : n) scalars = scalars && e.IsScalar();
+    if (scalars) {
+      YAML::Emitter e;
+      e << YAML::Flow << n;
+      out[prefix] = e.c_str();
+      return;
+    }
+    for (std::size_t i = 0; i < n.size(); ++i) yaml_lines(n[i], prefix + "[" + std::to_string(i) + "]", out);
+    return;
+  }
+  out[prefix] = n.IsNull() ? std::string("null") : n.Scalar();
+}
+
+}  // namespace
+
+TEST_CASE("the record fingerprint's scenario lines are those of the YAML round trip it replaced", "[campaign][records]") {
+  // Result files store the fingerprint and resume / merge compare it: every shipped campaign
+  // (strings, enums, vectors, tensors, waypoint tables) must fingerprint as before.
+  int checked = 0;
+  auto compare = [&](const Campaign& c, const std::string& label) {
+    std::map<std::string, std::string> old;
+    yaml_lines(YAML::Load(emit_scenario(c.base)), "scenario", old);
+    old.erase("scenario.name");
+    std::string expected;
+    for (const auto& [k, v] : old) expected += k + ": " + v + "\n";
+    const std::string fp = record_fingerprint(c);
+    std::string got;
+    for (std::size_t i = 0; i < fp.size();) {
+      const std::size_t j = fp.find('\n', i);
+      const std::string line = fp.substr(i, j - i + 1);
+      if (line.rfind("scenario.", 0) == 0) got += line;
+      i = j + 1;
+    }
+    INFO(label);
+    CHECK(got == expected);
+    ++checked;
+  };
+  const std::string dir = std::string(UAMC_SOURCE_DIR) + "/campaigns";
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ifstream in(e.path());
+    const std::string text(std::istreambuf_iterator<char>(in), {});
+    if (text.find("\ncampaign:") != std::string::npos || text.rfind("campaign:", 0) == 0) continue;  // tuning files
+    compare(load_campaign(e.path().string()), e.path().string());
+  }
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    Campaign c;
+    c.base = load_scenario_file(e.path().string());
+    compare(c, e.path().string());
+  }
+  CHECK(checked >= 10);
 }

@@ -136,9 +136,9 @@ TEST_CASE("The campaign and tuning reader reads numbers as the scenario reader d
   // A quoted "0.5" used to be a number in a campaign and text in a scenario.
   Reader rd{"c.yaml", {}};
   const YAML::Node n = load_yaml_text("a: \"0.5\"\nb: 0.5\nc: 0x10\nd: 1e3\ne: yes\nf: true\n", "c.yaml");
-  CHECK_FALSE(rd.number(n["a"], "a").has_value());
-  CHECK(rd.number(n["b"], "b") == 0.5);
-  CHECK_FALSE(rd.number(n["c"], "c").has_value());
+  CHECK_FALSE(rd.any_number(n["a"], "a").has_value());
+  CHECK(rd.any_number(n["b"], "b") == 0.5);
+  CHECK_FALSE(rd.any_number(n["c"], "c").has_value());
   CHECK_FALSE(rd.integer(n["d"], "d", 0).has_value());
   CHECK_FALSE(rd.boolean(n["e"], "e").has_value());  // as in scenario files: true or false
   CHECK(rd.boolean(n["f"], "f") == true);

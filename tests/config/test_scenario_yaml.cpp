@@ -365,7 +365,7 @@ constexpr std::size_t member_count() {
 
 TEST_CASE("Every member of the scenario aggregate has a row in the schema table", "[config][schema]") {
   // When this fails, a member was added to (or removed from) src/model/scenario.h: add its
-  // row to the table in src/config/schema.cpp and regenerate docs/SCENARIO.md.
+  // row to the table in src/config/schema_table.cpp and regenerate docs/SCENARIO.md.
   auto rows = [](const char* section) { return schema::section_children(section).size(); };
   // noise_key is the one member without a row: the campaign sets it to (seed, trial index);
   // it is not a scenario-file key (model/scenario.h).

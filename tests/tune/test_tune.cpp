@@ -154,7 +154,7 @@ heldout: {seed: 11}
   CHECK(has_problem(ps, "free[5].path", "the scenario's controller.k3", 9));  // start 0.5 outside [1, 2]
   CHECK(has_problem(ps, "objective.terms[0].metric", "did you mean 'rms_pos_err'?", 11));
   CHECK(has_problem(ps, "objective.terms[1].statistic", "unknown statistic", 11));
-  CHECK(has_problem(ps, "constraints[0].failure_rate.max", "failure rate in [0, 1]", 13));
+  CHECK(has_problem(ps, "constraints[0].failure_rate.max", "expected a finite number in [0, 1]", 13));
   CHECK(has_problem(ps, "heldout.seed", "different from the evaluation seed", 14));
   for (const auto& p : ps) {
     CHECK(p.where.file.find("t.yaml") != std::string::npos);
@@ -163,6 +163,41 @@ heldout: {seed: 11}
   // The formatted message has the file:line:col form.
   REQUIRE_FALSE(ps.empty());
   CHECK(ps.front().format().find("t.yaml:2:1") != std::string::npos);
+}
+
+TEST_CASE("docs TUNE.md's key table is the one generated from tune_keys", "[tune][docs]") {
+  std::ifstream in(std::string(UAMC_SOURCE_DIR) + "/docs/TUNE.md");
+  REQUIRE(in);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string generated = keys::with_generated_block(doc, tune_keys());
+  REQUIRE_FALSE(generated.empty());  // the markers are there
+  INFO("docs/TUNE.md is stale: run `uamc_key_doc tuning --update docs/TUNE.md`");
+  CHECK(generated == doc);
+}
+
+TEST_CASE("the tuning key table's checks name file line column key and expectation", "[tune][spec]") {
+  // An unknown key in a nested map, a wrong type, and values out of the table's ranges.
+  const auto ps = problems_of(R"(campaign: c.yaml
+free: [{path: controller.k4, lo: 1, hi: 30, sclar: true}]
+objective: {terms: [{metric: rms_pos_err, statistic: p95}], failure_penalty: -1}
+algorithm: {max_evaluations: many, initial_step: 2}
+heldout: {confidence: 1.5}
+racing: {eta: 1}
+)");
+  INFO(dump(ps));
+  auto at = [&](const std::string& key, int line, int col, const std::string& text) {
+    for (const auto& p : ps)
+      if (p.key == key && p.where.line == line && p.where.column == col && p.expected.find(text) != std::string::npos &&
+          p.format().find("t.yaml:" + std::to_string(line) + ":" + std::to_string(col)) != std::string::npos)
+        return true;
+    return false;
+  };
+  CHECK(at("free[0].sclar", 2, 45, "did you mean 'scalar'?"));
+  CHECK(at("objective.failure_penalty", 3, 78, "expected a finite number >= 0"));
+  CHECK(at("algorithm.max_evaluations", 4, 30, "expected an integer >= 1"));
+  CHECK(at("algorithm.initial_step", 4, 50, "expected a finite number in (0, 1]"));
+  CHECK(at("heldout.confidence", 5, 23, "expected a finite number in (0, 1)"));
+  CHECK(at("racing.eta", 6, 15, "expected an integer in [2, 64]"));
 }
 
 TEST_CASE("algorithm names and a missing campaign are checked", "[tune][spec]") {
