@@ -7,8 +7,8 @@
 #include <map>
 
 #include "campaign/result_file.h"
-#include "campaign/stat_expr.h"
 #include "config/scenario_yaml.h"
+#include "stats/stat_expr.h"
 #include "campaign_fixture.h"
 
 using namespace uamc;
