@@ -56,7 +56,7 @@ void BM_BareBulletStep(benchmark::State& state) {
 // physics.integrator: auto), 1 the default, auto (ark4 here: the continuous-time loop).
 Scenario closed_loop(double duration, benchmark::State& state) {
   Scenario sc = fig5(duration);
-  if (state.range(1) == 0) sc.physics.integrator = BulletIntegrator::kRk4;
+  if (state.range(1) == 0) sc.physics.integrator = Integrator::kRk4;
   state.SetLabel(state.range(1) == 0 ? "rk4 0.5 ms" : "auto (ark4)");
   return sc;
 }
@@ -90,7 +90,7 @@ void BM_ClosedLoopStepWithTrace(benchmark::State& state) {
 Scenario realistic(double duration, bool on, bool sampled) {
   Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_flight_realistic.yaml");
   sc.run.duration = duration;
-  sc.physics.integrator = BulletIntegrator::kRk4;
+  sc.physics.integrator = Integrator::kRk4;
   sc.controller.sampled = sampled;
   sc.sensors.enabled = on;
   if (!on) {
@@ -121,13 +121,32 @@ void BM_RealisticIntegrator(benchmark::State& state) {
   const double kDuration = 10;
   Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_flight_realistic.yaml");
   sc.run.duration = kDuration;
-  sc.physics.integrator = state.range(0) != 0 ? BulletIntegrator::kDopri5 : BulletIntegrator::kRk4;
+  sc.physics.integrator = state.range(0) != 0 ? Integrator::kDopri5 : Integrator::kRk4;
+  TrialRunner runner;
+  for (auto _ : state) benchmark::DoNotOptimize(runner.run(sc));
+  state.SetItemsProcessed(state.iterations() * std::lround(kDuration / sc.physics.dt));
+}
+
+// The ideal loop against the realistic one, each as shipped with its default integrator
+// (physics.integrator: auto), 10 s: argument 0 is campaigns/scenarios/fig5_figure8_moving_arm.yaml
+// (the continuous-time law on the exact state, no realism model: ark4), 1 is
+// fig5_flight_realistic.yaml (the sampled law, sensors and every realism model: rk4).
+void BM_IdealAgainstRealistic(benchmark::State& state) {
+  const double kDuration = 10;
+  const char* name = state.range(0) != 0 ? "fig5_flight_realistic" : "fig5_figure8_moving_arm";
+  Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/" + name + ".yaml");
+  sc.run.duration = kDuration;
+  state.SetLabel(name);
   TrialRunner runner;
   for (auto _ : state) benchmark::DoNotOptimize(runner.run(sc));
   state.SetItemsProcessed(state.iterations() * std::lround(kDuration / sc.physics.dt));
 }
 
 }  // namespace
+
+// The ideal loop against the realistic one, side by side: --benchmark_filter=IdealAgainstRealistic
+// (ms per simulated second = time / 10).
+BENCHMARK(BM_IdealAgainstRealistic)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // RK4 against dopri5 on the realistic Fig. 5, side by side: --benchmark_filter=RealisticIntegrator
 BENCHMARK(BM_RealisticIntegrator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

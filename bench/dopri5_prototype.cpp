@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "common/dopri5.h"
+#include "integrate/dopri5.h"
 #include "model4_loop.h"
 
 namespace uamc::bench {

@@ -1,4 +1,4 @@
-// Prototype of issue 13's error-controlled integrator (common/dopri5.h) on the paper's model
+// Prototype of the error-controlled integrator (integrate/dopri5.h) on the paper's model
 // (4) in closed loop with the adaptive law: f-evaluations per simulated second and metric
 // errors of Dormand–Prince 5(4) at several tolerances against classical RK4, all against an
 // RK4 dt/8 reference. Not the trial loop: evaluations, not Bullet time, are compared.

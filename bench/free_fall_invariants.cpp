@@ -76,8 +76,8 @@ int main(int argc, char** argv) {
   std::printf("| integrator | samples | max |L - L0| / |L0| (about the CoM) | max |E - E0| / max KE |\n|---|---|---|---|\n");
   for (const std::string& name : integrators) {
     Scenario sc = free_fall(T);
-    sc.physics.integrator = name == "rk4" ? BulletIntegrator::kRk4 : name == "dopri5" ? BulletIntegrator::kDopri5
-                            : name == "ark4" ? BulletIntegrator::kArk4 : BulletIntegrator::kAuto;
+    sc.physics.integrator = name == "rk4" ? Integrator::kRk4 : name == "dopri5" ? Integrator::kDopri5
+                            : name == "ark4" ? Integrator::kArk4 : Integrator::kAuto;
     TrialRunner runner;
     Rows rows;
     const TrialResult r = runner.run(sc, &rows);

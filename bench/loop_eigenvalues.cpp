@@ -1,4 +1,4 @@
-// What bounds the explicit step on the Bullet closed loop (issue 13, Fig. 4): the eigenvalues of
+// What bounds the explicit step on the Bullet closed loop (Fig. 4): the eigenvalues of
 // the finite-difference Jacobian of the loop that physics.integrator dopri5 integrates, the
 // plant's flat state (Plant::flat_derivative, Bullet's ABA) followed by the loop's states
 // (sim/coupled_loop.h: x_c, the joint-loop integrals, the motor speeds), at given times.
@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   }
   Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/" + argv[1] + ".yaml");
   const double h = 0.0000625;
-  sc.physics.integrator = BulletIntegrator::kRk4;
+  sc.physics.integrator = Integrator::kRk4;
   sc.physics.dt = sc.controller.dt = h;
   std::unique_ptr<Plant> plant = make_plant(sc.physics.plant);
   const ArmRefSample arm0 = evaluate_arm_reference(sc.arm_motion, sc.reference, 0.0);

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "common/math.h"
-#include "common/rk4.h"
+#include "integrate/rk4.h"
 #include "config/scenario_yaml.h"
 #include "control/adaptive_backstepping.h"
 #include "plant/nominal_plant.h"
@@ -72,7 +72,7 @@ struct Loop {
   void project(Y& x) const { project_abc_state(sc.controller, AbcState::unpack(x.data() + kC)).pack(x.data() + kC); }
 };
 
-/// The loop's state as a type of this namespace, for common/rk4.h (its vector space by ADL).
+/// The loop's state as a type of this namespace, for integrate/rk4.h (its vector space by ADL).
 struct LoopState {
   Y x;
 };
@@ -82,7 +82,7 @@ inline LoopState rk4_combine(const LoopState& y, double c, const LoopState& k1, 
   return {y.x + c * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x)};
 }
 
-/// Classical RK4 (common/rk4.h) from (t0, x) for n steps of h, with â projected after each step.
+/// Classical RK4 (integrate/rk4.h) from (t0, x) for n steps of h, with â projected after each step.
 inline Y rk4_steps(Loop& L, Y x, double t0, double h, long n) {
   for (long i = 0; i < n; ++i) {
     const double t = t0 + i * h;

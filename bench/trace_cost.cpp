@@ -1,4 +1,4 @@
-// Where the 100 Hz trace's CPU time goes (issue 13, second point). Runs the Fig. 5 trial
+// Where the 100 Hz trace's CPU time goes. Runs the Fig. 5 trial
 // (fig5_figure8_moving_arm.yaml) in three variants, interleaved, REPS times each:
 //   loop      TrialRunner::run without a sink (a fresh runner, as write_trace_file uses);
 //   file_1row write_trace_file with run.log_period = run.duration (the file, its metadata and

@@ -22,7 +22,7 @@ double thread_cpu_seconds() {
 
 struct Setting {
   std::string label;
-  BulletIntegrator integrator;
+  Integrator integrator;
   double dt;           // the step (dopri5: the sample period of metrics)
   double rtol = 0;     // dopri5 only (atol = rtol)
 };
@@ -36,7 +36,7 @@ Run run(const Scenario& base, const Setting& s) {
   Scenario sc = base;
   sc.physics.integrator = s.integrator;
   sc.physics.dt = sc.controller.dt = s.dt;
-  if (s.integrator == BulletIntegrator::kDopri5 || s.integrator == BulletIntegrator::kArk4) sc.physics.rtol = sc.physics.atol = s.rtol;
+  if (s.integrator == Integrator::kDopri5 || s.integrator == Integrator::kArk4) sc.physics.rtol = sc.physics.atol = s.rtol;
   TrialRunner runner;
   const double c0 = thread_cpu_seconds();
   Run r;
@@ -56,20 +56,20 @@ bool is_fraction(int i) {
 void print_work_precision_table(double duration, const std::string& filter) {
   const double kDefaultDt = 0.0005;
   const std::vector<Setting> settings = {
-      {"RK4 0.25 ms", BulletIntegrator::kRk4, 0.00025}, {"RK4 0.5 ms", BulletIntegrator::kRk4, 0.0005},
-      {"RK4 1 ms", BulletIntegrator::kRk4, 0.001},      {"RK4 1.25 ms", BulletIntegrator::kRk4, 0.00125},
-      {"RK4 2 ms", BulletIntegrator::kRk4, 0.002},      {"semi-implicit Euler 0.5 ms", BulletIntegrator::kSemiImplicitEuler, 0.0005},
-      {"semi-implicit Euler 0.125 ms", BulletIntegrator::kSemiImplicitEuler, 0.000125},
-      {"dopri5 rtol 1e-4, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-4},
-      {"dopri5 rtol 1e-5, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-5},
-      {"dopri5 rtol 1e-6, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-6},
-      {"dopri5 rtol 1e-7, samples 0.5 ms", BulletIntegrator::kDopri5, 0.0005, 1e-7},
-      {"dopri5 rtol 1e-5, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-5},
-      {"dopri5 rtol 1e-6, samples 0.0625 ms", BulletIntegrator::kDopri5, 0.0000625, 1e-6},
-      {"ark4 rtol 1e-4, samples 0.5 ms", BulletIntegrator::kArk4, 0.0005, 1e-4},
-      {"ark4 rtol 1e-5, samples 0.5 ms (the default, auto)", BulletIntegrator::kArk4, 0.0005, 1e-5},
-      {"ark4 rtol 1e-6, samples 0.5 ms", BulletIntegrator::kArk4, 0.0005, 1e-6},
-      {"ark4 rtol 1e-5, samples 0.0625 ms", BulletIntegrator::kArk4, 0.0000625, 1e-5},
+      {"RK4 0.25 ms", Integrator::kRk4, 0.00025}, {"RK4 0.5 ms", Integrator::kRk4, 0.0005},
+      {"RK4 1 ms", Integrator::kRk4, 0.001},      {"RK4 1.25 ms", Integrator::kRk4, 0.00125},
+      {"RK4 2 ms", Integrator::kRk4, 0.002},      {"semi-implicit Euler 0.5 ms", Integrator::kSemiImplicitEuler, 0.0005},
+      {"semi-implicit Euler 0.125 ms", Integrator::kSemiImplicitEuler, 0.000125},
+      {"dopri5 rtol 1e-4, samples 0.5 ms", Integrator::kDopri5, 0.0005, 1e-4},
+      {"dopri5 rtol 1e-5, samples 0.5 ms", Integrator::kDopri5, 0.0005, 1e-5},
+      {"dopri5 rtol 1e-6, samples 0.5 ms", Integrator::kDopri5, 0.0005, 1e-6},
+      {"dopri5 rtol 1e-7, samples 0.5 ms", Integrator::kDopri5, 0.0005, 1e-7},
+      {"dopri5 rtol 1e-5, samples 0.0625 ms", Integrator::kDopri5, 0.0000625, 1e-5},
+      {"dopri5 rtol 1e-6, samples 0.0625 ms", Integrator::kDopri5, 0.0000625, 1e-6},
+      {"ark4 rtol 1e-4, samples 0.5 ms", Integrator::kArk4, 0.0005, 1e-4},
+      {"ark4 rtol 1e-5, samples 0.5 ms (the default, auto)", Integrator::kArk4, 0.0005, 1e-5},
+      {"ark4 rtol 1e-6, samples 0.5 ms", Integrator::kArk4, 0.0005, 1e-6},
+      {"ark4 rtol 1e-5, samples 0.0625 ms", Integrator::kArk4, 0.0000625, 1e-5},
   };
   std::printf("\nWork-precision table: %g s per run; reference RK4 at dt/8 = %g ms; error = largest |m - m_ref| / |m_ref|\n"
               "over the metrics (time fractions: largest absolute difference).\n\n",
@@ -80,7 +80,7 @@ void print_work_precision_table(double duration, const std::string& filter) {
   for (const char* name : {"fig4_figure8_fixed_arm", "fig5_figure8_moving_arm", "fig6_pick_and_place"}) {
     Scenario sc = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/" + name + ".yaml");
     sc.run.duration = duration;
-    const Run ref = run(sc, {"reference", BulletIntegrator::kRk4, kDefaultDt / 8});
+    const Run ref = run(sc, {"reference", Integrator::kRk4, kDefaultDt / 8});
     std::printf("| %s | reference RK4 %g ms | %.2f | 0 | | 0 | |\n", name, 1e3 * kDefaultDt / 8, ref.cpu_ms_per_s);
     for (const Setting& s : settings) {
       if (s.label.find(filter) == std::string::npos) continue;
@@ -105,7 +105,7 @@ void print_work_precision_table(double duration, const std::string& filter) {
       std::printf("| %s | %s | %.2f | %.3f %% | %s | %.1e |", name, s.label.c_str(), r.cpu_ms_per_s, 100 * worst,
                   kMetricDefs[which].name, worst_frac);
       const IntegratorStats& st = r.result.stats;
-      if (s.integrator == BulletIntegrator::kDopri5 || s.integrator == BulletIntegrator::kArk4)
+      if (s.integrator == Integrator::kDopri5 || s.integrator == Integrator::kArk4)
         std::printf(" %.0f (%.0f), %.0f, %.3g-%.3g |\n", st.accepted / duration, st.rejected / duration,
                     st.evaluations / duration, 1e3 * st.min_step, 1e3 * st.max_step);
       else
@@ -121,18 +121,18 @@ void print_dopri5_step_limits(double duration) {
   std::printf("| variant | steps per s (rejected) | largest step, ms |\n|---|---|---|\n");
   Scenario base = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig4_figure8_fixed_arm.yaml");
   base.run.duration = duration;
-  base.physics.integrator = BulletIntegrator::kDopri5;
+  base.physics.integrator = Integrator::kDopri5;
   base.physics.rtol = base.physics.atol = 1e-5;
   Scenario soft = base;
   soft.joints.kp /= 10;
   soft.joints.kd /= 10;
   Scenario ark4 = base;  // the joint servo implicit (physics.integrator: ark4)
-  ark4.physics.integrator = BulletIntegrator::kArk4;
+  ark4.physics.integrator = Integrator::kArk4;
   Scenario nominal = base;
   nominal.physics.plant = PlantKind::kNominal;
   Scenario moving = load_scenario_file(std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml");
   moving.run.duration = duration;
-  moving.physics.integrator = BulletIntegrator::kDopri5;
+  moving.physics.integrator = Integrator::kDopri5;
   moving.physics.rtol = moving.physics.atol = 1e-5;
   for (const auto& [label, sc] : {std::pair<const char*, const Scenario&>{"Fig. 4 as shipped", base},
                                   {"Fig. 4, joint gains kp, kd / 10", soft},

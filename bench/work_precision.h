@@ -14,7 +14,7 @@ namespace uamc::bench {
 void print_work_precision_table(double duration, const std::string& filter = "");
 
 /// The dopri5 step on Fig. 4 with the arm's joint loop softened and on the nominal plant: what
-/// bounds it (README, "What was tried for issue 13"); and the ark4 step on Fig. 4.
+/// bounds it (docs/SPEED.md); and the ark4 step on Fig. 4.
 void print_dopri5_step_limits(double duration);
 
 }  // namespace uamc::bench

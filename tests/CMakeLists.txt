@@ -19,7 +19,7 @@ function(uamc_add_test name)
                        PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(layer common reference control plant sensing storage config sim campaign tune cli analysis)
+foreach(layer common integrate reference control plant sensing storage config sim campaign tune cli analysis)
   # UAMC_ONLY_LAYERS (developer convenience): configure only these layers.
   if(DEFINED UAMC_ONLY_LAYERS AND NOT layer IN_LIST UAMC_ONLY_LAYERS)
     continue()

@@ -26,8 +26,11 @@ namespace uamc {
 /// test_pinned_records.cpp pins records with the version they were written at and refuses
 /// new pins of changed records under the same version. 2: the sampled-data loop's records
 /// changed (its command is mixed once per controller update). 3: the adaptive law
-/// integrates â u (control/adaptive_backstepping.h), every adaptive record changed.
-inline constexpr std::int64_t kRecordVersion = 3;
+/// integrates â u (control/adaptive_backstepping.h), every adaptive record changed. 4: the
+/// sampled-data law's RK4 step of x_c combines its stages as integrate/rk4.h does, and the
+/// sampled loop evaluates the plant side at every stage (a rotor fault's onset inside a
+/// step); the sampled-data records changed.
+inline constexpr std::int64_t kRecordVersion = 4;
 
 /// Everything that determines a campaign's trial records, as "key: value" lines, one per
 /// scalar, sorted by key: the record version, the sampling algorithm version, seed, trial

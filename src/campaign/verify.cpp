@@ -55,9 +55,9 @@ Verification read_group(const storage::H5File& f, const std::string& g) {
 }  // namespace
 
 void reference_integration(Scenario& s) {
-  const bool rk4 = resolved_integrator(s) == BulletIntegrator::kRk4;
+  const bool rk4 = resolved_integrator(s) == Integrator::kRk4;
   s.physics.substeps = std::min(kMaxSubsteps, kSubsteps * (rk4 ? s.physics.substeps : 1.0));
-  s.physics.integrator = BulletIntegrator::kRk4;
+  s.physics.integrator = Integrator::kRk4;
 }
 
 std::string reference_integration_text() {

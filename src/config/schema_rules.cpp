@@ -96,7 +96,7 @@ std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
   // the sensors on the physics.dt grid and dopri5 stepping the plant over each held step.
   // physics.integrator: auto picks only what these checks accept (resolved_integrator).
   const bool coupled = continuous_time_loop(s);
-  if (s.physics.integrator == BulletIntegrator::kArk4) {  // the coupled loop only, without sensors
+  if (s.physics.integrator == Integrator::kArk4) {  // the coupled loop only, without sensors
     if (!coupled)
       return RuleViolation{"expected controller.sampled: false and controller.dt = physics.dt with physics.integrator: "
                            "ark4 (its implicit part is the joint servo of the continuous-time loop; controller.sampled = " +
@@ -108,7 +108,7 @@ std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
                            "measures at every stage; the sensor delay, held noise and quantisation jump inside a step); "
                            "use dopri5 with controller.sampled: true, or rk4",
                            "physics.integrator"};
-  } else if (s.physics.integrator == BulletIntegrator::kDopri5 && coupled && s.sensors.enabled) {
+  } else if (s.physics.integrator == Integrator::kDopri5 && coupled && s.sensors.enabled) {
     return RuleViolation{"expected sensors.enabled: false with physics.integrator: dopri5 and the continuous-time loop "
                          "(controller.sampled: false): that loop measures at every stage, and its sensor delay is "
                          "interpolated between the states of whole physics steps, which lie inside the "
@@ -118,8 +118,8 @@ std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
                          "physics.integrator: rk4",
                          "physics.integrator"};
   }
-  const BulletIntegrator r = resolved_integrator(s);
-  if (r != BulletIntegrator::kDopri5 && r != BulletIntegrator::kArk4) return std::nullopt;
+  const Integrator r = resolved_integrator(s);
+  if (r != Integrator::kDopri5 && r != Integrator::kArk4) return std::nullopt;
   if (!(s.physics.min_step <= s.physics.max_step))
     return RuleViolation{"expected physics.min_step <= physics.max_step (min_step = " + fmt(s.physics.min_step) +
                              " s, max_step = " + fmt(s.physics.max_step) + " s)",
@@ -131,8 +131,8 @@ std::optional<RuleViolation> substeps_rule(const Scenario& s) {
   const double n = s.physics.substeps;
   if (n != std::floor(n))
     return RuleViolation{"expected physics.substeps to be an integer (substeps = " + fmt(n) + ")", "physics.substeps"};
-  const BulletIntegrator r = resolved_integrator(s);
-  if (n != 1 && r != BulletIntegrator::kRk4 && r != BulletIntegrator::kSemiImplicitEuler)
+  const Integrator r = resolved_integrator(s);
+  if (n != 1 && r != Integrator::kRk4 && r != Integrator::kSemiImplicitEuler)
     return RuleViolation{"expected physics.substeps = 1 unless the integrator is a fixed-step one (rk4, "
                          "semi_implicit_euler, or auto where it picks rk4): the error-controlled integrators choose "
                          "their own steps (substeps = " + fmt(n) + ")",

@@ -8,7 +8,7 @@
 //    step of sim/dopri5_loop.h), x_c integrated with the plant's state (the continuous-time
 //    closed loop of the paper's theorems);
 //  - sampled: evaluate() once per controller period, the command held (zero-order hold),
-//    x_c advanced by one RK4 step (common/rk4.h) with the measurement held.
+//    x_c advanced by one RK4 step (integrate/rk4.h) with the measurement held.
 // After each step the loop calls project() (â onto its interval, for instance).
 #pragma once
 

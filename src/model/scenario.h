@@ -7,6 +7,7 @@
 // controller reads `controller`; the references read `reference` and `arm_motion`.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -189,14 +190,14 @@ enum class PlantKind { kBullet, kNominal };
 // kDopri5: the error-controlled Dormand–Prince 5(4) step (sim/dopri5_loop.h): over the
 // coupled loop, where physics.dt is then the sample period of metrics, limits and logs, or
 // in the sampled loop over each physics step with the held inputs.
-// kArk4: the IMEX pair ARK4(3)6L[2]SA (common/ark43.h) over the coupled loop only, the arm's
+// kArk4: the IMEX pair ARK4(3)6L[2]SA (integrate/ark43.h) over the coupled loop only, the arm's
 // joint servo implicit; physics.rtol/atol/max_step/min_step and the sample grid as for kDopri5.
 // kAuto (the default): the cheapest setting within 1 % of RK4 at physics.dt / 8 on the paper's
 // scenarios (docs/SPEED.md, "The default"): kArk4 for the continuous-time loop without
 // sensors, kRk4 otherwise (ark4 refuses the sampled loop and sensors; dopri5 there costs
 // 1.5-1.7x RK4). resolved_integrator() below is the one place that decides.
 // Persisted by name; never reorder (the schema lists the names in this order).
-enum class BulletIntegrator { kSemiImplicitEuler, kRk4, kDopri5, kArk4, kAuto };
+enum class Integrator { kSemiImplicitEuler, kRk4, kDopri5, kArk4, kAuto };
 
 /// Nominal model (4): one rigid body with constant a, J, d_f, d_τ (no arm dynamics).
 /// a = 1 / (vehicle mass + arm link masses), J = `inertia_B` (defaults to the vehicle's),
@@ -209,7 +210,7 @@ struct NominalModelParams {
 
 struct PhysicsParams {
   PlantKind plant = PlantKind::kBullet;
-  BulletIntegrator integrator = BulletIntegrator::kAuto;
+  Integrator integrator = Integrator::kAuto;
   double dt = 0.0005;  // the sample period, s (the fixed-step integrators step it in `substeps`); README, "Choosing the physics step"
   // kRk4, kSemiImplicitEuler: plant steps per physics.dt (an integer >= 1, stored as a number
   // like every scenario value), each dt / substeps long. The sample grid (metrics, limits,
@@ -402,10 +403,16 @@ inline bool continuous_time_loop(const Scenario& s) {
   return !s.controller.sampled && std::abs(s.controller.dt - s.physics.dt) <= 1e-9 * s.physics.dt;
 }
 
-/// physics.integrator with kAuto resolved (see BulletIntegrator): what a trial steps with.
-inline BulletIntegrator resolved_integrator(const Scenario& s) {
-  if (s.physics.integrator != BulletIntegrator::kAuto) return s.physics.integrator;
-  return continuous_time_loop(s) && !s.sensors.enabled ? BulletIntegrator::kArk4 : BulletIntegrator::kRk4;
+/// Samples from one logged row to the next: run.log_period on the physics.dt sample grid
+/// (every sample when the period is 0).
+inline long log_every(const Scenario& s) {
+  return s.run.log_period <= 0 ? 1 : std::max(1L, std::lround(s.run.log_period / s.physics.dt));
+}
+
+/// physics.integrator with kAuto resolved (see Integrator): what a trial steps with.
+inline Integrator resolved_integrator(const Scenario& s) {
+  if (s.physics.integrator != Integrator::kAuto) return s.physics.integrator;
+  return continuous_time_loop(s) && !s.sensors.enabled ? Integrator::kArk4 : Integrator::kRk4;
 }
 
 /// Total mass of UAV and arm links (without payload).

@@ -4,6 +4,7 @@
 # directory is a SYSTEM include, so Bullet's own warnings never reach our -Wall -Wextra.
 add_library(uamc_plant STATIC
   plant.cpp
+  flat_rk4.cpp
   bullet_model.cpp
   bullet_plant.cpp
   nominal_plant.cpp
@@ -11,4 +12,4 @@ add_library(uamc_plant STATIC
   actuators.cpp
   wind.cpp
   external.cpp)
-target_link_libraries(uamc_plant PUBLIC uamc_common PkgConfig::BULLET PRIVATE uamc_warnings)
+target_link_libraries(uamc_plant PUBLIC uamc_integrate uamc_common PkgConfig::BULLET PRIVATE uamc_warnings)

@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "common/math.h"
-#include "common/rk4.h"
 #include "plant/bullet_model.h"
+#include "plant/flat_rk4.h"
 
 namespace uamc {
 
@@ -35,17 +35,6 @@ struct Deriv {
   Vec2 da, dad;
 };
 
-State add(const State& y, double h, const Deriv& k) {
-  State r;
-  r.p = y.p + h * k.dp;
-  r.q = y.q + h * k.dq;
-  r.v = y.v + h * k.dv;
-  r.w = y.w + h * k.dw;
-  r.a = y.a + h * k.da;
-  r.ad = y.ad + h * k.dad;
-  return r;
-}
-
 Quat as_quat(const Vec4& c) { return Quat(c(3), c(0), c(1), c(2)); }  // Eigen: (w, x, y, z)
 
 // q̇_WP = ½ (0, ω_W) ⊗ q_WP  (Ṙ_WP = S(ω_W) R_WP), valid for any (also unnormalised) q.
@@ -53,17 +42,6 @@ Vec4 quat_rate(const Vec4& q, const Vec3& w_W) {
   const Quat wq(0.0, w_W.x(), w_W.y(), w_W.z());
   return 0.5 * (wq * as_quat(q)).coeffs();
 }
-
-// The multibody state and the n extra (controller) states, as one vector for rk4_step.
-using Xc = SmallVec<StageController::kMaxStates>;
-struct Coupled {
-  State s;
-  Xc x;
-};
-struct CoupledDeriv {
-  Deriv d;
-  Xc x;
-};
 
 // The flat layout of State and Deriv (Plant::get_flat): p, q (x, y, z, w), v, ω_W, α, α̇.
 namespace flat {
@@ -82,28 +60,13 @@ State from_flat(const double* y) {
   return s;
 }
 
-Coupled rk4_axpy(const Coupled& y, double a, const CoupledDeriv& k) { return {add(y.s, a, k.d), rk4_axpy(y.x, a, k.x)}; }
-
-Coupled rk4_combine(const Coupled& y0, double c, const CoupledDeriv& k1, const CoupledDeriv& k2,
-                    const CoupledDeriv& k3, const CoupledDeriv& k4) {
-  Coupled r;
-  r.s.p = y0.s.p + c * (k1.d.dp + 2.0 * k2.d.dp + 2.0 * k3.d.dp + k4.d.dp);
-  r.s.q = y0.s.q + c * (k1.d.dq + 2.0 * k2.d.dq + 2.0 * k3.d.dq + k4.d.dq);
-  r.s.v = y0.s.v + c * (k1.d.dv + 2.0 * k2.d.dv + 2.0 * k3.d.dv + k4.d.dv);
-  r.s.w = y0.s.w + c * (k1.d.dw + 2.0 * k2.d.dw + 2.0 * k3.d.dw + k4.d.dw);
-  r.s.a = y0.s.a + c * (k1.d.da + 2.0 * k2.d.da + 2.0 * k3.d.da + k4.d.da);
-  r.s.ad = y0.s.ad + c * (k1.d.dad + 2.0 * k2.d.dad + 2.0 * k3.d.dad + k4.d.dad);
-  r.x = rk4_combine(y0.x, c, k1.x, k2.x, k3.x, k4.x);
-  return r;
-}
-
 // auto picks for a closed loop (resolved_integrator, which the trial applies before reset);
 // the plant stepped on its own, without a controller, takes RK4.
-BulletIntegrator own_step(BulletIntegrator i) { return i == BulletIntegrator::kAuto ? BulletIntegrator::kRk4 : i; }
+Integrator own_step(Integrator i) { return i == Integrator::kAuto ? Integrator::kRk4 : i; }
 
 // dopri5 is not a step of this class: its loop (sim/dopri5_loop.h) steps the flat state.
-void check_fixed_step(BulletIntegrator i) {
-  if (i == BulletIntegrator::kDopri5 || i == BulletIntegrator::kArk4)
+void check_fixed_step(Integrator i) {
+  if (i == Integrator::kDopri5 || i == Integrator::kArk4)
     throw std::logic_error("BulletPlant::step: dopri5 and ark4 are stepped by the trial loop through the flat state");
 }
 
@@ -126,7 +89,7 @@ struct BulletPlant::Impl {
   PayloadParams payload;
   bool arm = false;
   bool attached = false;
-  BulletIntegrator integrator = BulletIntegrator::kRk4;
+  Integrator integrator = Integrator::kRk4;
   double g = kGravity;
   double t = 0.0;
   State y;  // current state; the multibody always holds it between calls
@@ -199,10 +162,6 @@ struct BulletPlant::Impl {
     return k;
   }
 
-  void step_rk4(const PlantInput& in, double h) {
-    rk4([&](int, double, const State&, const Mat3&, const double*, double*) { return in; }, nullptr, 0, h);
-  }
-
   // The PlantState (project frames) of a stage state.
   PlantState stage_state(const State& s, double t_stage) const {
     return stage_state(s, t_stage, as_quat(s.q).normalized().toRotationMatrix());
@@ -217,34 +176,6 @@ struct BulletPlant::Impl {
     o.alpha = s.a;
     o.alpha_dot = s.ad;
     return o;
-  }
-
-  void step_coupled_rk4(StageController& c, double* xc, double h) {
-    rk4(
-        [&](int i, double off, const State& s, const Mat3& R_WP, const double* x, double* kx) {
-          return c.evaluate(i, t + off, stage_state(s, t + off, R_WP), x, kx);
-        },
-        xc, c.num_states(), h);
-  }
-
-  // RK4 (common/rk4.h) of the multibody together with n extra (controller) states xc. `input`
-  // gives the stage inputs and writes the extra states' derivative:
-  // input(stage, time offset, stage state, its R_WP, xc at the stage, xc_dot).
-  template <class InputFn>
-  void rk4(InputFn&& input, double* xc, int n, double h) {
-    const Coupled y0{y, Xc(xc, n)};
-    const Coupled y1 = rk4_step(y0, h, [&](int i, double off, const Coupled& ys) {
-      CoupledDeriv k;
-      k.x.n = n;
-      const Mat3 R_WP = load(ys.s);
-      k.d = eval_loaded(ys.s, R_WP, input(i, off, ys.s, R_WP, ys.x.data(), k.x.data()));
-      return k;
-    });
-    y = y1.s;
-    y.q.normalize();
-    y1.x.copy_to(xc);
-    load(y);
-    mb->clearForcesAndTorques();
   }
 
   void step_semi_implicit(const PlantInput& in, double h) {
@@ -354,24 +285,25 @@ void BulletPlant::reset(const Scenario& s, const Vec2& alpha0, const Vec2& alpha
 void BulletPlant::step(const PlantInput& in, double dt) {
   Impl& d = *impl_;
   check_fixed_step(d.integrator);
-  if (d.integrator == BulletIntegrator::kRk4)
-    d.step_rk4(in, dt);
-  else
-    d.step_semi_implicit(in, dt);
+  if (d.integrator == Integrator::kRk4) {
+    flat_rk4_step(*this, nullptr, in, nullptr, d.t, dt);  // sets t + dt
+    return;
+  }
+  d.step_semi_implicit(in, dt);
   d.t += dt;
 }
 
 void BulletPlant::step_coupled(StageController& c, double* xc, double dt) {
   Impl& d = *impl_;
   check_fixed_step(d.integrator);
-  if (d.integrator == BulletIntegrator::kRk4) {
-    d.step_coupled_rk4(c, xc, dt);
-  } else {
-    std::array<double, StageController::kMaxStates> xdot{};
-    const PlantInput in = c.evaluate(0, d.t, d.stage_state(d.y, d.t), xc, xdot.data());
-    d.step_semi_implicit(in, dt);
-    for (int j = 0; j < c.num_states(); ++j) xc[j] += dt * xdot[j];
+  if (d.integrator == Integrator::kRk4) {
+    flat_rk4_step(*this, &c, PlantInput{}, xc, d.t, dt);  // sets t + dt
+    return;
   }
+  std::array<double, StageController::kMaxStates> xdot{};
+  const PlantInput in = c.evaluate(0, d.t, d.stage_state(d.y, d.t), xc, xdot.data());
+  d.step_semi_implicit(in, dt);
+  for (int j = 0; j < c.num_states(); ++j) xc[j] += dt * xdot[j];
   d.t += dt;
 }
 
@@ -412,9 +344,9 @@ bool BulletPlant::payload_attached() const { return impl_->attached; }
 
 void BulletPlant::set_gravity(double g) { impl_->g = g; }
 
-void BulletPlant::set_integrator(BulletIntegrator integrator) { impl_->integrator = own_step(integrator); }
+void BulletPlant::set_integrator(Integrator integrator) { impl_->integrator = own_step(integrator); }
 
-BulletIntegrator BulletPlant::integrator() const { return impl_->integrator; }
+Integrator BulletPlant::integrator() const { return impl_->integrator; }
 
 const btMultiBody& BulletPlant::multibody() const { return *impl_->mb; }
 

@@ -21,7 +21,7 @@
 // Integrators (PhysicsParams::integrator):
 //  - kAuto (the default): what the trial's closed loop resolves it to (resolved_integrator in
 //    model/scenario.h); this class, stepped on its own, takes kRk4 for it.
-//  - kRk4: classical RK4 (common/rk4.h) over Bullet's articulated-body accelerations. At each of the
+//  - kRk4: classical RK4 over the flat state (plant/flat_rk4.h) and Bullet's articulated-body accelerations. At each of the
 //    four stages the stage state is written into the multibody, all forces are cleared and
 //    re-applied (thrust and body torques follow the stage attitude), and the ABA is evaluated
 //    with dt = 0, so Bullet never applies (or clamps) a velocity update itself. The base
@@ -32,7 +32,7 @@
 //  - kDopri5: not stepped here; the trial loop (sim/dopri5_loop.h) takes Dormand–Prince steps
 //    of the flat state (get_flat/set_flat/flat_derivative: the same stage evaluation as RK4's),
 //    and step()/step_coupled() refuse it.
-//  - kArk4: the same, with the IMEX pair of common/ark43.h; flat_joint_torque_response gives
+//  - kArk4: the same, with the IMEX pair of integrate/ark43.h; flat_joint_torque_response gives
 //    the joint servo's implicit part.
 //  - kSemiImplicitEuler: Bullet's own scheme, v += h a(q, v) (computeAccelerations with dt),
 //    then q += h v⁺ (stepPositionsMultiDof, base orientation by the exponential map).
@@ -41,7 +41,7 @@
 //  - The payload is a fixed link at E while it is attached. Detached, the plant steps a
 //    second multibody without that link: a zero-mass fixed leaf adds exact zeros to Bullet's
 //    ABA, so this gives the same bits as the link with zero mass and inertia (checked by
-//    tests/plant/test_arm.cpp), and saves the ABA's work for one of five bodies (issue 13).
+//    tests/plant/test_arm.cpp), and saves the ABA's work for one of five bodies.
 //    Attaching/detaching changes only the mass distribution: velocities are kept
 //    (no grasp impulse is modelled). With arm.present = false there is no E and
 //    set_payload_attached does nothing.
@@ -81,8 +81,8 @@ class BulletPlant final : public Plant {
   void flat_joints(const double* y, Vec2& alpha, Vec2& alpha_dot) const override;
 
   /// Selects the integrator (reset() takes it from PhysicsParams::integrator).
-  void set_integrator(BulletIntegrator integrator);
-  BulletIntegrator integrator() const;
+  void set_integrator(Integrator integrator);
+  Integrator integrator() const;
   bool payload_attached() const;
   /// End effector E (tip of link 3) in W; the UAV CoM when there is no arm.
   Vec3 end_effector_W() const;

@@ -4,7 +4,7 @@
 #include <Eigen/LU>
 
 #include "common/math.h"
-#include "common/rk4.h"
+#include "plant/flat_rk4.h"
 
 namespace uamc {
 
@@ -51,76 +51,9 @@ NominalPlant::State NominalPlant::deriv(const State& s, const PlantInput& in) co
   return k;
 }
 
-namespace {
+void NominalPlant::step(const PlantInput& in, double h) { flat_rk4_step(*this, nullptr, in, nullptr, t_, h); }
 
-// The state of model (4) and the n extra (controller) states, as one vector for rk4_step; the
-// derivative has the same shape.
-using Xc = SmallVec<StageController::kMaxStates>;
-struct Coupled {
-  NominalPlant::State s;
-  Xc x;
-};
-
-NominalPlant::State add(const NominalPlant::State& y, double a, const NominalPlant::State& k) {
-  NominalPlant::State r;
-  r.p = y.p + a * k.p;
-  r.v = y.v + a * k.v;
-  r.R = y.R + a * k.R;
-  r.w = y.w + a * k.w;
-  return r;
-}
-
-Coupled rk4_axpy(const Coupled& y, double a, const Coupled& k) { return {add(y.s, a, k.s), rk4_axpy(y.x, a, k.x)}; }
-
-Coupled rk4_combine(const Coupled& y, double c, const Coupled& k1, const Coupled& k2, const Coupled& k3,
-                    const Coupled& k4) {
-  Coupled r;
-  r.s.p = y.s.p + c * (k1.s.p + 2.0 * k2.s.p + 2.0 * k3.s.p + k4.s.p);
-  r.s.v = y.s.v + c * (k1.s.v + 2.0 * k2.s.v + 2.0 * k3.s.v + k4.s.v);
-  r.s.R = y.s.R + c * (k1.s.R + 2.0 * k2.s.R + 2.0 * k3.s.R + k4.s.R);
-  r.s.w = y.s.w + c * (k1.s.w + 2.0 * k2.s.w + 2.0 * k3.s.w + k4.s.w);
-  r.x = rk4_combine(y.x, c, k1.x, k2.x, k3.x, k4.x);
-  return r;
-}
-
-}  // namespace
-
-void NominalPlant::step(const PlantInput& in, double h) {
-  rk4([&](int, double, const State&, const double*, double*) { return in; }, nullptr, 0, h);
-}
-
-void NominalPlant::step_coupled(StageController& c, double* xc, double h) {
-  rk4(
-      [&](int i, double off, const State& s, const double* x, double* kx) {
-        PlantState ps;
-        ps.t = t_ + off;
-        ps.p_W = s.p;
-        ps.v_W = s.v;
-        ps.R_WB = s.R;
-        ps.w_B = s.w;
-        ps.alpha = alpha0_;
-        return c.evaluate(i, t_ + off, ps, x, kx);
-      },
-      xc, c.num_states(), h);
-}
-
-// RK4 (common/rk4.h) of model (4) together with n extra (controller) states xc; `input` gives
-// the stage inputs and the extra states' derivative: input(stage, time offset, stage state,
-// xc at the stage, xc_dot). R is re-orthonormalised after the step.
-template <class InputFn>
-void NominalPlant::rk4(InputFn&& input, double* xc, int n, double h) {
-  const Coupled y0{x_, Xc(xc, n)};
-  const Coupled y = rk4_step(y0, h, [&](int i, double off, const Coupled& ys) {
-    Coupled k;
-    k.x.n = n;
-    k.s = deriv(ys.s, input(i, off, ys.s, ys.x.data(), k.x.data()));
-    return k;
-  });
-  x_ = y.s;
-  x_.R = orthonormalize(y.s.R);
-  y.x.copy_to(xc);
-  t_ += h;
-}
+void NominalPlant::step_coupled(StageController& c, double* xc, double h) { flat_rk4_step(*this, &c, PlantInput{}, xc, t_, h); }
 
 PlantState NominalPlant::state() const {
   PlantState s;

@@ -18,7 +18,7 @@
 // d_τ = torque_ext_B are taken from the PlantInput, so disturbances reach both plants the
 // same way; nominal_constants() gives the values implied by the Scenario's DisturbanceParams.
 //
-// Integration: classical RK4 (common/rk4.h) on (p, v, R, ω) with R ∈ R^{3×3} (Ṙ = R S(ω)); after each step
+// Integration: classical RK4 over the flat state (plant/flat_rk4.h) on (p, v, R, ω) with R ∈ R^{3×3} (Ṙ = R S(ω)); after each step
 // R is re-orthonormalised (polar decomposition, a change of O(h⁵) since RK4 keeps RᵀR = I to
 // that order).
 //
@@ -71,8 +71,6 @@ class NominalPlant final : public Plant {
 
  private:
   State deriv(const State& s, const PlantInput& in) const;
-  template <class InputFn>
-  void rk4(InputFn&& input, double* xc, int n, double h);
 
   TrueModelConstants constants_;
   double a_detached_ = 1.0;  // a without payload

@@ -1,7 +1,8 @@
 // The coupled (continuous-time) closed loop as a StageController: the controller and the arm
 // joint loop evaluated at every stage of the plant's integrator, their states (x_c, then the
 // two PID integrals, then the plant side's motor speeds) integrated with the plant's. Used by
-// the fixed-step loop (sim/trial.cpp: RK4 or semi-implicit Euler inside the plant) and by the
+// the fixed-step loop (sim/trial.cpp: RK4 over the plant's flat state, plant/flat_rk4.h, or the
+// Bullet plant's own semi-implicit Euler) and by the
 // error-controlled loop (sim/dopri5_loop.h: Dormand–Prince over the plant's flat state).
 #pragma once
 

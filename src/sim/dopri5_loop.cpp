@@ -1,46 +1,36 @@
 #include "sim/dopri5_loop.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
-#include <limits>
-#include <sstream>
 #include <string>
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "sim/truth.h"
-#include "common/ark43.h"
-#include "common/dopri5.h"
+#include "integrate/ark43.h"
 #include "reference/reference.h"
+#include "sim/truth.h"
 
 namespace uamc {
 
 namespace {
 
-/// The integrated vector: the plant's flat state, then the loop's states. Bounded size, so
-/// no heap allocation in a step.
-constexpr int kMaxN = Plant::kMaxFlatStates + StageController::kMaxStates;
-using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxN, 1>;
+using Vec = LoopVec;
 
-std::string step_reason(double t, double h, double min_step, double err) {
-  std::ostringstream os;
-  os << "step_size_underflow at t = " << t << " s: the error control asks for a step of " << h
-     << " s < physics.min_step = " << min_step << " s (error norm " << err << " of the last attempt)";
-  return os.str();
+StepTolerances tolerances(const PhysicsParams& ph) { return {ph.rtol, ph.atol, ph.max_step, ph.min_step}; }
+
+/// Ends the trial for a step that could not be accepted (a StepFailure other than kNone and
+/// kStageFault, which the caller reports with its fault); `what` names the right-hand side.
+void fail_step(TrialResult& res, StepFailure failure, double t, double h, double err, const PhysicsParams& ph,
+               const char* what) {
+  if (failure == StepFailure::kNonFinite)
+    fail_trial(res, Outcome::kNonFiniteState, t,
+               std::string(what) + " derivative is not finite for every step down to physics.min_step at t = " +
+                   std::to_string(t) + " s");
+  else
+    fail_trial(res, Outcome::kStepSizeUnderflow, t, step_underflow_reason(t, h, ph.min_step, err));
 }
-
-/// physics.integrator dopri5: Dormand–Prince 5(4), first same as last.
-struct Dopri5Method {
-  using Result = Dopri5Result<Vec>;
-  void begin_step(double, const Vec&, bool) {}
-  template <class F>
-  Result step(double t, const Vec& y, const Vec& k1, double h, F&& f) const { return dopri5_step(t, y, k1, h, f); }
-  static Vec dense(const Result& r, double theta) { return dopri5_dense(r, theta); }
-  static const Vec& last_stage(const Result& r) { return r.k7; }
-};
 
 /// The joint servo as the implicit part of the IMEX step: g(t, v) = U (Vᵀ v + w(t)), the
 /// plant's response to the joint PID's torque where that torque is linear. U_j = ∂(dy/dt)/∂τ_j
@@ -116,18 +106,22 @@ class JointServoOperator {
   Mat3 R_u_ = Mat3::Identity();
 };
 
-/// physics.integrator ark4: ARK4(3)6L[2]SA with the joint servo implicit (common/ark43.h).
-struct Ark4Method {
-  using Result = Ark43Result<Vec>;
-  JointServoOperator op;
-  void begin_step(double t, const Vec& y, bool mass_changed) { op.linearise(t, y, mass_changed); }
-  template <class F>
-  Result step(double t, const Vec& y, const Vec& k1, double h, F&& f) const { return ark43_step(t, y, k1, h, f, op); }
-  static Vec dense(const Result& r, double theta) { return ark43_dense(r, theta); }
-  static const Vec& last_stage(const Result& r) { return r.k_end; }
-};
+/// physics.integrator ark4: ARK4(3)6L[2]SA with the joint servo implicit (integrate/ark43.h).
+using Ark4Method = Ark43Stepper<Vec, JointServoOperator>;
+/// physics.integrator dopri5: Dormand–Prince 5(4), first same as last (integrate/dopri5.h).
+using Dopri5Method = Dopri5Stepper<Vec>;
 
 }  // namespace
+
+LoopVec LoopRhs::operator()(double t, const LoopVec& y) const {
+  const int np = plant_.flat_size();
+  LoopVec dy(np + stage_.num_states());
+  const PlantState s = plant_.flat_view(y.data(), t);
+  const PlantInput in = stage_.evaluate(1, t, s, y.data() + np, dy.data() + np);
+  plant_.flat_derivative(y.data(), in, dy.data());
+  ++stats_.evaluations;
+  return dy;
+}
 
 std::vector<double> step_breakpoints(const Scenario& sc, double end) {
   std::vector<double> b;
@@ -172,9 +166,8 @@ double run_loop(const ErrorControlledTrial& tr, TrialResult& res, Method& method
   const long n_samples = std::lround(sc.run.duration / dt);
   const double t_end = static_cast<double>(n_samples) * dt;  // the last sample, as in the fixed-step loop
   const double eps = 1e-9 * dt;                                // sample times within eps coincide
-  const long log_every = sc.run.log_period <= 0 ? 1 : std::max(1L, std::lround(sc.run.log_period / dt));
+  const long log_stride = log_every(sc);
   const int np = plant.flat_size(), n = np + loop.num_states();
-  IntegratorStats& stats = res.stats;
 
   Vec y = Vec::Zero(n);
   plant.get_flat(y.data());
@@ -188,17 +181,7 @@ double run_loop(const ErrorControlledTrial& tr, TrialResult& res, Method& method
     }
   }
   bool attached = payload_attached(sc.reference, 0.0);
-
-  // The closed loop's right-hand side at (t, y): the loop's inputs at the stage state, then
-  // the plant's derivative under them (stage index 1: CoupledLoop neither caches nor records).
-  const auto f = [&](double t, const Vec& yy) {
-    Vec dy(n);
-    const PlantState s = plant.flat_view(yy.data(), t);
-    const PlantInput in = loop.evaluate(1, t, s, yy.data() + np, dy.data() + np);
-    plant.flat_derivative(yy.data(), in, dy.data());
-    ++stats.evaluations;
-    return dy;
-  };
+  LoopRhs f(plant, loop, res.stats, &loop.fault);
 
   // One sample at t_k (k = 0..n_samples) from the state yk: what the fixed-step loop does at
   // its step k before stepping. False when the trial ends there.
@@ -208,7 +191,7 @@ double run_loop(const ErrorControlledTrial& tr, TrialResult& res, Method& method
       return false;
     }
     const PlantState st = plant.flat_view(yk.data(), tk);
-    const bool log_now = tr.obs.logging() && k % log_every == 0;
+    const bool log_now = tr.obs.logging() && k % log_stride == 0;
     loop.fault = ControllerFault::kNone;
     const PlantInput in = loop.prepare(tk, st, yk.data() + np, log_now ? tr.obs.telemetry() : nullptr);
     if (loop.fault != ControllerFault::kNone) {
@@ -229,44 +212,24 @@ double run_loop(const ErrorControlledTrial& tr, TrialResult& res, Method& method
   if (!sample(k++, 0.0, y)) return 0.0;
   Vec k1 = f(0.0, y);
   method.begin_step(0.0, y, true);
-  double h = std::min(ph.max_step, dt);
-  Dopri5StepControl control;
+  AdaptiveDriver<Method> driver(tolerances(ph), std::min(ph.max_step, dt), res.stats);
+  typename AdaptiveDriver<Method>::Step s;
   while (true) {
-    const double t_stop = stops[next_stop];
-    const bool land = t + h >= t_stop - eps;  // this step ends on the stop
-    const double hh = land ? t_stop - t : h;
-    loop.fault = ControllerFault::kNone;
-    const typename Method::Result r = method.step(t, y, k1, hh, f);
-    const bool faulted = loop.fault != ControllerFault::kNone;
-    const double err = faulted ? std::numeric_limits<double>::infinity()
-                               : dopri5_error_norm(r.err, y, r.y1, ph.rtol, ph.atol);
-    if (!(err <= 1.0)) {  // rejected (also a NaN norm): the plant's state is unchanged
-      ++stats.rejected;
-      h = std::isfinite(err) ? Dopri5StepControl::next_after_reject(hh, err) : 0.25 * hh;
-      if (h >= ph.min_step) continue;
-      const PlantState st = plant.flat_view(y.data(), t);
-      if (faulted)
-        fail_controller_fault(res, tr.ctrl, loop.fault, loop.fault_time, xc, st.R_WB);
-      else if (std::isnan(err) || !r.y1.allFinite())
-        fail_trial(res, Outcome::kNonFiniteState, t,
-                   "the closed loop's derivative is not finite for every step down to physics.min_step at t = " +
-                       std::to_string(t) + " s");
-      else
-        fail_trial(res, Outcome::kStepSizeUnderflow, t, step_reason(t, h, ph.min_step, err));
+    const StepFailure failure = driver.attempt(method, t, y, k1, stops[next_stop], eps, f, s);
+    if (failure == StepFailure::kStageFault) {  // the plant's state is unchanged
+      fail_controller_fault(res, tr.ctrl, loop.fault, loop.fault_time, xc, plant.flat_view(y.data(), t).R_WB);
       return t;
     }
-    const double t1 = land ? t_stop : t + hh;
-    for (; k <= n_samples && static_cast<double>(k) * dt < t1 - eps; ++k) {  // samples inside the step
+    if (failure != StepFailure::kNone) {
+      fail_step(res, failure, t, driver.h(), s.err, ph, "the closed loop's");
+      return t;
+    }
+    for (; k <= n_samples && static_cast<double>(k) * dt < s.t1 - eps; ++k) {  // samples inside the step
       const double tk = static_cast<double>(k) * dt;
-      if (!sample(k, tk, Method::dense(r, (tk - t) / hh))) return tk;
+      if (!sample(k, tk, Method::dense(s.r, (tk - t) / s.h))) return tk;
     }
-    ++stats.accepted;
-    if (!land) {
-      stats.min_step = stats.accepted == 1 ? hh : std::min(stats.min_step, hh);
-      stats.max_step = std::max(stats.max_step, hh);
-    }
-    y = r.y1;
-    t = t1;
+    y = s.r.y1;
+    t = s.t1;
     Vec projected = y;
     tr.ctrl.project(projected.data() + np);
     bool moved = projected != y;  // â held at its bound: the last stage is not f(t, y)
@@ -274,7 +237,7 @@ double run_loop(const ErrorControlledTrial& tr, TrialResult& res, Method& method
     plant.set_flat(projected.data(), t);  // the plant normalises its rotation
     plant.get_flat(projected.data());
     y = projected;
-    if (land) {
+    if (s.land) {
       ++next_stop;
       const bool now_attached = payload_attached(sc.reference, t);
       if (now_attached != attached) {  // the grasp or release: the mass distribution changes here
@@ -290,15 +253,13 @@ double run_loop(const ErrorControlledTrial& tr, TrialResult& res, Method& method
     }
     if (t >= t_end - eps) return t;
     // First same as last, unless the projection or an event changed the right-hand side.
-    k1 = moved ? f(t, y) : Method::last_stage(r);
+    k1 = moved ? f(t, y) : Method::last_stage(s.r);
     method.begin_step(t, y, switched);
-    const double h_next = std::min(control.next_after_accept(hh, err), ph.max_step);
-    h = land && hh < h ? std::max(h_next, h) : h_next;  // a step cut by a stop does not shrink the next
-    if (h < ph.min_step) {
-      fail_trial(res, Outcome::kStepSizeUnderflow, t, step_reason(t, h, ph.min_step, err));
+    if (!driver.choose_next(s)) {
+      fail_step(res, StepFailure::kUnderflow, t, driver.h(), s.err, ph, "the closed loop's");
       return t;
     }
-    if (tr.cancel && stats.accepted % 64 == 0 && tr.cancel->load(std::memory_order_relaxed)) {
+    if (tr.cancel && res.stats.accepted % 64 == 0 && tr.cancel->load(std::memory_order_relaxed)) {
       res.cancelled = true;
       return t;
     }
@@ -308,7 +269,7 @@ double run_loop(const ErrorControlledTrial& tr, TrialResult& res, Method& method
 }  // namespace
 
 double run_error_controlled_loop(const ErrorControlledTrial& tr, TrialResult& res) {
-  if (tr.sc.physics.integrator == BulletIntegrator::kArk4) {
+  if (tr.sc.physics.integrator == Integrator::kArk4) {
     Ark4Method m{JointServoOperator(tr.plant, tr.loop, tr.plant.flat_size(), tr.plant.flat_size() + tr.loop.num_states())};
     return run_loop(tr, res, m);
   }
@@ -316,69 +277,45 @@ double run_error_controlled_loop(const ErrorControlledTrial& tr, TrialResult& re
   return run_loop(tr, res, m);
 }
 
-}  // namespace uamc
-
-namespace uamc {
-
-Dopri5HeldSteps::Dopri5HeldSteps(const Scenario& sc, Plant& plant, double end)
-    : ph_(sc.physics), plant_(plant), stops_(step_breakpoints(sc, end)), h_(std::min(sc.physics.max_step, sc.physics.dt)) {}
+Dopri5HeldSteps::Dopri5HeldSteps(const Scenario& sc, Plant& plant, double end, StepStatistics& stats)
+    : ph_(sc.physics),
+      plant_(plant),
+      stops_(step_breakpoints(sc, end)),
+      driver_(tolerances(sc.physics), std::min(sc.physics.max_step, sc.physics.dt), stats) {}
 
 bool Dopri5HeldSteps::advance(StageController& stage, double* x, double t, double dt, TrialResult& res) {
   const int np = plant_.flat_size(), nx = stage.num_states(), n = np + nx;
   const double t_end = t + dt;
   const double eps = 1e-9 * dt;  // times within eps coincide (as in run_error_controlled_loop)
-  IntegratorStats& stats = res.stats;
   Vec y(n);
   plant_.get_flat(y.data());
   std::copy(x, x + nx, y.data() + np);
-  // The right-hand side with the held command and torques: the stage sets the motors' and
-  // the loads' part of the inputs at the stage state (stage index 1: not a step's start).
-  const auto f = [&](double tt, const Vec& yy) {
-    Vec dy(n);
-    const PlantState s = plant_.flat_view(yy.data(), tt);
-    const PlantInput in = stage.evaluate(1, tt, s, yy.data() + np, dy.data() + np);
-    plant_.flat_derivative(yy.data(), in, dy.data());
-    ++stats.evaluations;
-    return dy;
-  };
+  // The held command and torques: the stage sets the motors' and the loads' part of the
+  // inputs at the stage state.
+  LoopRhs f(plant_, stage, res.stats, nullptr);
+  Dopri5Stepper<LoopVec> method;
+  AdaptiveDriver<Dopri5Stepper<LoopVec>>::Step s;
   double tc = t;
   Vec k1 = f(tc, y);  // the held inputs changed at t: no first-same-as-last across samples
   while (true) {
     while (next_ < stops_.size() && stops_[next_] <= tc + eps) ++next_;
     const double t_stop = next_ < stops_.size() && stops_[next_] < t_end - eps ? stops_[next_] : t_end;
-    const bool land = tc + h_ >= t_stop - eps;  // this step ends on the stop
-    const double hh = land ? t_stop - tc : h_;
-    const Dopri5Result<Vec> r = dopri5_step(tc, y, k1, hh, f);
-    const double err = dopri5_error_norm(r.err, y, r.y1, ph_.rtol, ph_.atol);
-    if (!(err <= 1.0)) {  // rejected (also a NaN norm): the plant's state is unchanged
-      ++stats.rejected;
-      h_ = std::isfinite(err) ? Dopri5StepControl::next_after_reject(hh, err) : 0.25 * hh;
-      if (h_ >= ph_.min_step) continue;
-      if (std::isnan(err) || !r.y1.allFinite())
-        fail_trial(res, Outcome::kNonFiniteState, tc,
-                   "the plant's derivative is not finite for every step down to physics.min_step at t = " +
-                       std::to_string(tc) + " s");
-      else
-        fail_trial(res, Outcome::kStepSizeUnderflow, tc, step_reason(tc, h_, ph_.min_step, err));
+    const StepFailure failure = driver_.attempt(method, tc, y, k1, t_stop, eps, f, s);
+    if (failure != StepFailure::kNone) {  // the plant's state is unchanged
+      fail_step(res, failure, tc, driver_.h(), s.err, ph_, "the plant's");
       return false;
     }
-    ++stats.accepted;
-    if (!land) {
-      stats.min_step = stats.min_step == 0 ? hh : std::min(stats.min_step, hh);
-      stats.max_step = std::max(stats.max_step, hh);
-    }
-    tc = land ? t_stop : tc + hh;
-    y = r.y1;
+    tc = s.t1;
+    y = s.r.y1;
     plant_.set_flat(y.data(), tc);  // the plant normalises its rotation
     plant_.get_flat(y.data());
-    const double h_next = std::min(control_.next_after_accept(hh, err), ph_.max_step);
-    h_ = land && hh < h_ ? std::max(h_next, h_) : h_next;  // a step cut by a stop does not shrink the next
+    const bool next_ok = driver_.choose_next(s);
     if (tc >= t_end - eps) break;
-    if (h_ < ph_.min_step) {
-      fail_trial(res, Outcome::kStepSizeUnderflow, tc, step_reason(tc, h_, ph_.min_step, err));
+    if (!next_ok) {
+      fail_step(res, StepFailure::kUnderflow, tc, driver_.h(), s.err, ph_, "the plant's");
       return false;
     }
-    k1 = land ? f(tc, y) : r.k7;  // a breakpoint may change the right-hand side
+    k1 = s.land ? f(tc, y) : s.r.k7;  // a breakpoint may change the right-hand side
   }
   std::copy(y.data() + np, y.data() + n, x);
   return true;

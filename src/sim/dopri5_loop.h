@@ -1,6 +1,6 @@
 // The coupled closed loop under an error-controlled Dormand–Prince 5(4) step, and the
 // sampled loop's plant step under the same method (Dopri5HeldSteps, below)
-// (physics.integrator: dopri5; common/dopri5.h: Dormand and Prince 1980; Hairer, Nørsett and
+// (physics.integrator: dopri5; integrate/dopri5.h, the steps' driver integrate/adaptive_driver.h: Dormand and Prince 1980; Hairer, Nørsett and
 // Wanner, Solving ODEs I, Sec. II.4–II.6: Table 4.6, the error norm (4.11), the PI step
 // control of DOPRI5 and its dense output).
 //
@@ -22,7 +22,7 @@
 //    its rotation (set_flat); k1 of the next step is the last stage (first same as last) unless
 //    the projection or an event moved the state.
 //  - physics.integrator: ark4 takes the same loop with the additive Runge–Kutta pair
-//    ARK4(3)6L[2]SA (common/ark43.h) instead: the arm's joint servo (the PID torque where it is
+//    ARK4(3)6L[2]SA (integrate/ark43.h) instead: the arm's joint servo (the PID torque where it is
 //    linear, through the plant's response to unit joint torques) is the implicit part, the
 //    rest explicit, so the servo's fast real mode (about −1378 1/s with the arm straight down:
 //    docs/SPEED.md, "Why Fig. 4 is slower") no longer bounds the step. Samples come from its cubic
@@ -38,8 +38,11 @@
 #include <atomic>
 #include <vector>
 
-#include "common/dopri5.h"
+#include <Eigen/Core>
+
 #include "control/controller.h"
+#include "integrate/adaptive_driver.h"
+#include "integrate/dopri5.h"
 #include "model/scenario.h"
 #include "plant/plant.h"
 #include "sim/coupled_loop.h"
@@ -48,6 +51,32 @@
 #include "sim/trial_observer.h"
 
 namespace uamc {
+
+/// The integrated vector of the error-controlled steps: the plant's flat state, then the
+/// stage's states. Bounded size, so no heap allocation in a step.
+using LoopVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Plant::kMaxFlatStates + StageController::kMaxStates, 1>;
+
+/// The one right-hand side of the error-controlled steps (the stepper's F of
+/// integrate/adaptive_driver.h): at (t, y) the stage's inputs at the stage state, then the
+/// plant's derivative under them. Stage index 1: a stage inside a step, which CoupledLoop
+/// neither caches nor records. `fault` (may be null) is the stage's controller fault
+/// (CoupledLoop::fault): cleared before each attempt, and a fault rejects the attempt.
+class LoopRhs {
+ public:
+  LoopRhs(Plant& plant, StageController& stage, StepStatistics& stats, ControllerFault* fault)
+      : plant_(plant), stage_(stage), stats_(stats), fault_(fault) {}
+  LoopVec operator()(double t, const LoopVec& y) const;
+  void begin_attempt() {
+    if (fault_) *fault_ = ControllerFault::kNone;
+  }
+  bool failed() const { return fault_ && *fault_ != ControllerFault::kNone; }
+
+ private:
+  Plant& plant_;
+  StageController& stage_;
+  StepStatistics& stats_;
+  ControllerFault* fault_;
+};
 
 /// What the loop drives (set up by TrialRunner::run).
 struct ErrorControlledTrial {
@@ -76,8 +105,9 @@ double run_error_controlled_loop(const ErrorControlledTrial& trial, TrialResult&
 /// model is the RK4 sampled loop's and only the plant's integration differs.
 class Dopri5HeldSteps {
  public:
-  /// `end`: the run's last sample time (breakpoints are taken inside (0, end)).
-  Dopri5HeldSteps(const Scenario& sc, Plant& plant, double end);
+  /// `end`: the run's last sample time (breakpoints are taken inside (0, end)); `stats`
+  /// receives the steps' statistics (the trial's).
+  Dopri5HeldSteps(const Scenario& sc, Plant& plant, double end, StepStatistics& stats);
   /// Advances the plant and the states x of `stage` (stage.num_states() values) from t to
   /// t + dt. False when a step must fall below physics.min_step (res then holds the
   /// step_size_underflow or non_finite_state outcome, with the reason).
@@ -88,8 +118,7 @@ class Dopri5HeldSteps {
   Plant& plant_;
   std::vector<double> stops_;  // the breakpoints, sorted
   std::size_t next_ = 0;       // the first breakpoint not yet passed
-  double h_;                   // the error control's next step
-  Dopri5StepControl control_;
+  AdaptiveDriver<Dopri5Stepper<LoopVec>> driver_;  // its step size and PI state carry across samples
 };
 
 /// The instants in (0, end) where the right-hand side may jump or kink and a step must end:

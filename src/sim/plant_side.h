@@ -6,8 +6,8 @@
 //  - the external loads (plant/external.h: constant, step and sinusoidal disturbances, rotor
 //    drag in the wind of plant/wind.h).
 // Its states are the motor speeds (0 or 4), integrated with the plant's by the caller.
-// With every realism section off it applies exactly the clamp and the constant disturbance
-// the loop applied before these models existed (same arithmetic, same bits).
+// With every realism section off it applies only the vehicle's clamp of the command and the
+// constant disturbance (tests/campaign/test_pinned_records.cpp pins those records).
 #pragma once
 
 #include "control/controller.h"

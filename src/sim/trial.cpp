@@ -7,7 +7,7 @@
 #include <string>
 
 #include "common/math.h"
-#include "common/rk4.h"
+#include "integrate/rk4.h"
 #include "control/joint_pid.h"
 #include "plant/nominal_plant.h"
 #include "reference/reference.h"
@@ -28,38 +28,13 @@ bool finite_state(const PlantState& s) {
          s.alpha.allFinite() && s.alpha_dot.allFinite();
 }
 
-/// x_c of the sampled-data controller over one period. Its RK4 combination adds the four
-/// stages one at a time, y += k1 h/6; y += k2 h/3; y += k3 h/3; y += k4 h/6 (2 (h/6) = h/3
-/// exactly): the pinned sampled-data records (tests/campaign/test_adaptive_records.cpp) are
-/// of this order. The step itself is common/rk4.h's.
-struct ControllerStates : SmallVec<Controller::kMaxStates> {
-  using SmallVec::SmallVec;
-};
-
-ControllerStates rk4_axpy(const ControllerStates& y, double a, const ControllerStates& k) {
-  ControllerStates r;
-  r.n = y.n;
-  for (int j = 0; j < y.n; ++j) r.v[j] = y.v[j] + a * k.v[j];
-  return r;
-}
-
-ControllerStates rk4_combine(const ControllerStates& y, double c, const ControllerStates& k1, const ControllerStates& k2,
-                             const ControllerStates& k3, const ControllerStates& k4) {
-  ControllerStates r = y;
-  const double c2 = 2.0 * c;
-  for (int j = 0; j < y.n; ++j) {
-    r.v[j] += k1.v[j] * c;
-    r.v[j] += k2.v[j] * c2;
-    r.v[j] += k3.v[j] * c2;
-    r.v[j] += k4.v[j] * c;
-  }
-  return r;
-}
+/// x_c of the sampled-data controller: a short vector for its RK4 step (integrate/rk4.h).
+using ControllerStates = SmallVec<Controller::kMaxStates>;
 
 }  // namespace
 
 TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::atomic<bool>* cancel) {
-  if (sc.physics.integrator == BulletIntegrator::kAuto) {  // the trial steps with what auto picks
+  if (sc.physics.integrator == Integrator::kAuto) {  // the trial steps with what auto picks
     Scenario resolved = sc;
     resolved.physics.integrator = resolved_integrator(sc);
     return run(resolved, sink, cancel);
@@ -73,9 +48,9 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   const double h = dt / substeps;
   const long n_steps = std::lround(sc.run.duration / dt);
   const long ctrl_every = std::max(1L, std::lround(sc.controller.dt / dt));
-  const bool coupled = !sc.controller.sampled && ctrl_every == 1;
+  const bool coupled = continuous_time_loop(sc);  // else the sampled loop, the controller every ctrl_every samples
   const double dt_ctrl = ctrl_every * dt;
-  const long log_every = sc.run.log_period <= 0 ? 1 : std::max(1L, std::lround(sc.run.log_period / dt));
+  const long log_stride = log_every(sc);
 
   const ArmRefSample arm0 = evaluate_arm_reference(sc.arm_motion, sc.reference, 0.0);
   const Vec2 alpha0 = sc.initial.alpha_from_reference ? arm0.alpha : sc.initial.alpha;
@@ -91,7 +66,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   wind_.reset(sc.wind, sc.run.duration, sc.noise_key);
   const PlantSide side(sc, wind_);
   CoupledLoop loop(sc, *ctrl, side);
-  HeldCommandStage held(side);  // sampled mode, when the plant side varies within a step
+  HeldCommandStage held(side);  // sampled mode
   // x_c, then (coupled mode) the joint loop's two integrals and the motor speeds; xc0 is x_c
   // at the step's start. Sampled mode keeps the motor speeds in `motors`.
   double xc[StageController::kMaxStates] = {}, xc0[StageController::kMaxStates] = {};
@@ -113,8 +88,8 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   loop.base_input = in;
   TrialResult res;
   double t = 0;
-  const bool dopri5 = sc.physics.integrator == BulletIntegrator::kDopri5;
-  const bool ark4 = sc.physics.integrator == BulletIntegrator::kArk4;
+  const bool dopri5 = sc.physics.integrator == Integrator::kDopri5;
+  const bool ark4 = sc.physics.integrator == Integrator::kArk4;
   if (ark4 && (!coupled || sensing))  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
     throw std::logic_error("physics.integrator ark4 needs the continuous-time loop without sensors");
   if ((dopri5 || ark4) && coupled) {
@@ -130,7 +105,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
 
   // The sampled loop under dopri5: the plant's step over each held physics step.
   std::optional<Dopri5HeldSteps> held_steps;
-  if (dopri5) held_steps.emplace(sc, plant, static_cast<double>(n_steps) * dt);
+  if (dopri5) held_steps.emplace(sc, plant, static_cast<double>(n_steps) * dt, res.stats);
   ControlOutput out;  // the controller's output held over the step (coupled: at stage 0)
   MotorCommand mixed;  // sampled mode: its mix, taken at each controller update and held with it
   long i = 0;
@@ -147,7 +122,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
       plant.set_payload_attached(attached);
       ctrl->set_truth(scenario_truth(sc, attached));
     }
-    const bool log_now = obs.logging() && i % log_every == 0;
+    const bool log_now = obs.logging() && i % log_stride == 0;
     RefSample r;
     ArmRefSample ar;
     ActuatorSample act;
@@ -230,14 +205,13 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
         fail_controller_fault(res, *ctrl, loop.fault, loop.fault_time, xc0, st.R_WB);
         break;
       }
-    } else if (held_steps) {  // error-controlled steps over the held step (sim/dopri5_loop.h)
+    } else {  // the command and the joint torques held, the motors and the loads evaluated at every stage
       held.hold(out.cmd, mixed, in);
-      if (!held_steps->advance(held, motors, t, dt, res)) break;
-    } else if (side.varies_within_step()) {  // motors and loads per stage, command held
-      held.hold(out.cmd, mixed, in);
-      for (int j = 0; j < substeps; ++j) plant.step_coupled(held, motors, h);
-    } else {
-      for (int j = 0; j < substeps; ++j) plant.step(in, h);
+      if (held_steps) {  // error-controlled steps over the held step (sim/dopri5_loop.h)
+        if (!held_steps->advance(held, motors, t, dt, res)) break;
+      } else {
+        for (int j = 0; j < substeps; ++j) plant.step_coupled(held, motors, h);
+      }
     }
   }
   if (res.outcome.code == Outcome::kSuccess) res.outcome.time = t;

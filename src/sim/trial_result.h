@@ -3,17 +3,16 @@
 // trial runner (trial.h) that uses them.
 #pragma once
 
+#include "integrate/adaptive_driver.h"
 #include "sim/metrics.h"
 #include "sim/outcome.h"
 
 namespace uamc {
 
-/// Work done by the error-controlled loop (physics.integrator: dopri5 or ark4; zero otherwise). Not
+/// Work done by the error-controlled loop (physics.integrator: dopri5 or ark4; zero otherwise):
+/// steps, plant + loop evaluations, and the step sizes over steps not cut by an event. Not
 /// recorded: for benchmarks and tests.
-struct IntegratorStats {
-  long accepted = 0, rejected = 0, evaluations = 0;  // steps, and plant + loop evaluations
-  double min_step = 0, max_step = 0;                 // s, over accepted steps not cut by an event
-};
+using IntegratorStats = StepStatistics;
 
 struct TrialResult {
   TrialOutcome outcome;

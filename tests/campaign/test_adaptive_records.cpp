@@ -3,9 +3,7 @@
 // case, of the coupled loop (the default, and every shipped campaign) and of the sampled-data
 // (zero-order hold) loop, is compared: outcome, failure time, every metric, a hash of every
 // trace signal over the whole run and the full rows every 0.5 s. A change of these bits must
-// bump kRecordVersion and re-pin. (The sampled-data x_c step accumulates the RK4 stages one
-// at a time, sim/trial.cpp; common/rk4.h's one-formula combination differs by 4.5e-12 at a
-// 0.5 ms period and 1.3e-9 at 2 ms, 1 ulp per update amplified by the loop.)
+// bump kRecordVersion and re-pin.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -151,13 +149,13 @@ std::vector<Case> cases() {
   Scenario ns = shipped("nominal_figure8", 2);
   ns.controller.sampled = true;
   c.push_back({"nominal_sampled", ns, true});
-  for (Case& k : c) k.sc.physics.integrator = BulletIntegrator::kRk4;  // pinned under RK4, then the default
+  for (Case& k : c) k.sc.physics.integrator = Integrator::kRk4;  // pinned under RK4, then the default
   return c;
 }
 
 }  // namespace
 
-TEST_CASE("the adaptive law's records, coupled and sampled, equal those before the Controller interface bit for bit",
+TEST_CASE("the adaptive law's records, coupled and sampled, are those pinned for this record version, bit for bit",
           "[sim][records]") {
   if (const char* w = std::getenv("UAMC_WRITE_RECORDS")) {
     std::ofstream o(w);

@@ -141,7 +141,7 @@ TEST_CASE("a dopri5 or ark4 campaign is bit-identical for 1 and 2 threads and it
           "[campaign][dopri5]") {
   // The fixture's scenario under the error-controlled steps (sim/dopri5_loop.h): their steps
   // depend on each trial's dispersed parameters, their records must not depend on the threads.
-  for (const auto& [name, integrator] : {std::pair{"dopri5", BulletIntegrator::kDopri5}, std::pair{"ark4", BulletIntegrator::kArk4}}) {
+  for (const auto& [name, integrator] : {std::pair{"dopri5", Integrator::kDopri5}, std::pair{"ark4", Integrator::kArk4}}) {
     INFO(name);
     std::string scenario = kScenario;
     const std::string from = "physics: {plant: bullet, dt: 0.001}";
@@ -179,7 +179,7 @@ TEST_CASE("a sampled dopri5 campaign with sensors is bit-identical for 1 and 2 t
           "gyro_bias: [0.01, 0, 0], gyro_bias_walk: [0.0001, 0.0001, 0.0001], delay: 0.005, sample_period: 0.0025, "
           "joint_sigma: [0.001, 0.001]}");
   const Campaign c = load_campaign_from_text(campaign_text(6), "test.yaml", scenario, "s.yaml");
-  REQUIRE(c.base.physics.integrator == BulletIntegrator::kDopri5);
+  REQUIRE(c.base.physics.integrator == Integrator::kDopri5);
   REQUIRE(c.base.controller.sampled);
   REQUIRE(c.base.sensors.enabled);
   const std::string d = temp_dir();

@@ -60,7 +60,7 @@ std::map<std::string, std::string> compute_records() {
     for (int i = 0; i < k.trials; ++i) {
       Scenario sc = factory.make(i);
       sc.run.duration = 3.0;
-      sc.physics.integrator = BulletIntegrator::kRk4;  // pinned under RK4, then the default
+      sc.physics.integrator = Integrator::kRk4;  // pinned under RK4, then the default
       if (k.sampled) {
         sc.controller.sampled = true;
         sc.controller.dt = k.controller_steps * sc.physics.dt;
@@ -98,7 +98,7 @@ Pins read_pins() {
   return p;
 }
 
-TEST_CASE("with every realism model off, trial records keep the bits pinned before the models existed",
+TEST_CASE("with every realism model off, trial records are those pinned for this record version",
           "[campaign][pinned]") {
   const auto now = compute_records();
   const Pins pins = read_pins();

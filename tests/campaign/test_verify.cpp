@@ -96,7 +96,7 @@ TEST_CASE("a verified run stores the reference's metrics, recomputable disagreem
     for (std::size_t r = 0; r < v->trials.size(); ++r) {
       Scenario sc = factory.make(v->trials[r]);
       reference_integration(sc);
-      REQUIRE(sc.physics.integrator == BulletIntegrator::kRk4);
+      REQUIRE(sc.physics.integrator == Integrator::kRk4);
       REQUIRE(sc.physics.substeps == 8);
       const TrialResult ref = runner.run(sc);
       CHECK(ref.metrics[im] == v->reference_values[static_cast<std::size_t>(im)][r]);

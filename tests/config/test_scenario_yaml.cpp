@@ -90,7 +90,7 @@ TEST_CASE("Emitting then parsing reproduces a scenario with every field changed"
   REQUIRE(s.controller.omega_d_dot == OmegaDotMode::kExact);
   // auto is the last name; the next wraps to semi_implicit_euler, valid with the sampled
   // controller (its bool flipped) and the nominal plant.
-  REQUIRE(s.physics.integrator == BulletIntegrator::kSemiImplicitEuler);
+  REQUIRE(s.physics.integrator == Integrator::kSemiImplicitEuler);
   s.name = "quote \" backslash \\ colon: hash # tab\t unicode ψ";
   s.vehicle.inertia_B << 0.03, -0.001, 0.0005, -0.001, 0.031, 0.0002, 0.0005, 0.0002, 0.05;
   s.reference.get<Figure8Params>().yaw_amplitude = kPi / 3;

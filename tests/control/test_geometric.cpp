@@ -2,13 +2,13 @@
 // vehicle of Sec. V (m = 4.34 kg, J = diag(0.0820, 0.0845, 0.1377) kg m²) with the paper's
 // gains k_x = 16 m, k_v = 5.6 m, k_R = 8.81, k_Ω = 2.54, the law knowing m and J exactly and
 // no thrust limit, as in the paper. The closed loop is the rigid body (2)-(5) integrated
-// with the generic RK4 step of common/rk4.h.
+// with the generic RK4 step of integrate/rk4.h.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "common/math.h"
-#include "common/rk4.h"
+#include "integrate/rk4.h"
 #include "control/geometric.h"
 
 using namespace uamc;

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/math.h"
-#include "common/rk4.h"
+#include "integrate/rk4.h"
 #include "control/px4_cascade.h"
 
 using namespace uamc;

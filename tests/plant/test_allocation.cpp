@@ -65,7 +65,7 @@ PlantInput busy_input(int k) {
 
 TEST_CASE("Plant step performs no heap allocation after the first step", "[plant][performance]") {
   btAlignedAllocSetCustom(counting_bullet_alloc, counting_bullet_free);
-  for (const auto integ : {BulletIntegrator::kRk4, BulletIntegrator::kSemiImplicitEuler}) {
+  for (const auto integ : {Integrator::kRk4, Integrator::kSemiImplicitEuler}) {
     Scenario s = base_scenario(true, true);
     s.physics.integrator = integ;
     BulletPlant plant;
@@ -96,14 +96,14 @@ TEST_CASE("Step timing benchmark", "[.][benchmark]") {
   struct Case {
     const char* name;
     bool nominal;
-    BulletIntegrator integ;
+    Integrator integ;
     bool arm;
   };
-  for (const Case c : {Case{"Bullet RK4, arm", false, BulletIntegrator::kRk4, true},
+  for (const Case c : {Case{"Bullet RK4, arm", false, Integrator::kRk4, true},
                        Case{"Bullet semi-implicit, arm", false,
-                            BulletIntegrator::kSemiImplicitEuler, true},
-                       Case{"Bullet RK4, no arm", false, BulletIntegrator::kRk4, false},
-                       Case{"Nominal RK4", true, BulletIntegrator::kRk4, false}}) {
+                            Integrator::kSemiImplicitEuler, true},
+                       Case{"Bullet RK4, no arm", false, Integrator::kRk4, false},
+                       Case{"Nominal RK4", true, Integrator::kRk4, false}}) {
     Scenario s = base_scenario(c.arm, true);
     s.physics.integrator = c.integ;
     std::unique_ptr<Plant> plant = make_plant(c.nominal ? PlantKind::kNominal : PlantKind::kBullet);

@@ -174,7 +174,7 @@ TEST_CASE("Attaching the payload adds its mass and moves the system CoM by the h
 
 TEST_CASE("A zero-mass payload link changes no bit of the ABA's accelerations", "[plant][arm][payload]") {
   // BulletPlant steps the arm without the payload link while the payload is detached; that
-  // keeps the bits only if the massless fixed leaf adds exact zeros everywhere.
+  // is the model with a massless payload link only if that fixed leaf adds exact zeros everywhere.
   const Scenario s = base_scenario(true, true);
   const PrincipalFrame P = principal_frame(s.vehicle.inertia_B);
   const auto with = make_uam_multibody(s, /*payload_attached=*/false);

@@ -232,7 +232,7 @@ TEST_CASE("World stepSimulation with maxSubSteps 0 agrees with the direct semi-i
   Scenario s = base_scenario(true, false);  // P = B, so R_WB = R_WP below
   s.initial.rpy = Vec3(0.1, -0.2, 0.3);
   s.initial.w_B = Vec3(0.2, 0.1, -0.3);
-  s.physics.integrator = BulletIntegrator::kSemiImplicitEuler;
+  s.physics.integrator = Integrator::kSemiImplicitEuler;
   BulletPlant plant;
   plant.reset(s, Vec2(0.3, -0.4), Vec2(0.5, 0.0));
 

@@ -37,7 +37,7 @@ struct EnergyRun {
 };
 
 // Free articulated motion (g = 0, no inputs): the joints swing, the base tumbles.
-EnergyRun energy_drift(BulletIntegrator integ, double dt, double T) {
+EnergyRun energy_drift(Integrator integ, double dt, double T) {
   Scenario s = tumbling_scenario();
   s.physics.integrator = integ;
   BulletPlant plant;
@@ -67,7 +67,7 @@ struct MomentumRun {
 // Zero gravity, no thrust, no body torque: only the internal joint torques act.
 MomentumRun momentum_run(double dt, double T) {
   Scenario s = tumbling_scenario();
-  s.physics.integrator = BulletIntegrator::kRk4;
+  s.physics.integrator = Integrator::kRk4;
   BulletPlant plant;
   plant.set_gravity(0.0);
   plant.reset(s, Vec2(0.4, -0.7), Vec2(1.0, -2.0));
@@ -118,10 +118,10 @@ TEST_CASE("Internal joint torques in zero gravity conserve linear and angular mo
 TEST_CASE("Free articulated motion conserves energy and the drift converges at fourth order for RK4 and first order for semi-implicit Euler",
           "[plant][conservation]") {
   const double T = 1.0;
-  const EnergyRun rk_h = energy_drift(BulletIntegrator::kRk4, 1e-2, T);
-  const EnergyRun rk_h2 = energy_drift(BulletIntegrator::kRk4, 5e-3, T);
-  const EnergyRun se_h = energy_drift(BulletIntegrator::kSemiImplicitEuler, 1e-3, T);
-  const EnergyRun se_h2 = energy_drift(BulletIntegrator::kSemiImplicitEuler, 5e-4, T);
+  const EnergyRun rk_h = energy_drift(Integrator::kRk4, 1e-2, T);
+  const EnergyRun rk_h2 = energy_drift(Integrator::kRk4, 5e-3, T);
+  const EnergyRun se_h = energy_drift(Integrator::kSemiImplicitEuler, 1e-3, T);
+  const EnergyRun se_h2 = energy_drift(Integrator::kSemiImplicitEuler, 5e-4, T);
   const double rk_ratio = rk_h.max_drift / rk_h2.max_drift;
   const double se_ratio = se_h.max_drift / se_h2.max_drift;
   INFO("E0 = " << rk_h.energy << " J; RK4 drift " << rk_h.max_drift << " (h = 1e-2), "
@@ -140,7 +140,7 @@ TEST_CASE("Free articulated motion conserves energy and the drift converges at f
 }
 
 TEST_CASE("Free fall from rest follows half g t squared for both integrators", "[plant][gravity]") {
-  for (const auto integ : {BulletIntegrator::kRk4, BulletIntegrator::kSemiImplicitEuler}) {
+  for (const auto integ : {Integrator::kRk4, Integrator::kSemiImplicitEuler}) {
     Scenario s = base_scenario(true, true);
     s.physics.integrator = integ;
     BulletPlant plant;
@@ -153,7 +153,7 @@ TEST_CASE("Free fall from rest follows half g t squared for both integrators", "
     const double z_exact = 0.5 * kGravity * T * T;
     INFO("integrator " << static_cast<int>(integ) << ": z = " << st.p_W.z()
                        << ", exact = " << z_exact << ", alpha = " << st.alpha.transpose());
-    if (integ == BulletIntegrator::kRk4) {
+    if (integ == Integrator::kRk4) {
       // RK4 integrates a constant acceleration exactly: only round-off (1000 steps).
       REQUIRE(std::abs(st.p_W.z() - z_exact) < 1e-12);
       REQUIRE(std::abs(st.v_W.z() - kGravity * T) < 1e-12);
@@ -171,7 +171,7 @@ TEST_CASE("Free fall from rest follows half g t squared for both integrators", "
 
 TEST_CASE("Velocities beyond 100 m/s and 100 rad/s are kept without clamping or damping",
           "[plant][defaults]") {
-  for (const auto integ : {BulletIntegrator::kRk4, BulletIntegrator::kSemiImplicitEuler}) {
+  for (const auto integ : {Integrator::kRk4, Integrator::kSemiImplicitEuler}) {
     Scenario s = base_scenario(false, false);  // J = diag(0.03, 0.03, 0.05): symmetric about b3
     s.physics.integrator = integ;
     s.initial.v_W = Vec3(150.0, -120.0, 0.0);

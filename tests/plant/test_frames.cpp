@@ -101,7 +101,7 @@ TEST_CASE("Without the arm the semi-implicit Bullet plant converges to the nomin
   const Scenario s0 = rigid_scenario();
   auto error_at = [&](double dt) {
     Scenario s = s0;
-    s.physics.integrator = BulletIntegrator::kSemiImplicitEuler;
+    s.physics.integrator = Integrator::kSemiImplicitEuler;
     BulletPlant bullet;
     NominalPlant nominal;
     bullet.reset(s, Vec2::Zero(), Vec2::Zero());

@@ -18,8 +18,8 @@ namespace {
 PlantState run_trial(int trial) {
   Scenario s = base_scenario(true, trial % 2 == 0);
   s.vehicle.mass = 1.5 + 0.05 * trial;
-  s.physics.integrator = trial % 3 == 0 ? BulletIntegrator::kSemiImplicitEuler
-                                        : BulletIntegrator::kRk4;
+  s.physics.integrator = trial % 3 == 0 ? Integrator::kSemiImplicitEuler
+                                        : Integrator::kRk4;
   s.initial.w_B = Vec3(0.1 * trial, -0.2, 0.3);
   BulletPlant plant;
   plant.reset(s, Vec2(0.1 * trial, -0.2), Vec2::Zero());

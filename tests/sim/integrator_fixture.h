@@ -32,7 +32,7 @@ inline Scenario early_grasp() {
 }
 
 inline Scenario with_dopri5(Scenario sc, double sample_dt, double rtol = 1e-6) {
-  sc.physics.integrator = BulletIntegrator::kDopri5;
+  sc.physics.integrator = Integrator::kDopri5;
   sc.physics.dt = sc.controller.dt = sample_dt;
   sc.physics.rtol = sc.physics.atol = rtol;
   return sc;
@@ -40,12 +40,12 @@ inline Scenario with_dopri5(Scenario sc, double sample_dt, double rtol = 1e-6) {
 
 inline Scenario with_ark4(Scenario sc, double sample_dt, double rtol = 1e-6) {
   sc = with_dopri5(sc, sample_dt, rtol);
-  sc.physics.integrator = BulletIntegrator::kArk4;
+  sc.physics.integrator = Integrator::kArk4;
   return sc;
 }
 
 inline Scenario with_rk4(Scenario sc, double dt) {
-  sc.physics.integrator = BulletIntegrator::kRk4;
+  sc.physics.integrator = Integrator::kRk4;
   sc.physics.dt = sc.controller.dt = dt;
   return sc;
 }
@@ -85,7 +85,7 @@ inline double agreement(const TrialResult& r, const TrialResult& ref, const char
 
 
 /// The sampled loop (controller.sampled: true) on the grid (physics_dt, controller_dt).
-inline Scenario sampled(Scenario sc, BulletIntegrator integrator, double physics_dt, double controller_dt) {
+inline Scenario sampled(Scenario sc, Integrator integrator, double physics_dt, double controller_dt) {
   sc.controller.sampled = true;
   sc.physics.integrator = integrator;
   sc.physics.dt = physics_dt;

@@ -58,7 +58,7 @@ TEST_CASE("the default integrator is within 1 % of RK4 at dt/8 for every control
   Scenario sc = paper("fig5_figure8_moving_arm", 2.0);
   sc.controller.kind = kind;
   INFO("controller kind " << static_cast<int>(kind));
-  REQUIRE(resolved_integrator(sc) == BulletIntegrator::kArk4);
+  REQUIRE(resolved_integrator(sc) == Integrator::kArk4);
   TrialRunner runner;
   const TrialResult ref = runner.run(with_rk4(sc, 0.0000625));
   CHECK(agreement(runner.run(sc), ref) < 1e-2);
@@ -309,7 +309,7 @@ TEST_CASE("ark4 is refused outside the continuous-time loop and with sensors", "
 TEST_CASE("auto is the default: it runs ark4's bits without sensors, rk4's in the sampled loop and with sensors",
           "[sim][ark4][config]") {
   const std::string path = std::string(UAMC_SOURCE_DIR) + "/campaigns/scenarios/fig5_figure8_moving_arm.yaml";
-  CHECK(Scenario{}.physics.integrator == BulletIntegrator::kAuto);
+  CHECK(Scenario{}.physics.integrator == Integrator::kAuto);
   // auto never trips the integrator rules: each of its choices is valid where it makes it.
   CHECK_NOTHROW(load_scenario_file(path, {"controller.sampled=true"}));
   CHECK_NOTHROW(load_scenario_file(path, {"sensors.enabled=true"}));
@@ -319,18 +319,18 @@ TEST_CASE("auto is the default: it runs ark4's bits without sensors, rk4's in th
   struct Case {
     const char* what;
     bool sampled, sensors;
-    BulletIntegrator picked;
+    Integrator picked;
   };
   TrialRunner runner;
-  for (const Case& k : {Case{"continuous-time loop", false, false, BulletIntegrator::kArk4},
-                        Case{"sampled loop", true, false, BulletIntegrator::kRk4},
-                        Case{"continuous-time loop with sensors", false, true, BulletIntegrator::kRk4}}) {
+  for (const Case& k : {Case{"continuous-time loop", false, false, Integrator::kArk4},
+                        Case{"sampled loop", true, false, Integrator::kRk4},
+                        Case{"continuous-time loop with sensors", false, true, Integrator::kRk4}}) {
     INFO(k.what);
     Scenario sc = paper("fig5_figure8_moving_arm", 1.0);
     sc.controller.sampled = k.sampled;
     sc.sensors.enabled = k.sensors;
     sc.sensors.delay = 0.005;  // a model that changes the flight when sensors are on
-    REQUIRE(sc.physics.integrator == BulletIntegrator::kAuto);
+    REQUIRE(sc.physics.integrator == Integrator::kAuto);
     CHECK(resolved_integrator(sc) == k.picked);
     const TrialResult a = runner.run(sc);
     Scenario explicit_sc = sc;
@@ -338,7 +338,7 @@ TEST_CASE("auto is the default: it runs ark4's bits without sensors, rk4's in th
     const TrialResult b = runner.run(explicit_sc);
     CHECK(a.outcome.code == Outcome::kSuccess);
     CHECK(same_bits(a.metrics, b.metrics));
-    CHECK((a.stats.accepted > 0) == (k.picked == BulletIntegrator::kArk4));  // the error-controlled loop ran
+    CHECK((a.stats.accepted > 0) == (k.picked == Integrator::kArk4));  // the error-controlled loop ran
   }
 }
 
@@ -351,7 +351,7 @@ TEST_CASE("a dopri5 step below physics.min_step ends the trial with step_size_un
   if (!sampled_loop) {  // the start-up transient needs steps of a few microseconds at this tolerance
     sc = with_dopri5(paper("fig5_figure8_moving_arm", 1.0), 0.0005, 1e-13);
   } else {  // rtol = atol = 1e-15 cannot be met by any step above 1e-4 s within the first held step
-    sc = sampled(paper("fig5_flight_realistic", 1.0), BulletIntegrator::kDopri5, 0.0005, 0.0005);
+    sc = sampled(paper("fig5_flight_realistic", 1.0), Integrator::kDopri5, 0.0005, 0.0005);
     sc.physics.rtol = sc.physics.atol = 1e-15;
   }
   sc.physics.min_step = 1e-4;

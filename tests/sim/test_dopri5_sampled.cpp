@@ -26,8 +26,8 @@ TEST_CASE("sampled dopri5 agrees with the RK4 sampled loop on Fig. 5 (2 s)", "[s
     for (const double physics_dt : {0.0005, 0.000125}) {
       INFO(base.name << (base.actuators.enabled ? " with rotors" : "") << ", physics.dt = " << physics_dt);
       TrialRunner runner;
-      const TrialResult ref = runner.run(sampled(base, BulletIntegrator::kRk4, physics_dt, 0.0005));
-      const TrialResult dp = runner.run(sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005));
+      const TrialResult ref = runner.run(sampled(base, Integrator::kRk4, physics_dt, 0.0005));
+      const TrialResult dp = runner.run(sampled(base, Integrator::kDopri5, physics_dt, 0.0005));
       CHECK(agreement(dp, ref) < 1e-3);
       // Every physics step ends a step (the held inputs change there).
       CHECK(dp.stats.accepted >= std::lround(base.run.duration / physics_dt));
@@ -42,9 +42,9 @@ TEST_CASE("sampled dopri5 with sensors agrees with the RK4 sampled loop (2 s)", 
   for (const double physics_dt : {0.0005, 0.000125}) {
     INFO("physics.dt = " << physics_dt);
     TrialRunner runner;
-    const TrialResult ref = runner.run(sampled(base, BulletIntegrator::kRk4, physics_dt, 0.0005));
-    const TrialResult dp = runner.run(sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005));
-    Scenario exact = sampled(base, BulletIntegrator::kDopri5, physics_dt, 0.0005);
+    const TrialResult ref = runner.run(sampled(base, Integrator::kRk4, physics_dt, 0.0005));
+    const TrialResult dp = runner.run(sampled(base, Integrator::kDopri5, physics_dt, 0.0005));
+    Scenario exact = sampled(base, Integrator::kDopri5, physics_dt, 0.0005);
     exact.sensors.enabled = false;
     const TrialResult blind = runner.run(exact);
     CHECK(agreement(dp, ref) < 1e-3);
@@ -55,7 +55,7 @@ TEST_CASE("sampled dopri5 with sensors agrees with the RK4 sampled loop (2 s)", 
 TEST_CASE("sampled dopri5 updates the controller exactly at k controller.dt", "[sim][dopri5][sampled]") {
   // controller.dt = 4 physics.dt: the commanded thrust (held between updates) changes at the
   // samples t = k controller.dt only, and at each of them.
-  Scenario sc = sampled(paper("fig5_figure8_moving_arm", 0.5), BulletIntegrator::kDopri5, 0.0005, 0.002);
+  Scenario sc = sampled(paper("fig5_figure8_moving_arm", 0.5), Integrator::kDopri5, 0.0005, 0.002);
   sc.run.log_period = 0;
   TrialRunner runner;
   CaptureSink sink;
@@ -78,11 +78,11 @@ TEST_CASE("sampled dopri5 updates the controller exactly at k controller.dt", "[
 }
 
 TEST_CASE("a sampled dopri5 trial with sensors is reproducible bit for bit", "[sim][dopri5][sampled]") {
-  const Scenario sc = sampled(paper("fig5_flight_realistic", 1.0), BulletIntegrator::kDopri5, 0.0005, 0.0005);
+  const Scenario sc = sampled(paper("fig5_flight_realistic", 1.0), Integrator::kDopri5, 0.0005, 0.0005);
   TrialRunner a, b;
   CaptureSink sa;
   const TrialResult ra = a.run(sc, &sa);
-  b.run(sampled(paper("fig6_pick_place_realistic", 0.5), BulletIntegrator::kDopri5, 0.0005, 0.0005));
+  b.run(sampled(paper("fig6_pick_place_realistic", 0.5), Integrator::kDopri5, 0.0005, 0.0005));
   const TrialResult rb = b.run(sc);  // after another trial, without a trace
   REQUIRE(ra.outcome.code == Outcome::kSuccess);
   CHECK(same_bits(ra.metrics, rb.metrics));

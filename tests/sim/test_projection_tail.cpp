@@ -34,7 +34,7 @@ double rms(const Scenario& sc) {
 }
 
 Scenario reference(Scenario sc) {  // RK4 at physics.dt / 8 on the same sample grid
-  sc.physics.integrator = BulletIntegrator::kRk4;
+  sc.physics.integrator = Integrator::kRk4;
   sc.physics.substeps = 8;
   return sc;
 }

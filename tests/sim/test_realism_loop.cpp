@@ -80,7 +80,7 @@ TEST_CASE("sensors with zero noise, bias and delay give the loop's bits, sampled
     Scenario sc = fig5_short(2.0);
     sc.controller.sampled = sampled;
     // One integrator for both runs: auto would take ark4 without sensors and rk4 with them.
-    sc.physics.integrator = BulletIntegrator::kRk4;
+    sc.physics.integrator = Integrator::kRk4;
     TrialRunner runner;
     const TrialResult plain = runner.run(sc);
     sc.sensors.enabled = true;

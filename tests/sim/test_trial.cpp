@@ -43,7 +43,7 @@ TEST_CASE("a sampled-data controller converges to the continuous loop as its per
   TrialRunner runner;
   // The continuous loop integrated well below the smallest period's error: RK4 at dt / 16.
   Scenario fine = sc;
-  fine.physics.integrator = BulletIntegrator::kRk4;
+  fine.physics.integrator = Integrator::kRk4;
   fine.physics.substeps = 16;
   const double cont = runner.run(fine).metrics[metric_index("final_pos_err")];
   sc.controller.sampled = true;

@@ -125,7 +125,7 @@ TEST_CASE("both worst cases are flown again under the reference integration and 
   TrialRunner runner;
   Scenario ref = r.scenario;
   reference_integration(ref);
-  CHECK(ref.physics.integrator == BulletIntegrator::kRk4);
+  CHECK(ref.physics.integrator == Integrator::kRk4);
   CHECK(ref.physics.substeps == 8);
   CHECK(runner.run(ref).metrics[m] == r.verified.metrics[m]);
   CHECK(r.verified_score == worst_score(r.verified, m, c.base.run.duration));

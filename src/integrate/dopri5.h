@@ -5,7 +5,7 @@
 //   y1 = y + h Σ b_i k_i (order 5, b = a_7j: k7 = f(t + h, y1), "first same as last"),
 //   err = h Σ e_i k_i (the difference to the embedded order-4 solution),
 //   y(t + θh) = r1 + θ (r2 + (1 − θ)(r3 + θ (r4 + (1 − θ) r5)))  (order 4 for θ ∈ [0, 1]).
-// Issue 13: the closed loop is stiff only while the controller is far from its reference
+// The closed loop is stiff only while the controller is far from its reference
 // (docs/SPEED.md), so a step controlled by this error estimate takes small steps
 // there and large ones elsewhere.
 //
@@ -110,6 +110,17 @@ struct Dopri5StepControl {
   static double next_after_reject(double h, double err) {
     return h * std::max(0.2, 0.9 * std::pow(err, -0.2));
   }
+};
+
+/// The pair as a stepper of AdaptiveDriver (integrate/adaptive_driver.h).
+template <class Y>
+struct Dopri5Stepper {
+  using Result = Dopri5Result<Y>;
+  void begin_step(double, const Y&, bool) {}
+  template <class F>
+  Result step(double t, const Y& y, const Y& k1, double h, F&& f) const { return dopri5_step(t, y, k1, h, f); }
+  static Y dense(const Result& r, double theta) { return dopri5_dense(r, theta); }
+  static const Y& last_stage(const Result& r) { return r.k7; }
 };
 
 }  // namespace uamc

@@ -10,12 +10,13 @@
 // and because bᴱ = bᴵ = b the solution and its embedded order-3 error are the explicit-looking
 //   y1 = y + h Σ b_i F_i,  err = h Σ (b_i − b̂_i) F_i.
 // The splitting is exact for any L (f − L y is not approximated), so L only has to hold the
-// stiff part for the step to be stable: here the joint servo (sim/dopri5_loop.h). With L = 0 it
+// stiff part for the step to be stable: here the joint servo (sim/dopri5_loop.cpp). With L = 0 it
 // is the explicit 4(3) pair.
 // Dense output: the cubic Hermite interpolant of y, y1, f(t, y), f(t + h, y1) (order 3).
 //
 // Y is a fixed-size Eigen vector. f(t, y) returns dy/dt; op.implicit(t, v) returns g(t, v),
-// op.solve(t, s, r) returns the Y with Y = r + s g(t, Y), op.filter(s, e) returns (I − s L)⁻¹ e.
+// op.solve(t, s, r) returns the Y with Y = r + s g(t, Y), op.filter(s, e) returns (I − s L)⁻¹ e;
+// op.linearise(t, y, mass_changed) takes L at a step's start (Ark43Stepper).
 #pragma once
 
 #include <Eigen/Core>
@@ -109,6 +110,22 @@ struct ZeroLinearPart {
   Y solve(double, double, const Y& r) const { return r; }
   template <class Y>
   Y filter(double, const Y& e) const { return e; }
+  template <class Y>
+  void linearise(double, const Y&, bool) {}
+};
+
+/// The pair as a stepper of AdaptiveDriver (integrate/adaptive_driver.h): L taken by
+/// op.linearise at each step's start (`mass_changed`: the system's mass distribution changed
+/// there, so any L kept from before is stale).
+template <class Y, class Op>
+struct Ark43Stepper {
+  using Result = Ark43Result<Y>;
+  Op op;
+  void begin_step(double t, const Y& y, bool mass_changed) { op.linearise(t, y, mass_changed); }
+  template <class F>
+  Result step(double t, const Y& y, const Y& k1, double h, F&& f) const { return ark43_step(t, y, k1, h, f, op); }
+  static Y dense(const Result& r, double theta) { return ark43_dense(r, theta); }
+  static const Y& last_stage(const Result& r) { return r.k_end; }
 };
 
 }  // namespace uamc

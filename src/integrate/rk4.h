@@ -8,8 +8,8 @@
 //   Y rk4_axpy(const Y& y, double a, const K& k);                         // y + a k
 //   Y rk4_combine(const Y& y, double c, const K& k1, const K& k2, const K& k3, const K& k4);
 //                                                         // y + c (k1 + 2 k2 + 2 k3 + k4)
-// (for each component, in exactly that order of operations: the results are bit-for-bit
-// those of the hand-written steps this replaced). Constraints that the flow keeps only to
+// (for each component, in exactly that order of operations, so that every state type's step
+// gives the same bits for the same numbers). Constraints that the flow keeps only to
 // O(h^5) (a unit quaternion, RᵀR = I) are restored by the caller after the step.
 #pragma once
 

@@ -1,10 +1,10 @@
-// The IMEX pair ARK4(3)6L[2]SA (common/ark43.h): order 4 with the stiff part implicit, order 3
+// The IMEX pair ARK4(3)6L[2]SA (integrate/ark43.h): order 4 with the stiff part implicit, order 3
 // of its error estimate, and a step far past the explicit stability limit of the stiff part.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
-#include "common/ark43.h"
+#include "integrate/ark43.h"
 
 using namespace uamc;
 

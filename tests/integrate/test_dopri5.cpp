@@ -1,10 +1,10 @@
-// Accuracy properties of the Dormand–Prince 5(4) pair (common/dopri5.h): the order of the
+// Accuracy properties of the Dormand–Prince 5(4) pair (integrate/dopri5.h): the order of the
 // step, of its error estimate and of its dense output, and tolerance-proportional global error
 // of an error-controlled solve.
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "common/dopri5.h"
+#include "integrate/dopri5.h"
 
 using namespace uamc;
 
@@ -27,7 +27,7 @@ double fixed_step_error(double h) {
 
 }  // namespace
 
-TEST_CASE("dopri5 is fifth order: halving the step divides the global error by about 32", "[common][dopri5]") {
+TEST_CASE("dopri5 is fifth order: halving the step divides the global error by about 32", "[integrate][dopri5]") {
   const double e1 = fixed_step_error(0.1), e2 = fixed_step_error(0.05);
   INFO("errors " << e1 << " " << e2);
   REQUIRE(e1 / e2 > 26.0);
@@ -35,7 +35,7 @@ TEST_CASE("dopri5 is fifth order: halving the step divides the global error by a
 }
 
 TEST_CASE("dopri5's error estimate is the local error of an order-4 solution (ratio 32 per halving)",
-          "[common][dopri5]") {
+          "[integrate][dopri5]") {
   const Y2 y0 = exact(0);
   const double a = dopri5_step(0.0, y0, osc(0, y0), 0.2, osc).err.norm();
   const double b = dopri5_step(0.0, y0, osc(0, y0), 0.1, osc).err.norm();
@@ -45,7 +45,7 @@ TEST_CASE("dopri5's error estimate is the local error of an order-4 solution (ra
   REQUIRE(a / b < 40.0);
 }
 
-TEST_CASE("dopri5's dense output is fourth order inside the step and exact at its ends", "[common][dopri5]") {
+TEST_CASE("dopri5's dense output is fourth order inside the step and exact at its ends", "[integrate][dopri5]") {
   auto worst = [](double h) {
     const Y2 y0 = exact(0);
     const auto r = dopri5_step(0.0, y0, osc(0, y0), h, osc);
@@ -61,7 +61,7 @@ TEST_CASE("dopri5's dense output is fourth order inside the step and exact at it
   REQUIRE(a / b > 16.0);
 }
 
-TEST_CASE("an error-controlled dopri5 solve meets its tolerance over many periods", "[common][dopri5]") {
+TEST_CASE("an error-controlled dopri5 solve meets its tolerance over many periods", "[integrate][dopri5]") {
   for (double rtol : {1e-6, 1e-9}) {
     Y2 y = exact(0), k1 = osc(0, y);
     double t = 0, h = 1e-3;
