@@ -31,6 +31,189 @@ bool finite_state(const PlantState& s) {
 /// x_c of the sampled-data controller: a short vector for its RK4 step (integrate/rk4.h).
 using ControllerStates = SmallVec<Controller::kMaxStates>;
 
+/// The fixed-step sample loop: at each sample t_i = i · physics.dt, observe the plant, update
+/// the controller (the coupled loop's stage 0, or the sampled law every ctrl_every samples and
+/// the joint loop), record the sample, then advance the plant to the next sample (RK4 in
+/// physics.substeps steps, the Bullet plant's semi-implicit Euler, or, for the sampled loop
+/// under dopri5, error-controlled steps over the held step).
+class FixedStepLoop {
+ public:
+  FixedStepLoop(const Scenario& sc, Plant& plant, Controller& ctrl, const PlantSide& side, CoupledLoop& loop,
+                TrialObserver& obs, Sensors* sensors, const PlantInput& in0, bool attached, TrialResult& res)
+      : sc_(sc), plant_(plant), ctrl_(ctrl), side_(side), loop_(loop), obs_(obs), sensors_(sensors), res_(res),
+        joints_(sc.joints), held_(side), in_(in0), attached_(attached) {
+    if (sc.physics.integrator == Integrator::kDopri5)  // the sampled loop: the plant's step over each held step
+      held_steps_.emplace(sc, plant, static_cast<double>(n_steps_) * dt_, res.stats);
+  }
+
+  /// Runs to the last sample or the first failure; returns the time reached.
+  double run(const std::atomic<bool>* cancel) {
+    double t = 0;
+    for (long i = 0;; ++i) {
+      t = static_cast<double>(i) * dt_;
+      const PlantState st = plant_.state();
+      if (!begin_sample(t, st)) break;
+      const bool log_now = obs_.logging() && i % log_stride_ == 0;
+      act_ = ActuatorSample{};
+      if (sensors_) sensors_->record(i, {st.p_W, st.v_W, st.R_WB, st.w_B});
+      if (!(coupled_ ? update_coupled(i, t, st, log_now) : update_sampled(i, t, st))) break;
+      const bool last = i == n_steps_;
+      if (!obs_.observe({t, st, r_, ar_, in_, out_, act_, attached_, coupled_ ? xc_ : xc_seen_}, log_now, last, dt_,
+                        res_) ||
+          last)
+        break;
+      if (cancel && i % 1000 == 0 && cancel->load(std::memory_order_relaxed)) {
+        res_.cancelled = true;
+        break;
+      }
+      if (!advance(t, st)) break;
+    }
+    return t;
+  }
+
+ private:
+  /// The sample's start: the plant's state must be finite, and the payload switches here.
+  bool begin_sample(double t, const PlantState& st) {
+    if (!finite_state(st)) {
+      fail_trial(res_, Outcome::kNonFiniteState, t, "plant state is not finite at t = " + std::to_string(t) + " s");
+      return false;
+    }
+    const bool now_attached = payload_attached(sc_.reference, t);
+    if (now_attached != attached_) {
+      attached_ = now_attached;
+      plant_.set_payload_attached(attached_);
+      ctrl_.set_truth(scenario_truth(sc_, attached_));
+    }
+    return true;
+  }
+
+  /// What the controller sees at sample i: the measurement, or the exact state.
+  MeasuredState seen(long i, double t, const PlantState& st) {
+    return sensors_ ? measured(sensors_->measure(i, t), t) : MeasuredState{t, st.p_W, st.v_W, st.R_WB, st.w_B};
+  }
+
+  /// The continuous-time loop: the law and the joint loop at stage 0 of the step (cached for it).
+  bool update_coupled(long i, double t, const PlantState& st, bool log_now) {
+    loop_.step = i;
+    if (i == 0) {
+      ctrl_.initial_state(seen(i, t, st), evaluate_reference(sc_.reference, t), xc_);  // integrals start at 0
+      if (side_.num_states() > 0) {  // the motors start in steady state for the first command
+        loop_.prepare(t, st, xc_, nullptr);
+        side_.initial_states(loop_.out0.cmd, xc_ + loop_.motor_offset());
+      }
+    }
+    in_ = loop_.prepare(t, st, xc_, log_now ? obs_.telemetry() : nullptr);
+    r_ = loop_.r0;  // the references the law just used
+    ar_ = loop_.ar0;
+    out_ = loop_.out0;
+    act_ = loop_.act0;
+    if (loop_.fault == ControllerFault::kNone) return true;
+    fail_controller_fault(res_, ctrl_, loop_.fault, t, xc_, st.R_WB);
+    return false;
+  }
+
+  /// The sampled loop: the law every ctrl_every samples (its command held), the plant side and
+  /// the joint loop at every sample.
+  bool update_sampled(long i, double t, const PlantState& st) {
+    r_ = evaluate_reference(sc_.reference, t);
+    ar_ = evaluate_arm_reference(sc_.arm_motion, sc_.reference, t);
+    if (i % ctrl_every_ == 0 && !update_law(i, t, st)) return false;
+    if (i == 0) side_.initial_states(out_.cmd, motors_);
+    side_.apply(t, st, out_.cmd, mixed_, motors_, motors_dot_, in_, &act_);
+    if (!sc_.vehicle.arm.present) {
+      in_.joint_torque.setZero();
+    } else if (sensors_) {
+      Vec2 alpha_m, alpha_dot_m;
+      sensors_->measure_joints(t, st.alpha, st.alpha_dot, alpha_m, alpha_dot_m);
+      in_.joint_torque = joints_.update(alpha_m, alpha_dot_m, ar_, dt_);
+    } else {
+      in_.joint_torque = joints_.update(st.alpha, st.alpha_dot, ar_, dt_);
+    }
+    return true;
+  }
+
+  /// The sampled law's update: its output on what it sees, then x_c's RK4 step over the
+  /// period with the measurement and reference held (zero-order hold). The adaptation is
+  /// stiff: linearised about hover, â relaxes with rate λ (k1 + k2) u² ≈ 1000 1/s for Table
+  /// 3's gains, so explicit Euler at a 0.5 ms period is at the edge of accuracy (the figure-8
+  /// error at 20 s was 0.41 m against 0.037 m for the continuous law); RK4 resolves it.
+  bool update_law(long i, double t, const PlantState& st) {
+    const MeasuredState m = seen(i, t, st);
+    if (i == 0) ctrl_.initial_state(m, r_, xc_);
+    out_ = ctrl_.evaluate(xc_, m, r_, xc_dot_, obs_.telemetry());
+    if (out_.fault != ControllerFault::kNone) {
+      fail_controller_fault(res_, ctrl_, out_.fault, t, xc_, st.R_WB);
+      return false;
+    }
+    if (obs_.logging()) std::copy(xc_, xc_ + nc_, xc_seen_);  // x_c of this evaluation, for the trace
+    const ControllerStates k1(xc_dot_, nc_);
+    const ControllerStates next = rk4_step(ControllerStates(xc_, nc_), dt_ctrl_, [&](int stage, double, const ControllerStates& y) {
+      if (stage == 0) return k1;
+      ControllerStates k;
+      k.n = nc_;
+      ctrl_.evaluate(y.data(), m, r_, k.data(), nullptr);
+      return k;
+    });
+    next.copy_to(xc_);
+    ctrl_.project(xc_);
+    if (side_.actuators_enabled()) mixed_ = side_.mix(out_.cmd);  // held with the command until the next update
+    return true;
+  }
+
+  /// The plant (and the stage's states) from t to the next sample.
+  bool advance(double t, const PlantState& st) {
+    if (coupled_) {
+      std::copy(xc_, xc_ + nc_, xc0_);
+      for (int j = 0; j < substeps_ && loop_.fault == ControllerFault::kNone; ++j) {
+        plant_.step_coupled(loop_, xc_, h_);
+        ctrl_.project(xc_);
+      }
+      if (loop_.fault == ControllerFault::kNone) return true;
+      fail_controller_fault(res_, ctrl_, loop_.fault, loop_.fault_time, xc0_, st.R_WB);
+      return false;
+    }
+    // The command and the joint torques held, the motors and the loads evaluated at every stage.
+    held_.hold(out_.cmd, mixed_, in_);
+    if (held_steps_) return held_steps_->advance(held_, motors_, t, dt_, res_);  // sim/dopri5_loop.h
+    for (int j = 0; j < substeps_; ++j) plant_.step_coupled(held_, motors_, h_);
+    return true;
+  }
+
+  const Scenario& sc_;
+  Plant& plant_;
+  Controller& ctrl_;
+  const PlantSide& side_;
+  CoupledLoop& loop_;
+  TrialObserver& obs_;
+  Sensors* sensors_;  // null: exact state feedback
+  TrialResult& res_;
+  const double dt_ = sc_.physics.dt;                                    // the sample period
+  const int substeps_ = static_cast<int>(sc_.physics.substeps);         // fixed-step plant steps per sample
+  const double h_ = dt_ / substeps_;
+  const long n_steps_ = std::lround(sc_.run.duration / dt_);
+  const long ctrl_every_ = std::max(1L, std::lround(sc_.controller.dt / dt_));
+  const double dt_ctrl_ = static_cast<double>(ctrl_every_) * dt_;
+  const bool coupled_ = continuous_time_loop(sc_);  // else the sampled loop
+  const long log_stride_ = log_every(sc_);
+  const int nc_ = ctrl_.num_states();
+  JointPid joints_;         // sampled mode (the coupled loop integrates its own)
+  HeldCommandStage held_;   // sampled mode
+  std::optional<Dopri5HeldSteps> held_steps_;
+  // x_c, then (coupled mode) the joint loop's two integrals and the motor speeds; xc0_ is x_c
+  // at the step's start. Sampled mode keeps the motor speeds in motors_.
+  double xc_[StageController::kMaxStates] = {}, xc0_[StageController::kMaxStates] = {};
+  double xc_dot_[StageController::kMaxStates] = {};
+  double xc_seen_[StageController::kMaxStates] = {};  // sampled mode: x_c at the last evaluation
+  double motors_[StageController::kMaxStates] = {}, motors_dot_[StageController::kMaxStates] = {};
+  PlantInput in_;
+  ControlOutput out_;  // the controller's output held over the step (coupled: at stage 0)
+  MotorCommand mixed_;  // sampled mode: its mix, taken at each controller update and held with it
+  RefSample r_;
+  ArmRefSample ar_;
+  ActuatorSample act_;
+  bool attached_;
+};
+
 }  // namespace
 
 TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::atomic<bool>* cancel) {
@@ -43,177 +226,41 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   if (!slot) slot = make_plant(sc.physics.plant);
   Plant& plant = *slot;
 
-  const double dt = sc.physics.dt;  // the sample period
-  const int substeps = static_cast<int>(sc.physics.substeps);  // fixed-step plant steps per sample
-  const double h = dt / substeps;
-  const long n_steps = std::lround(sc.run.duration / dt);
-  const long ctrl_every = std::max(1L, std::lround(sc.controller.dt / dt));
-  const bool coupled = continuous_time_loop(sc);  // else the sampled loop, the controller every ctrl_every samples
-  const double dt_ctrl = ctrl_every * dt;
-  const long log_stride = log_every(sc);
-
   const ArmRefSample arm0 = evaluate_arm_reference(sc.arm_motion, sc.reference, 0.0);
   const Vec2 alpha0 = sc.initial.alpha_from_reference ? arm0.alpha : sc.initial.alpha;
   const Vec2 alpha_dot0 = sc.initial.alpha_from_reference ? arm0.alpha_dot : sc.initial.alpha_dot;
   plant.reset(sc, alpha0, alpha_dot0);
-  bool attached = payload_attached(sc.reference, 0.0);
+  const bool attached = payload_attached(sc.reference, 0.0);
   plant.set_payload_attached(attached);
 
   const std::unique_ptr<Controller> ctrl = make_controller(sc.controller);
-  const int nc = ctrl->num_states();
   ctrl->set_truth(scenario_truth(sc, attached));
-  JointPid joints(sc.joints);  // sampled mode (the coupled loop integrates its own)
   wind_.reset(sc.wind, sc.run.duration, sc.noise_key);
   const PlantSide side(sc, wind_);
   CoupledLoop loop(sc, *ctrl, side);
-  HeldCommandStage held(side);  // sampled mode
-  // x_c, then (coupled mode) the joint loop's two integrals and the motor speeds; xc0 is x_c
-  // at the step's start. Sampled mode keeps the motor speeds in `motors`.
-  double xc[StageController::kMaxStates] = {}, xc0[StageController::kMaxStates] = {};
-  double xc_dot[StageController::kMaxStates] = {};
-  double xc_seen[StageController::kMaxStates] = {};  // sampled mode: x_c at the last evaluation
-  double motors[StageController::kMaxStates] = {}, motors_dot[StageController::kMaxStates] = {};
   const bool sensing = sc.sensors.enabled;
   if (sensing) {
-    sensors_.reset(sc.sensors, dt, sc.noise_key);
+    sensors_.reset(sc.sensors, sc.physics.dt, sc.noise_key);
     loop.sensors = &sensors_;
   }
-
   TrialObserver obs(sc, *ctrl, side, sink, row_);
-  double* telemetry = obs.telemetry();  // written by the controller at a logged step
-
   PlantInput in;
   in.force_ext_W = sc.disturbance.force_W;
   in.torque_ext_B = sc.disturbance.torque_B;
   loop.base_input = in;
+
   TrialResult res;
   double t = 0;
-  const bool dopri5 = sc.physics.integrator == Integrator::kDopri5;
-  const bool ark4 = sc.physics.integrator == Integrator::kArk4;
-  if (ark4 && (!coupled || sensing))  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
-    throw std::logic_error("physics.integrator ark4 needs the continuous-time loop without sensors");
-  if ((dopri5 || ark4) && coupled) {
-    // Error-controlled steps over the plant's flat state; samples from the dense output.
-    if (sensing)  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
-      throw std::logic_error("physics.integrator dopri5 with the continuous-time loop needs sensors.enabled: false");
+  const bool coupled = continuous_time_loop(sc);
+  const bool error_controlled = sc.physics.integrator == Integrator::kDopri5 || sc.physics.integrator == Integrator::kArk4;
+  if (error_controlled && (coupled ? sensing : sc.physics.integrator == Integrator::kArk4))
+    throw std::logic_error(  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
+        "physics.integrator dopri5 or ark4 with the continuous-time loop needs sensors.enabled: false; ark4 needs "
+        "the continuous-time loop");
+  if (error_controlled && coupled)  // error-controlled steps over the flat state, samples from the dense output
     t = run_error_controlled_loop({sc, plant, *ctrl, side, loop, obs, cancel}, res);
-    if (res.outcome.code == Outcome::kSuccess) res.outcome.time = t;
-    res.metrics = obs.finish(t);
-    obs.end();
-    return res;
-  }
-
-  // The sampled loop under dopri5: the plant's step over each held physics step.
-  std::optional<Dopri5HeldSteps> held_steps;
-  if (dopri5) held_steps.emplace(sc, plant, static_cast<double>(n_steps) * dt, res.stats);
-  ControlOutput out;  // the controller's output held over the step (coupled: at stage 0)
-  MotorCommand mixed;  // sampled mode: its mix, taken at each controller update and held with it
-  long i = 0;
-  for (;; ++i) {
-    t = i * dt;
-    const PlantState st = plant.state();
-    if (!finite_state(st)) {
-      fail_trial(res, Outcome::kNonFiniteState, t, "plant state is not finite at t = " + std::to_string(t) + " s");
-      break;
-    }
-    const bool now_attached = payload_attached(sc.reference, t);
-    if (now_attached != attached) {
-      attached = now_attached;
-      plant.set_payload_attached(attached);
-      ctrl->set_truth(scenario_truth(sc, attached));
-    }
-    const bool log_now = obs.logging() && i % log_stride == 0;
-    RefSample r;
-    ArmRefSample ar;
-    ActuatorSample act;
-    const MeasuredState meas{t, st.p_W, st.v_W, st.R_WB, st.w_B};
-    if (sensing) sensors_.record(i, {st.p_W, st.v_W, st.R_WB, st.w_B});
-    if (coupled) {
-      loop.step = i;
-      if (i == 0) {
-        const MeasuredState seen = sensing ? measured(sensors_.measure(i, t), t) : meas;
-        ctrl->initial_state(seen, evaluate_reference(sc.reference, t), xc);  // integrals start at 0
-        if (side.num_states() > 0) {  // the motors start in steady state for the first command
-          loop.prepare(t, st, xc, nullptr);
-          side.initial_states(loop.out0.cmd, xc + loop.motor_offset());
-        }
-      }
-      in = loop.prepare(t, st, xc, log_now ? telemetry : nullptr);
-      r = loop.r0;  // the references the law just used
-      ar = loop.ar0;
-      out = loop.out0;
-      act = loop.act0;
-      if (loop.fault != ControllerFault::kNone) {
-        fail_controller_fault(res, *ctrl, loop.fault, t, xc, st.R_WB);
-        break;
-      }
-    } else {
-      r = evaluate_reference(sc.reference, t);
-      ar = evaluate_arm_reference(sc.arm_motion, sc.reference, t);
-      if (i % ctrl_every == 0) {
-        const MeasuredState seen = sensing ? measured(sensors_.measure(i, t), t) : meas;  // what the controller sees
-        if (i == 0) ctrl->initial_state(seen, r, xc);
-        out = ctrl->evaluate(xc, seen, r, xc_dot, telemetry);
-        if (out.fault != ControllerFault::kNone) {
-          fail_controller_fault(res, *ctrl, out.fault, t, xc, st.R_WB);
-          break;
-        }
-        // x_c takes one RK4 step over the period with the measurement and reference held
-        // (zero-order hold). The adaptation is stiff: linearised about hover, â relaxes with
-        // rate λ (k1 + k2) u² ≈ 1000 1/s for Table 3's gains, so explicit Euler at a 0.5 ms
-        // period is at the edge of accuracy (the figure-8 error at 20 s was 0.41 m against
-        // 0.037 m for the continuous law); RK4 resolves it at that period.
-        if (obs.logging()) std::copy(xc, xc + nc, xc_seen);  // x_c of this evaluation, for the trace
-        const ControllerStates k1(xc_dot, nc);
-        const ControllerStates next = rk4_step(ControllerStates(xc, nc), dt_ctrl, [&](int stage, double, const ControllerStates& y) {
-          if (stage == 0) return k1;
-          ControllerStates k;
-          k.n = nc;
-          ctrl->evaluate(y.data(), seen, r, k.data(), nullptr);
-          return k;
-        });
-        next.copy_to(xc);
-        ctrl->project(xc);
-        if (side.actuators_enabled()) mixed = side.mix(out.cmd);  // held with the command until the next update
-      }
-      if (i == 0) side.initial_states(out.cmd, motors);
-      side.apply(t, st, out.cmd, mixed, motors, motors_dot, in, &act);
-      if (!sc.vehicle.arm.present) {
-        in.joint_torque.setZero();
-      } else if (sensing) {
-        Vec2 alpha_m, alpha_dot_m;
-        sensors_.measure_joints(t, st.alpha, st.alpha_dot, alpha_m, alpha_dot_m);
-        in.joint_torque = joints.update(alpha_m, alpha_dot_m, ar, dt);
-      } else {
-        in.joint_torque = joints.update(st.alpha, st.alpha_dot, ar, dt);
-      }
-    }
-    const bool last = i == n_steps;
-    if (!obs.observe({t, st, r, ar, in, out, act, attached, coupled ? xc : xc_seen}, log_now, last, dt, res) || last)
-      break;
-    if (cancel && i % 1000 == 0 && cancel->load(std::memory_order_relaxed)) {
-      res.cancelled = true;
-      break;
-    }
-    if (coupled) {
-      std::copy(xc, xc + nc, xc0);
-      for (int j = 0; j < substeps && loop.fault == ControllerFault::kNone; ++j) {
-        plant.step_coupled(loop, xc, h);
-        ctrl->project(xc);
-      }
-      if (loop.fault != ControllerFault::kNone) {
-        fail_controller_fault(res, *ctrl, loop.fault, loop.fault_time, xc0, st.R_WB);
-        break;
-      }
-    } else {  // the command and the joint torques held, the motors and the loads evaluated at every stage
-      held.hold(out.cmd, mixed, in);
-      if (held_steps) {  // error-controlled steps over the held step (sim/dopri5_loop.h)
-        if (!held_steps->advance(held, motors, t, dt, res)) break;
-      } else {
-        for (int j = 0; j < substeps; ++j) plant.step_coupled(held, motors, h);
-      }
-    }
-  }
+  else
+    t = FixedStepLoop(sc, plant, *ctrl, side, loop, obs, sensing ? &sensors_ : nullptr, in, attached, res).run(cancel);
   if (res.outcome.code == Outcome::kSuccess) res.outcome.time = t;
   res.metrics = obs.finish(t);
   obs.end();
