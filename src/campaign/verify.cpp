@@ -17,7 +17,7 @@ namespace uamc {
 namespace {
 
 constexpr double kSubsteps = 8;       // the reference's plant steps per physics.dt
-constexpr double kMaxSubsteps = 64;   // physics.substeps' range (config/schema.cpp)
+constexpr double kMaxSubsteps = 64;   // physics.substeps' range (config/schema_table.cpp)
 constexpr double kFloorFraction = 1e-3;
 
 /// CRC-32 over every dataset of a verification group, in a fixed order.

@@ -13,7 +13,7 @@
 //   static constexpr const char* key;              // `reference.<key>.*` in scenario files
 //   template <class Rows> static void rows(Rows&);  // one r.add(...) per member, in order
 // where r.add(key, &Section::member, check, unit, doc[, enum names]) describes a member
-// (config/schema.cpp turns it into a schema row). Several kinds may share a section (circle
+// (config/schema_table.cpp turns it into a schema row). Several kinds may share a section (circle
 // reads helix's, the curves share `yaw`): it is stored, parsed and documented once.
 // Everything here depends on common only, so kinds can be header-only files.
 #pragma once
@@ -29,7 +29,7 @@
 
 namespace uamc {
 
-/// Per-value check of a section member; config/schema.cpp maps it to a schema Constraint.
+/// Per-value check of a section member; config/schema_table.cpp maps it to a schema Constraint.
 struct ParamCheck {
   enum class Kind { kFinite, kPositive, kNonNegative };
   Kind kind = Kind::kFinite;

@@ -1,5 +1,5 @@
 // The registry of reference kinds: the one list that makes the `reference.kind` names, the
-// `reference.*` schema rows (config/schema.cpp), the dispatch of evaluate_reference
+// `reference.*` schema rows (config/schema_table.cpp), the dispatch of evaluate_reference
 // (reference.cpp) and the storage of every kind's parameters (ReferenceParams).
 //
 // To add a kind: write reference/kinds/<name>.h (a kind and its sections, reference/kind.h
