@@ -5,7 +5,7 @@
 // reference: evaluate() gives the command and dx_c/dt. It never integrates itself; the trial
 // loop does (sim/trial.cpp), in one of two modes that drive the same object:
 //  - coupled: evaluate() at every stage of the plant's RK4 step (or of the Dormand–Prince
-//    step of sim/dopri5_loop.h), x_c integrated with the plant's state (the continuous-time
+//    step of sim/error_controlled_loop.h), x_c integrated with the plant's state (the continuous-time
 //    closed loop of the paper's theorems);
 //  - sampled: evaluate() once per controller period, the command held (zero-order hold),
 //    x_c advanced by one RK4 step (integrate/rk4.h) with the measurement held.

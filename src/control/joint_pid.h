@@ -30,7 +30,7 @@ class JointPid {
   /// The unsaturated law at α = α̇ = ∫e = 0: kp α_d + kd α̇_d + kff α̈_d, so that the law is
   /// reference_torque(ref) + gradient · (α, α̇, ∫e) where it does not saturate.
   Vec2 reference_torque(const ArmRefSample& ref) const;
-  /// The gradient of torque() at the same arguments (for the IMEX step, sim/dopri5_loop.h).
+  /// The gradient of torque() at the same arguments (for the IMEX step, sim/error_controlled_loop.h).
   JointPidGradient gradient(const Vec2& alpha, const Vec2& alpha_dot, const ArmRefSample& ref,
                             const Vec2& integral) const;
 

@@ -10,7 +10,7 @@
 // and because bᴱ = bᴵ = b the solution and its embedded order-3 error are the explicit-looking
 //   y1 = y + h Σ b_i F_i,  err = h Σ (b_i − b̂_i) F_i.
 // The splitting is exact for any L (f − L y is not approximated), so L only has to hold the
-// stiff part for the step to be stable: here the joint servo (sim/dopri5_loop.cpp). With L = 0 it
+// stiff part for the step to be stable: here the joint servo (sim/error_controlled_loop.cpp). With L = 0 it
 // is the explicit 4(3) pair.
 // Dense output: the cubic Hermite interpolant of y, y1, f(t, y), f(t + h, y1) (order 3).
 //

@@ -188,7 +188,7 @@ struct InitialState {
 };
 
 enum class PlantKind { kBullet, kNominal };
-// kDopri5: the error-controlled Dormand–Prince 5(4) step (sim/dopri5_loop.h): over the
+// kDopri5: the error-controlled Dormand–Prince 5(4) step (sim/error_controlled_loop.h): over the
 // coupled loop, where physics.dt is then the sample period of metrics, limits and logs, or
 // in the sampled loop over each physics step with the held inputs.
 // kArk4: the IMEX pair ARK4(3)6L[2]SA (integrate/ark43.h) over the coupled loop only, the arm's

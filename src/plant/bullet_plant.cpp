@@ -64,7 +64,7 @@ State from_flat(const double* y) {
 // the plant stepped on its own, without a controller, takes RK4.
 Integrator own_step(Integrator i) { return i == Integrator::kAuto ? Integrator::kRk4 : i; }
 
-// dopri5 is not a step of this class: its loop (sim/dopri5_loop.h) steps the flat state.
+// dopri5 is not a step of this class: its loop (sim/error_controlled_loop.h) steps the flat state.
 void check_fixed_step(Integrator i) {
   if (i == Integrator::kDopri5 || i == Integrator::kArk4)
     throw std::logic_error("BulletPlant::step: dopri5 and ark4 are stepped by the trial loop through the flat state");

@@ -29,7 +29,7 @@
 //    linear, norm-preserving ODE): stage quaternions are used unnormalised in this ODE
 //    (normalising them would cost the method its fourth order) and normalised wherever they
 //    define a rotation; the result is renormalised after each step (a change of O(h⁵)).
-//  - kDopri5: not stepped here; the trial loop (sim/dopri5_loop.h) takes Dormand–Prince steps
+//  - kDopri5: not stepped here; the trial loop (sim/error_controlled_loop.h) takes Dormand–Prince steps
 //    of the flat state (get_flat/set_flat/flat_derivative: the same stage evaluation as RK4's),
 //    and step()/step_coupled() refuse it.
 //  - kArk4: the same, with the IMEX pair of integrate/ark43.h; flat_joint_torque_response gives

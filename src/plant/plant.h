@@ -76,7 +76,7 @@ class Plant {
   virtual void set_gravity(double g) = 0;
 
   // The integrated state as a flat vector, for an integrator outside the plant (the
-  // error-controlled step of sim/dopri5_loop.h). The layout is the plant's own: callers only
+  // error-controlled step of sim/error_controlled_loop.h). The layout is the plant's own: callers only
   // copy, combine, weigh and store it. A rejected step is undone by not calling set_flat.
   static constexpr int kMaxFlatStates = 18;
   virtual int flat_size() const = 0;
@@ -96,7 +96,7 @@ class Plant {
   /// flat_size()) is the response of the derivative to a unit torque at joint j. The
   /// dynamics are affine in the joint torques (M(q) q̈ = τ − c(q, q̇)), so the difference of
   /// flat_derivative with and without the unit torque is exact up to rounding. Used by the
-  /// IMEX step (sim/dopri5_loop.h, physics.integrator: ark4). Zero without an arm.
+  /// IMEX step (sim/error_controlled_loop.h, physics.integrator: ark4). Zero without an arm.
   void flat_joint_torque_response(const double* y, double* d_dtau);
 };
 

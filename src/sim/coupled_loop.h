@@ -3,7 +3,7 @@
 // two PID integrals, then the plant side's motor speeds) integrated with the plant's. Used by
 // the fixed-step loop (sim/trial.cpp: RK4 over the plant's flat state, plant/flat_rk4.h, or the
 // Bullet plant's own semi-implicit Euler) and by the
-// error-controlled loop (sim/dopri5_loop.h: Dormand–Prince over the plant's flat state).
+// error-controlled loop (sim/error_controlled_loop.h: Dormand–Prince over the plant's flat state).
 #pragma once
 
 #include <algorithm>

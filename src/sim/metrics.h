@@ -80,8 +80,16 @@ constexpr bool metric_table_covers_values() {
 }
 static_assert(metric_table_covers_values(), "kMetricDefs must list every MetricValues field once");
 
-/// Index of a metric by name, or -1.
+/// Index of a metric by name, or -1 (for names read from input, which is checked there).
 int metric_index(std::string_view name);
+
+/// Column of a metric named in code, by its field: metric_column(&MetricValues::rms_pos_err).
+/// A field the table lacks is a compile error (the throw is not a constant expression).
+consteval int metric_column(double MetricValues::* member) {
+  for (int i = 0; i < kNumMetrics; ++i)
+    if (kMetricDefs[i].member == member) return i;
+  throw "not a column of kMetricDefs";
+}
 
 struct TrialMetrics {
   std::array<double, kNumMetrics> values{};

@@ -12,7 +12,7 @@
 #include "plant/nominal_plant.h"
 #include "reference/reference.h"
 #include "sim/coupled_loop.h"
-#include "sim/dopri5_loop.h"
+#include "sim/error_controlled_loop.h"
 #include "sim/plant_side.h"
 #include "sim/trial_observer.h"
 
@@ -174,7 +174,7 @@ class FixedStepLoop {
     }
     // The command and the joint torques held, the motors and the loads evaluated at every stage.
     held_.hold(out_.cmd, mixed_, in_);
-    if (held_steps_) return held_steps_->advance(held_, motors_, t, dt_, res_);  // sim/dopri5_loop.h
+    if (held_steps_) return held_steps_->advance(held_, motors_, t, dt_, res_);  // sim/error_controlled_loop.h
     for (int j = 0; j < substeps_; ++j) plant_.step_coupled(held_, motors_, h_);
     return true;
   }

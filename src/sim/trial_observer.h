@@ -1,6 +1,6 @@
 // What a trial does at each sample instant, whatever integrator produced the state: the trace
 // row, the failure limits and the metrics. The fixed-step loop (sim/trial.cpp) samples at
-// every physics step; the error-controlled loop (sim/dopri5_loop.h) samples its dense output
+// every physics step; the error-controlled loop (sim/error_controlled_loop.h) samples its dense output
 // on the same grid t_k = k · physics.dt, so metrics and logs do not depend on its steps.
 #pragma once
 

@@ -1,5 +1,5 @@
 // What a trial gives: its outcome, its metrics and the integrator's statistics. Its own
-// header so that the loop's pieces (trial_observer.h, dopri5_loop.h) need not include the
+// header so that the loop's pieces (trial_observer.h, error_controlled_loop.h) need not include the
 // trial runner (trial.h) that uses them.
 #pragma once
 

@@ -130,7 +130,7 @@ void write_comparison(storage::H5File& f, const TuneSpec& spec, const TuneSummar
   paired("rms_pos_err", h.rms_pos_err);
   paired("effort_torque", h.effort_torque);
   paired("effort_thrust", h.effort_thrust);
-  const int m = metric_index("rms_pos_err");
+  const int m = metric_column(&MetricValues::rms_pos_err);
   std::vector<double> d(ts_start.size(), kNaN);
   for (std::size_t i = 0; i < d.size(); ++i)
     if (ts_start.outcome[i] == 0 && ts_best.outcome[i] == 0) d[i] = ts_start.metrics[i][m] - ts_best.metrics[i][m];
@@ -144,9 +144,9 @@ HeldoutComparison compare(const TuneSpec& spec, const TrialSet& a, const TrialSe
   h.start.value = evaluate_trials(spec, a);
   h.best.value = evaluate_trials(spec, b);
   h.start.n_trials = h.best.n_trials = static_cast<std::int64_t>(a.size());
-  h.rms_pos_err = paired_t(paired_differences(a, b, metric_index("rms_pos_err")), h.confidence);
-  h.effort_torque = paired_t(paired_differences(a, b, metric_index("effort_torque")), h.confidence);
-  h.effort_thrust = paired_t(paired_differences(a, b, metric_index("effort_thrust")), h.confidence);
+  h.rms_pos_err = paired_t(paired_differences(a, b, metric_column(&MetricValues::rms_pos_err)), h.confidence);
+  h.effort_torque = paired_t(paired_differences(a, b, metric_column(&MetricValues::effort_torque)), h.confidence);
+  h.effort_thrust = paired_t(paired_differences(a, b, metric_column(&MetricValues::effort_thrust)), h.confidence);
   const double nsv = spec.objective.no_success_value;
   h.p95_rms_pos_err = paired_bootstrap(
       a, b, [&](const TrialSet& t) { return stat_value({"rms_pos_err", "p95"}, t, nsv); }, spec.heldout.bootstrap, spec.heldout.seed, h.confidence);

@@ -139,7 +139,7 @@ TEST_CASE("replay reproduces a campaign trial's metrics bit for bit", "[campaign
 
 TEST_CASE("a dopri5 or ark4 campaign is bit-identical for 1 and 2 threads and its trials replay bit for bit",
           "[campaign][dopri5]") {
-  // The fixture's scenario under the error-controlled steps (sim/dopri5_loop.h): their steps
+  // The fixture's scenario under the error-controlled steps (sim/error_controlled_loop.h): their steps
   // depend on each trial's dispersed parameters, their records must not depend on the threads.
   for (const auto& [name, integrator] : {std::pair{"dopri5", Integrator::kDopri5}, std::pair{"ark4", Integrator::kArk4}}) {
     INFO(name);
@@ -167,7 +167,7 @@ TEST_CASE("a dopri5 or ark4 campaign is bit-identical for 1 and 2 threads and it
 TEST_CASE("a sampled dopri5 campaign with sensors is bit-identical for 1 and 2 threads and replays",
           "[campaign][dopri5]") {
   // The sampled loop with the measurement model (each trial's noise from its own stream key)
-  // and the plant stepped by dopri5 over each held step (sim/dopri5_loop.h, Dopri5HeldSteps).
+  // and the plant stepped by dopri5 over each held step (sim/error_controlled_loop.h, Dopri5HeldSteps).
   std::string scenario = kScenario;
   const auto replace = [&scenario](const std::string& from, const std::string& to) {
     scenario.replace(scenario.find(from), from.size(), to);

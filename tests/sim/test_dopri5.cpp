@@ -1,4 +1,4 @@
-// The error-controlled loop (physics.integrator: dopri5 and ark4, sim/dopri5_loop.h): it
+// The error-controlled loop (physics.integrator: dopri5 and ark4, sim/error_controlled_loop.h): it
 // agrees with the fixed-step reference, its records are reproducible bit for bit, its samples
 // lie on the physics.dt grid whatever its steps, a step it cannot take is a recorded outcome,
 // and auto picks it where it runs. The sampled loop under dopri5: test_dopri5_sampled.cpp.
@@ -12,7 +12,7 @@
 #include "config/scenario_yaml.h"
 #include "integrator_fixture.h"
 #include "plant/bullet_plant.h"
-#include "sim/dopri5_loop.h"
+#include "sim/error_controlled_loop.h"
 #include "sim/trial.h"
 
 using namespace uamc;

@@ -1,5 +1,5 @@
 // The sampled loop (controller.sampled: true) under physics.integrator: dopri5
-// (Dopri5HeldSteps, sim/dopri5_loop.h): the plant stepped by error-controlled steps over each
+// (Dopri5HeldSteps, sim/error_controlled_loop.h): the plant stepped by error-controlled steps over each
 // held physics step is the RK4 sampled loop's model, sensors included, and its records are
 // reproducible bit for bit.
 #include <catch2/catch.hpp>

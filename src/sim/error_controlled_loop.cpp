@@ -1,4 +1,4 @@
-#include "sim/dopri5_loop.h"
+#include "sim/error_controlled_loop.h"
 
 #include <algorithm>
 #include <cmath>
