@@ -14,8 +14,9 @@
 # every trial, the worst_k replay, closing); process start-up, MPI_Init and exit are printed
 # separately. Parallel efficiency E = throughput / (P x throughput of 1 x 1), P = ranks x
 # threads. The communication cost per trial comes from the fastest 2-rank run
-# (UAMC_MPI_STATS=1: bytes per record message, time in MPI_Send, request round trips, CPU
-# time of the communication threads per trial).
+# (UAMC_MPI_STATS=1: records per message and bytes per record, work requests per trial and
+# their round trip, rank 0's CPU time per distributed trial and where it saturates;
+# docs/CLUSTER.md, "Communication statistics").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 UAMC=$(realpath "${1:-build/mpi/uamc}")

@@ -90,7 +90,7 @@ std::optional<RuleViolation> exact_needs_nominal(const Scenario& s) {
                        "controller.omega_d_dot"};
 }
 
-std::optional<RuleViolation> dopri5_loop(const Scenario& s) {
+std::optional<RuleViolation> loop_integrator(const Scenario& s) {
   // The continuous-time (coupled) loop of sim/trial.cpp: controller.sampled false and one
   // control step per physics step. Otherwise the sampled loop runs, with the controller and
   // the sensors on the physics.dt grid and dopri5 stepping the plant over each held step.
@@ -271,7 +271,7 @@ std::vector<Rule> build_rules() {
        "`physics.max_step` where auto picks `ark4` (the continuous-time loop without sensors; `rk4` otherwise).",
        {"physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled",
         "physics.min_step", "physics.max_step"},
-       dopri5_loop},
+       loop_integrator},
       {"`physics.substeps` is an integer, and 1 unless the integrator is `rk4` or `semi_implicit_euler` (or `auto` "
        "where it picks `rk4`).",
        {"physics.substeps", "physics.integrator", "controller.sampled", "controller.dt", "physics.dt", "sensors.enabled"},

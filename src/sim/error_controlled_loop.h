@@ -30,7 +30,7 @@
 //  - A stage with a controller fault or a non-finite value rejects the step. When the step
 //    must fall below physics.min_step the trial ends with the fault, non_finite_state or
 //    step_size_underflow outcome, with the reason.
-//  - Sensors: refused in this loop (config/schema_rules.cpp, dopri5_loop): its measurement is
+//  - Sensors: refused in this loop (config/schema_rules.cpp, loop_integrator): its measurement is
 //    taken at every stage, with the delay interpolated between whole physics steps that may
 //    lie inside the current step. With sensors the sampled loop runs (Dopri5HeldSteps below).
 #pragma once

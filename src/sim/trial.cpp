@@ -254,7 +254,7 @@ TrialResult TrialRunner::run(const Scenario& sc, TraceSink* sink, const std::ato
   const bool coupled = continuous_time_loop(sc);
   const bool error_controlled = sc.physics.integrator == Integrator::kDopri5 || sc.physics.integrator == Integrator::kArk4;
   if (error_controlled && (coupled ? sensing : sc.physics.integrator == Integrator::kArk4))
-    throw std::logic_error(  // refused by the scenario rule dopri5_loop (config/schema_rules.cpp)
+    throw std::logic_error(  // refused by the scenario rule loop_integrator (config/schema_rules.cpp)
         "physics.integrator dopri5 or ark4 with the continuous-time loop needs sensors.enabled: false; ark4 needs "
         "the continuous-time loop");
   if (error_controlled && coupled)  // error-controlled steps over the flat state, samples from the dense output
