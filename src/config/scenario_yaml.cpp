@@ -151,7 +151,8 @@ bool read_waypoints(const YAML::Node& v, const Field& f, const YAML::Mark& m, Ct
     if (csv.is_relative() && !ctx.fixed && !ctx.file.empty()) csv = fs::path(ctx.file).parent_path() / csv;
     errno = 0;
     std::ifstream in(csv, std::ios::binary);
-    if (!in || fs::is_directory(csv)) {
+    std::error_code ec;  // the non-throwing overload: a path the OS refuses is unreadable, not a crash
+    if (!in || fs::is_directory(csv, ec)) {
       ctx.add(m, f.path, v.Scalar(),
               "expected a readable CSV file of waypoints (t, x, y, z[, yaw]); cannot read " + csv.string() +
                   (errno ? std::string(": ") + std::strerror(errno) : std::string()));

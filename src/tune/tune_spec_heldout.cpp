@@ -9,10 +9,6 @@ namespace uamc::tune::detail {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-}  // namespace
-
 std::optional<std::string> campaign_path(Reader& rd, const YAML::Node& n, const std::string& key, const std::string& base_dir) {
   if (!n.IsScalar()) {
     rd.problem(n, key, "expected the path of a campaign file (relative to the tuning file)");
@@ -20,9 +16,9 @@ std::optional<std::string> campaign_path(Reader& rd, const YAML::Node& n, const 
   }
   const fs::path cp = fs::path(base_dir) / n.Scalar();
   const std::string path = cp.lexically_normal().string();
-  if (fs::is_regular_file(cp)) return path;
+  std::error_code ec;  // a path the OS refuses (too long, a bad component) is not a file either
+  if (fs::is_regular_file(cp, ec)) return path;
   std::vector<std::string> near;
-  std::error_code ec;
   for (const auto& e : fs::directory_iterator(cp.parent_path().empty() ? "." : cp.parent_path(), ec))
     if (e.path().extension() == ".yaml") near.push_back(e.path().filename().string());
   const std::string sug = closest_match(cp.filename().string(), near);

@@ -203,6 +203,17 @@ racing: {eta: 1}
   CHECK(at("racing.eta", 6, 15, "expected an integer in [2, 64]"));
 }
 
+TEST_CASE("a campaign path the file system refuses is a located input error, not a crash", "[tune][spec]") {
+  // 5,000 characters: longer than any path the OS takes (ENAMETOOLONG), as a fuzzer found.
+  const std::string name(5000, 'c');
+  const auto ps = problems_of("campaign: " + name + "\nfree: [{path: controller.k4, lo: 1, hi: 30}]\n"
+                              "objective: {terms: [{metric: rms_pos_err, statistic: mean}]}\n"
+                              "heldout: {campaign: " + name + "}\n");
+  INFO(dump(ps));
+  CHECK(has_problem(ps, "campaign", "cannot read the campaign file", 1));
+  CHECK(has_problem(ps, "heldout.campaign", "cannot read the campaign file", 4));
+}
+
 TEST_CASE("algorithm names and a missing campaign are checked", "[tune][spec]") {
   auto ps = problems_of(R"(campaign: c.yml
 free: [{path: controller.k4, lo: 1, hi: 30}]
